@@ -1,0 +1,11 @@
+# nav::geometry: plain double geometry the runtime uses (no CGAL anywhere in it).
+nav_library(geometry
+  SOURCES src/polygon.cpp
+  DEPS nav::core)
+
+# nav::geometry_exact: the offline half (map validation, decomposition, oracles). CGAL stays in
+# its .cpp files, never in its headers, and the runtime libraries do not link it.
+nav_library(geometry_exact
+  SOURCES src/exact_predicates.cpp
+  DEPS nav::geometry
+  PRIVATE_DEPS CGAL::CGAL)
