@@ -19,7 +19,7 @@ include(GNUInstallDirs)
 include(cmake/NavTarget.cmake)
 
 find_package(yaml-cpp REQUIRED)
-find_package(CLI11 QUIET)   # Debian's libcli11-dev ships a CMake config; header-only either way
+find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CGAL REQUIRED)   # offline only: linked by nav::geometry_exact, never by runtime libs
 
@@ -30,9 +30,9 @@ endif()
 
 add_subdirectory(libs/core)
 add_subdirectory(libs/geometry)
-# add_subdirectory(libs/map)
-# add_subdirectory(libs/cli)
-# add_subdirectory(apps/nav-map)
+add_subdirectory(libs/map)
+add_subdirectory(libs/cli)
+add_subdirectory(apps/nav-map)
 
 if(BUILD_TESTING)
   enable_testing()

@@ -13,3 +13,20 @@ function(nav_test name)
 endfunction()
 
 nav_test(test_polygon SOURCES unit/test_polygon.cpp DEPS nav::geometry nav::geometry_exact)
+nav_test(test_map_load SOURCES unit/test_map_load.cpp DEPS nav::map)
+nav_test(test_cli_golden SOURCES cli/golden_test.cpp DEPS nav::cli yaml-cpp)
+
+# The real binary, for the process exit codes the contract promises.
+add_test(NAME nav_map_binary_bad_input_exits_2
+  COMMAND sh -c "$<TARGET_FILE:nav-map> check tests/fixtures/bad/empty.yaml; test $? -eq 2"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME nav_map_binary_good_map_exits_0
+  COMMAND $<TARGET_FILE:nav-map> check maps/eurobot.yaml WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# find_package(tablenav) from an installed tree (not in the sanitizer build: the consumer
+# would need the sanitizer runtime too).
+if(NOT NAV_SANITIZE)
+  add_test(NAME package_find_package_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_find_package_consumer PROPERTIES TIMEOUT 300)
+endif()

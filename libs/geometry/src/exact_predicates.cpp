@@ -3,6 +3,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2_algorithms.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "nav/geometry/exact.hpp"
@@ -36,6 +37,48 @@ bool all_collinear(std::span<const Vec2> polygon) {
     if (orientation(polygon[0], polygon[j], polygon[i]) != 0) return false;
   }
   return true;
+}
+
+namespace {
+// c lies on the closed segment ab, given that a, b, c are collinear.
+bool on_collinear_segment(Vec2 a, Vec2 b, Vec2 c) {
+  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
+         c.y <= std::max(a.y, b.y);
+}
+}  // namespace
+
+bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
+  const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;  // proper crossing
+  // Otherwise they can only meet at an endpoint that lies on the other segment.
+  if (o1 == 0 && on_collinear_segment(a, b, c)) return true;
+  if (o2 == 0 && on_collinear_segment(a, b, d)) return true;
+  if (o3 == 0 && on_collinear_segment(c, d, a)) return true;
+  if (o4 == 0 && on_collinear_segment(c, d, b)) return true;
+  return false;
+}
+
+std::optional<std::pair<int, int>> first_edge_contact(std::span<const Vec2> p) {
+  const int n = static_cast<int>(p.size());
+  const auto at = [&](int i) { return p[static_cast<std::size_t>(i % n)]; };
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const bool adjacent_after = j == i + 1;             // edge j starts where edge i ends
+      const bool adjacent_before = i == 0 && j == n - 1;  // edge j ends where edge i starts
+      if (adjacent_after || adjacent_before) {
+        // Adjacent edges share one vertex; they break simplicity only by folding back.
+        const Vec2 shared = adjacent_after ? at(j) : at(i);
+        const Vec2 u = adjacent_after ? at(i) : at(i + 1);
+        const Vec2 w = adjacent_after ? at(j + 1) : at(j);
+        const Vec2 du = u - shared, dw = w - shared;
+        if (orientation(u, shared, w) == 0 && du.x * dw.x + du.y * dw.y > 0) return {{i, j}};
+        continue;
+      }
+      if (segments_intersect(at(i), at(i + 1), at(j), at(j + 1))) return {{i, j}};
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace nav::geometry::exact

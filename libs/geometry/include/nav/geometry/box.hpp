@@ -24,7 +24,9 @@ struct Box {
     add(b.max);
   }
   Box inflated(double d) const { return {{min.x - d, min.y - d}, {max.x + d, max.y + d}}; }
-  bool contains(Vec2 p) const { return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y; }
+  bool contains(Vec2 p) const {
+    return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y;
+  }
   bool intersects(const Box& b) const {
     return !(b.min.x > max.x || b.max.x < min.x || b.min.y > max.y || b.max.y < min.y);
   }

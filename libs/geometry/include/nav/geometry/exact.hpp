@@ -3,7 +3,9 @@
 // interface). Part of nav::geometry_exact, the offline half of the geometry library: map
 // validation, decomposition and test oracles link it; the runtime libraries never do.
 
+#include <optional>
 #include <span>
+#include <utility>
 
 #include "nav/geometry/vec2.hpp"
 
@@ -16,5 +18,11 @@ int orientation(Vec2 a, Vec2 b, Vec2 c);
 bool is_simple(std::span<const Vec2> polygon);
 /// True when all vertices lie on one line.
 bool all_collinear(std::span<const Vec2> polygon);
+/// True when the closed segments ab and cd share a point.
+bool segments_intersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+/// The first pair of edges (i < j; edge i runs from vertex i to i+1) that makes the polygon
+/// non-simple: non-adjacent edges that meet, or adjacent edges that fold back on each other.
+/// For messages; nullopt for a simple polygon.
+std::optional<std::pair<int, int>> first_edge_contact(std::span<const Vec2> polygon);
 
 }  // namespace nav::geometry::exact

@@ -15,8 +15,16 @@ struct Vec2 {
   constexpr Vec2 operator-() const { return {-x, -y}; }
   constexpr Vec2 operator*(double s) const { return {x * s, y * s}; }
   constexpr Vec2 operator/(double s) const { return {x / s, y / s}; }
-  constexpr Vec2& operator+=(Vec2 o) { x += o.x; y += o.y; return *this; }
-  constexpr Vec2& operator-=(Vec2 o) { x -= o.x; y -= o.y; return *this; }
+  constexpr Vec2& operator+=(Vec2 o) {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  constexpr Vec2& operator-=(Vec2 o) {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
   constexpr bool operator==(const Vec2&) const = default;
 };
 
@@ -45,6 +53,8 @@ struct Pose {
 };
 
 /// Robot-frame point to world frame.
-inline Vec2 to_world(const Pose& pose, Vec2 p) { return pose.position() + rotated(p, pose.theta_rad); }
+inline Vec2 to_world(const Pose& pose, Vec2 p) {
+  return pose.position() + rotated(p, pose.theta_rad);
+}
 
 }  // namespace nav::geometry

@@ -1,0 +1,1 @@
+nav_app(nav-map SOURCES main.cpp DEPS nav::cli)

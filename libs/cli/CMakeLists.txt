@@ -1,0 +1,5 @@
+# nav::cli: the tools' command lines as library functions (apps are thin mains over these).
+nav_library(cli
+  SOURCES src/nav_map.cpp
+  DEPS nav::core
+  PRIVATE_DEPS nav::map nav::geometry CLI11::CLI11)

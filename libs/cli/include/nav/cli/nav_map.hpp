@@ -1,0 +1,27 @@
+#pragma once
+// nav-map: the offline tool. The app's main() only forwards to nav_map_main; tests call the same
+// functions with argument arrays and string streams.
+
+#include <iosfwd>
+#include <string>
+
+namespace nav::cli {
+
+/// Exit codes of every tablenav tool (DESIGN.md contract).
+enum class ExitCode : int {
+  ok = 0,         ///< done
+  failed = 1,     ///< the run failed (goal not reached, bus fault, collision)
+  bad_input = 2,  ///< bad input or usage
+};
+
+struct CheckOptions {
+  std::string map_path;
+};
+
+/// `nav-map check`: validates the map and prints a summary to `out`; errors go to `err`.
+int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err);
+
+/// Parses `nav-map` arguments (argv[0] is the program name) and runs the subcommand.
+int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+
+}  // namespace nav::cli

@@ -1,0 +1,451 @@
+#include "nav/map/load.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <numbers>
+#include <sstream>
+
+#include "nav/geometry/exact.hpp"
+#include "nav/geometry/polygon.hpp"
+
+namespace nav::map {
+namespace {
+
+using geometry::Polygon;
+using geometry::Vec2;
+
+// Polygons smaller than this are slivers that no robot can meet meaningfully; they are almost
+// always a typo in a coordinate.
+constexpr double kMinPolygonArea_mm2 = 1.0;
+
+std::string fmt_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string fmt_point(Vec2 p) {
+  std::ostringstream s;
+  s << '(' << p.x << ", " << p.y << ')';
+  return s.str();
+}
+
+std::string join(std::initializer_list<const char*> keys) {
+  std::string out;
+  for (const char* k : keys) {
+    if (!out.empty()) out += ", ";
+    out += k;
+  }
+  return out;
+}
+
+// Reads one YAML document with locations. Every check throws nav::Error at the offending node.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  SourceLocation at(const YAML::Node& node, const YAML::Node* fallback = nullptr) const {
+    YAML::Mark m = node.Mark();
+    if ((m.line < 0 || node.IsNull()) && fallback != nullptr) m = fallback->Mark();
+    if (m.line < 0) return {file_, 1, 1};
+    return {file_, m.line + 1, m.column + 1};
+  }
+
+  [[noreturn]] void fail(const SourceLocation& where, const std::string& message) const {
+    throw Error(where, message);
+  }
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
+    fail(at(node), message);
+  }
+
+  // The key node and value node of a mapping entry, so messages can point at either.
+  struct Entry {
+    YAML::Node key;
+    YAML::Node value;
+  };
+
+  // Checks that `node` is a mapping with only `allowed` keys, none twice, and returns its
+  // entries in file order.
+  std::vector<Entry> mapping(const YAML::Node& node, const std::string& what,
+                             std::initializer_list<const char*> allowed, const YAML::Node* owner) {
+    if (!node.IsMap()) {
+      fail(at(node, owner), what + " must be a mapping with keys " + join(allowed));
+    }
+    std::vector<Entry> out;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) fail(key, what + " has a key that is not a plain name");
+      const std::string& name = key.Scalar();
+      bool known = allowed.size() == 0;
+      for (const char* a : allowed) known = known || name == a;
+      if (!known) {
+        fail(key, "unknown key '" + name + "' in " + what + ": expected one of " + join(allowed));
+      }
+      for (const Entry& e : out) {
+        if (e.key.Scalar() == name) {
+          fail(key, "duplicate key '" + name + "' in " + what + " (first at line " +
+                        std::to_string(e.key.Mark().line + 1) + ")");
+        }
+      }
+      out.push_back({key, it->second});
+    }
+    return out;
+  }
+
+  // Same, for mappings whose keys are free names (robot shapes, goals).
+  std::vector<Entry> named_mapping(const YAML::Node& node, const std::string& what,
+                                   const YAML::Node* owner) {
+    return mapping(node, what, {}, owner);
+  }
+
+  static const Entry* find(const std::vector<Entry>& entries, const char* key) {
+    for (const Entry& e : entries) {
+      if (e.key.Scalar() == key) return &e;
+    }
+    return nullptr;
+  }
+
+  const Entry& require(const std::vector<Entry>& entries, const char* key, const std::string& what,
+                       const YAML::Node& owner, const std::string& expected) const {
+    const Entry* e = find(entries, key);
+    if (e == nullptr) fail(owner, what + " is missing key '" + key + "': expected " + expected);
+    return *e;
+  }
+
+  double number(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
+    if (!node.IsScalar()) fail(at(node, owner), what + " must be a number");
+    const std::string& text = node.Scalar();
+    if (node.Tag() == "!") fail(node, what + " must be a number, got the string \"" + text + "\"");
+    std::string lowered;
+    for (char c : text) lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* special : {".nan", "nan", ".inf", "+.inf", "-.inf", "inf", "+inf", "-inf",
+                                "infinity", "-infinity"}) {
+      if (lowered == special) {
+        fail(node, what + " must be a finite number, got '" + text + "'");
+      }
+    }
+    const char* first = text.data();
+    const char* last = text.data() + text.size();
+    if (first != last && *first == '+') ++first;
+    double value = 0.0;
+    const auto [ptr, ec] = std::from_chars(first, last, value);
+    if (ec == std::errc::result_out_of_range) {
+      fail(node, what + " is out of range: '" + text + "' does not fit a double");
+    }
+    if (ec != std::errc() || ptr != last || first == last) {
+      fail(node, what + " must be a number, got '" + text + "'");
+    }
+    if (!std::isfinite(value)) fail(node, what + " must be a finite number, got '" + text + "'");
+    return value;
+  }
+
+  double positive(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
+    const double v = number(node, what, owner);
+    if (!(v > 0.0)) fail(node, what + " must be positive, got " + text_of(node));
+    return v;
+  }
+
+  int integer(const YAML::Node& node, const std::string& what, int min, int max) const {
+    if (!node.IsScalar() || node.Tag() == "!") fail(node, what + " must be a whole number");
+    const std::string& text = node.Scalar();
+    int value = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || ptr != text.data() + text.size()) {
+      fail(node, what + " must be a whole number, got '" + text + "'");
+    }
+    if (value < min || value > max) {
+      fail(node, what + " must be between " + std::to_string(min) + " and " + std::to_string(max) +
+                     ", got " + text);
+    }
+    return value;
+  }
+
+  std::string string(const YAML::Node& node, const std::string& what,
+                     const YAML::Node* owner) const {
+    if (!node.IsScalar() || node.Scalar().empty()) fail(at(node, owner), what + " must be a name");
+    return node.Scalar();
+  }
+
+  std::vector<double> numbers(const YAML::Node& node, std::size_t count, const std::string& what,
+                              const std::string& form, const YAML::Node* owner) const {
+    if (!node.IsSequence() || node.size() != count) {
+      fail(at(node, owner), what + " must be " + form);
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < count; ++i) out.push_back(number(node[i], what, &node));
+    return out;
+  }
+
+  Vec2 point(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
+    const auto v = numbers(node, 2, what, "a point [x_mm, y_mm]", owner);
+    return {v[0], v[1]};
+  }
+
+  // A simple polygon, validated and returned counter-clockwise.
+  Polygon polygon(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
+    if (!node.IsSequence()) {
+      fail(at(node, owner), what + " must be a list of points [[x_mm, y_mm], ...]");
+    }
+    if (node.size() < 3) {
+      fail(node,
+           what + " has " + std::to_string(node.size()) + " vertices: a polygon needs at least 3");
+    }
+    Polygon p;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const Vec2 v = point(node[i], what + " vertex " + std::to_string(i + 1), &node);
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        if (p[j] == v) {
+          fail(node[i], what + " vertex " + std::to_string(i + 1) + " repeats vertex " +
+                            std::to_string(j + 1) + " " + fmt_point(v) +
+                            ": a simple polygon visits each point once");
+        }
+      }
+      p.push_back(v);
+    }
+    if (geometry::exact::all_collinear(p)) {
+      fail(node, what + " has zero area: all its " + std::to_string(p.size()) +
+                     " vertices lie on one line");
+    }
+    if (!geometry::exact::is_simple(p)) {
+      std::string detail;
+      if (const auto edges = geometry::exact::first_edge_contact(p)) {
+        const auto edge_name = [&](int e) {
+          return "edge " + std::to_string(e + 1) + "-" + std::to_string((e + 1) % p.size() + 1);
+        };
+        detail = ": " + edge_name(edges->first) + " meets " + edge_name(edges->second);
+      }
+      fail(node, what + " is self-intersecting" + detail +
+                     " (vertices are numbered from 1); expected a simple polygon");
+    }
+    const double a = geometry::area(p);
+    if (a < kMinPolygonArea_mm2) {
+      fail(node, what + " has an area of " + fmt_number(a) + " mm^2: expected at least " +
+                     fmt_number(kMinPolygonArea_mm2) + " mm^2 (a degenerate sliver)");
+    }
+    geometry::make_counter_clockwise(p);
+    return p;
+  }
+
+  static std::string text_of(const YAML::Node& node) {
+    return node.IsScalar() ? node.Scalar() : std::string("?");
+  }
+
+ private:
+  std::string file_;
+};
+
+Table read_table(Reader& r, const Reader::Entry& e) {
+  const auto entries = r.mapping(e.value, "table", {"width_mm", "height_mm"}, &e.key);
+  Table t;
+  t.width_mm =
+      r.positive(r.require(entries, "width_mm", "table", e.key, "the table length in mm").value,
+                 "table.width_mm", &e.key);
+  t.height_mm =
+      r.positive(r.require(entries, "height_mm", "table", e.key, "the table width in mm").value,
+                 "table.height_mm", &e.key);
+  return t;
+}
+
+Robot read_robot(Reader& r, const Reader::Entry& e) {
+  const auto entries = r.mapping(
+      e.value, "robot",
+      {"wheel_base_mm", "max_wheel_speed_mm_s", "max_wheel_accel_mm_s2", "cycle_s", "shapes"},
+      &e.key);
+  Robot robot;
+  const auto positive = [&](const char* key, const char* expected) {
+    const Reader::Entry& k = r.require(entries, key, "robot", e.key, expected);
+    return r.positive(k.value, std::string("robot.") + key, &k.key);
+  };
+  robot.wheel_base_mm = positive("wheel_base_mm", "the distance between the wheels in mm");
+  robot.max_wheel_speed_mm_s = positive("max_wheel_speed_mm_s", "the wheel speed limit in mm/s");
+  robot.max_wheel_accel_mm_s2 =
+      positive("max_wheel_accel_mm_s2", "the wheel acceleration limit in mm/s^2");
+  robot.cycle_s = positive("cycle_s", "the control period in seconds");
+
+  const Reader::Entry& shapes =
+      r.require(entries, "shapes", "robot", e.key, "a mapping of shape names to polygons");
+  for (const Reader::Entry& s : r.named_mapping(shapes.value, "robot.shapes", &shapes.key)) {
+    RobotShape shape;
+    shape.name = s.key.Scalar();
+    const std::string what = "robot shape '" + shape.name + "'";
+    shape.polygon = r.polygon(s.value, what, &s.key);
+    if (geometry::locate(shape.polygon, {0.0, 0.0}) == geometry::Side::outside) {
+      r.fail(s.value, what +
+                          " does not contain the fulcrum (0, 0): the robot frame's origin is the "
+                          "middle of the wheel axis and must lie inside the shape");
+    }
+    robot.shapes.push_back(std::move(shape));
+  }
+  if (robot.find_shape("default") == nullptr) {
+    r.fail(shapes.key,
+           "robot.shapes has no 'default' shape: expected the shape the robot starts with");
+  }
+  return robot;
+}
+
+bool inside_table(const Table& t, Vec2 p) {
+  return p.x >= 0.0 && p.x <= t.width_mm && p.y >= 0.0 && p.y <= t.height_mm;
+}
+
+std::string table_text(const Table& t) {
+  return "[0, " + fmt_number(t.width_mm) + "] x [0, " + fmt_number(t.height_mm) + "] mm";
+}
+
+Obstacle read_obstacle(Reader& r, const YAML::Node& node, std::size_t index, const Table& table,
+                       const YAML::Node& list) {
+  const std::string what = "obstacle " + std::to_string(index + 1);
+  const auto entries = r.mapping(node, what, {"name", "polygon", "circle"}, &list);
+  Obstacle o;
+  o.where = r.at(node);
+  const Reader::Entry& name = r.require(entries, "name", what, node, "a unique name");
+  o.name = r.string(name.value, what + " name", &name.key);
+  const std::string named = "obstacle '" + o.name + "'";
+  const Reader::Entry* polygon = Reader::find(entries, "polygon");
+  const Reader::Entry* circle = Reader::find(entries, "circle");
+  if ((polygon == nullptr) == (circle == nullptr)) {
+    r.fail(node, named + " must have exactly one of 'polygon' or 'circle'");
+  }
+  if (polygon != nullptr) {
+    o.polygon = r.polygon(polygon->value, named + " polygon", &polygon->key);
+    for (std::size_t i = 0; i < o.polygon.size(); ++i) {
+      if (!inside_table(table, o.polygon[i])) {
+        r.fail(polygon->value, named + " reaches outside the table: vertex " +
+                                   fmt_point(o.polygon[i]) + " is not in " + table_text(table));
+      }
+    }
+    return o;
+  }
+  const auto c =
+      r.mapping(circle->value, named + " circle", {"center", "radius_mm", "sides"}, &circle->key);
+  Circle disc;
+  disc.center =
+      r.point(r.require(c, "center", named + " circle", circle->value, "[x_mm, y_mm]").value,
+              named + " circle center", &circle->value);
+  const Reader::Entry& radius =
+      r.require(c, "radius_mm", named + " circle", circle->value, "the radius in mm");
+  disc.radius_mm = r.positive(radius.value, named + " circle radius_mm", &radius.key);
+  if (const Reader::Entry* sides = Reader::find(c, "sides")) {
+    disc.sides = r.integer(sides->value, named + " circle sides", 3, 4096);
+  } else {
+    disc.sides = circle_sides_for_overshoot(disc.radius_mm);
+  }
+  const Vec2 lo = disc.center - Vec2{disc.radius_mm, disc.radius_mm};
+  const Vec2 hi = disc.center + Vec2{disc.radius_mm, disc.radius_mm};
+  if (!inside_table(table, lo) || !inside_table(table, hi)) {
+    r.fail(circle->value, named + " reaches outside the table: the circle at " +
+                              fmt_point(disc.center) + " with radius " +
+                              fmt_number(disc.radius_mm) + " mm is not within " +
+                              table_text(table));
+  }
+  o.polygon = circumscribed_circle_polygon(disc);
+  o.circle = disc;
+  return o;
+}
+
+std::vector<Goal> read_goals(Reader& r, const Reader::Entry& e, const Map& m) {
+  std::vector<Goal> goals;
+  for (const Reader::Entry& g : r.named_mapping(e.value, "goals", &e.key)) {
+    Goal goal;
+    goal.name = g.key.Scalar();
+    const std::string what = "goal '" + goal.name + "'";
+    const auto v = r.numbers(g.value, 3, what, "a pose [x_mm, y_mm, theta_deg]", &g.key);
+    goal.pose = {v[0], v[1], v[2] * std::numbers::pi / 180.0};
+    const Vec2 p = goal.pose.position();
+    if (!inside_table(m.table, p)) {
+      r.fail(g.value, what + " at " + fmt_point(p) + " is off the table " + table_text(m.table));
+    }
+    for (const Obstacle& o : m.obstacles) {
+      if (geometry::locate(o.polygon, p) != geometry::Side::outside) {
+        r.fail(g.value, what + " at " + fmt_point(p) + " is inside obstacle '" + o.name +
+                            "': expected a pose the robot's fulcrum can reach");
+      }
+    }
+    goals.push_back(goal);
+  }
+  return goals;
+}
+
+Map read_map(Reader& r, const YAML::Node& root) {
+  if (root.IsNull()) {
+    r.fail(SourceLocation{r.at(root).file, 1, 1},
+           std::string("the map file is empty: expected a mapping that starts with 'format: ") +
+               kMapFormat + "'");
+  }
+  if (!root.IsMap()) {
+    r.fail(root, std::string("a map file must be a YAML mapping that starts with 'format: ") +
+                     kMapFormat + "'");
+  }
+  const auto entries = r.mapping(
+      root, "the map", {"format", "name", "table", "robot", "obstacles", "goals"}, nullptr);
+  // The format is checked first: a file of another version should say so, not fail on keys.
+  const Reader::Entry& format =
+      r.require(entries, "format", "the map", root, std::string("'format: ") + kMapFormat + "'");
+  if (!format.value.IsScalar() || format.value.Scalar() != kMapFormat) {
+    r.fail(r.at(format.value, &format.key), "unsupported format '" + Reader::text_of(format.value) +
+                                                "': this tool reads '" + kMapFormat + "'");
+  }
+  Map m;
+  const Reader::Entry& name = r.require(entries, "name", "the map", root, "the map's name");
+  m.name = r.string(name.value, "name", &name.key);
+  m.table = read_table(
+      r, r.require(entries, "table", "the map", root, "table: {width_mm: W, height_mm: H}"));
+  m.robot = read_robot(r, r.require(entries, "robot", "the map", root, "the robot's description"));
+  if (const Reader::Entry* obstacles = Reader::find(entries, "obstacles")) {
+    if (!obstacles->value.IsSequence() && !obstacles->value.IsNull()) {
+      r.fail(obstacles->value, "obstacles must be a list of {name, polygon} or {name, circle}");
+    }
+    for (std::size_t i = 0; i < obstacles->value.size(); ++i) {
+      Obstacle o = read_obstacle(r, obstacles->value[i], i, m.table, obstacles->value);
+      for (const Obstacle& other : m.obstacles) {
+        if (other.name == o.name) {
+          r.fail(o.where, "duplicate obstacle name '" + o.name + "' (first at line " +
+                              std::to_string(other.where.line) + ")");
+        }
+      }
+      m.obstacles.push_back(std::move(o));
+    }
+  }
+  if (const Reader::Entry* goals = Reader::find(entries, "goals")) {
+    m.goals = read_goals(r, *goals, m);
+  }
+  return m;
+}
+
+}  // namespace
+
+Map load_map_string(const std::string& yaml_text, const std::string& file_name) {
+  Reader reader(file_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    reader.fail(
+        SourceLocation{file_name, std::max(1, e.mark.line + 1), std::max(1, e.mark.column + 1)},
+        "not valid YAML (" + e.msg + ")");
+  }
+  try {
+    return read_map(reader, root);
+  } catch (const YAML::Exception& e) {
+    // Checks above test node types before converting, so this is a bug guard, not a path.
+    reader.fail(
+        SourceLocation{file_name, std::max(1, e.mark.line + 1), std::max(1, e.mark.column + 1)},
+        "could not read the map (" + e.msg + ")");
+  }
+}
+
+Map load_map_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Error(SourceLocation{path, 0, 0}, std::string("cannot open: ") + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw Error(SourceLocation{path, 0, 0}, "cannot read the file");
+  return load_map_string(text.str(), path);
+}
+
+}  // namespace nav::map

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The whole test suite, as CI runs it: install packages, then build and test twice — Release, and
+# ASan+UBSan — with every warning an error. Exits non-zero on the first failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc)
+
+bash scripts/setup.sh
+
+run_suite() {  # NAME, then CMake arguments
+  local name=$1; shift
+  echo "== $name: configure and build"
+  cmake -S . -B "build/$name" -G Ninja "$@" >"build/$name.configure.log" 2>&1 ||
+    { cat "build/$name.configure.log"; exit 1; }
+  cmake --build "build/$name" -j "$jobs"
+  echo "== $name: test"
+  ctest --test-dir "build/$name" -j "$jobs" --output-on-failure --timeout 600
+}
+
+mkdir -p build
+start=$(date +%s)
+run_suite release -DCMAKE_BUILD_TYPE=Release
+# Sanitizers on an optimised build with debug info: fast enough, and reports have line numbers.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  run_suite asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNAV_SANITIZE=ON
+echo "== all suites passed in $(( $(date +%s) - start )) s"
