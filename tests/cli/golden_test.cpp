@@ -52,6 +52,9 @@ std::vector<Case> load_cases() {
   return out;
 }
 
+// Test names in ctest show the case, not a byte dump of the parameter.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file << ": " << c.name; }
+
 class Golden : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Golden, Matches) {
