@@ -13,6 +13,7 @@ function(nav_test name)
 endfunction()
 
 nav_test(test_polygon SOURCES unit/test_polygon.cpp DEPS nav::geometry nav::geometry_exact)
+nav_test(test_expansion SOURCES unit/test_expansion.cpp DEPS nav::geometry)
 nav_test(test_map_load SOURCES unit/test_map_load.cpp DEPS nav::map)
 nav_test(test_cli_golden SOURCES cli/golden_test.cpp DEPS nav::cli yaml-cpp)
 

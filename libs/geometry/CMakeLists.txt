@@ -1,6 +1,7 @@
 # nav::geometry: plain double geometry the runtime uses (no CGAL anywhere in it).
 nav_library(geometry
   SOURCES src/polygon.cpp
+          src/expansion.cpp
   DEPS nav::core)
 
 # nav::geometry_exact: the offline half (map validation, decomposition, oracles). CGAL stays in
