@@ -10,3 +10,6 @@ nav_library(geometry_exact
   SOURCES src/exact_predicates.cpp
   DEPS nav::geometry
   PRIVATE_DEPS CGAL::CGAL)
+# Convex decomposition (Keil-Snoeyink, exact) and its checker; CGAL only in decompose_cgal.cpp.
+target_sources(nav_geometry_exact PRIVATE src/decompose.cpp src/keil_snoeyink.cpp
+               src/partition_check.cpp src/decompose_cgal.cpp)

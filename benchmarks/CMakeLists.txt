@@ -1,0 +1,15 @@
+# Google Benchmark kernels (BUILD_BENCHMARKS=ON). Each program prints the machine context and,
+# where it has a reference, the ratio to it measured in the same run.
+find_package(benchmark REQUIRED)
+
+# nav_benchmark(NAME SOURCES... DEPS ...): one benchmark program; it may use the seeded
+# generators in tests/support/.
+function(nav_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_options(${name} PRIVATE ${NAV_WARNINGS})
+endfunction()
+
+nav_benchmark(bench_decompose SOURCES bench_decompose.cpp DEPS nav::geometry nav::geometry_exact)
