@@ -1,7 +1,9 @@
 # nav_library(NAME SOURCES... [DEPS ...] [PRIVATE_DEPS ...])
 # One library per concept area: target nav_<name>, alias nav::<name>, headers in
 # libs/<name>/include, installed and exported.
-set(NAV_WARNINGS -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+# -Wno-restrict: g++ 12 at -O3 reports false -Wrestrict overlaps inside std::string's operator+
+# (GCC bug 105651, fixed in 13); the warning is silenced, nothing in our code relies on it.
+set(NAV_WARNINGS -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
 
 function(nav_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job end to end on a bundled map: install packages, build, then validate the Eurobot
-# table. (Grows with the toolchain: build the bundle, drive the simulated robot, render a PNG.)
+# The main job end to end on a bundled map: install packages, build, validate the Eurobot table and
+# precompute its artefact bundle. (Grows with the toolchain: drive the simulated robot, render.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -9,4 +9,7 @@ cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/release -j "$(nproc)"
 
 map=${1:-maps/eurobot.yaml}
-./build/release/apps/nav-map/nav-map check "$map"
+bundle=build/bundles/$(basename "$map" .yaml)
+nav_map=./build/release/apps/nav-map/nav-map
+$nav_map check "$map"
+$nav_map build "$map" -o "$bundle"

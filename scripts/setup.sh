@@ -11,6 +11,7 @@ packages=(
   libcli11-dev
   libcairo2-dev
   nlohmann-json3-dev
+  libssl-dev                                         # SHA-256 of bundle files (libcrypto)
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev
   can-utils                                          # log2long etc. for log-format tests

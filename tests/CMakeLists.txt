@@ -14,7 +14,7 @@ endfunction()
 
 nav_test(test_polygon SOURCES unit/test_polygon.cpp DEPS nav::geometry nav::geometry_exact)
 nav_test(test_expansion SOURCES unit/test_expansion.cpp DEPS nav::geometry)
-nav_test(test_map_load SOURCES unit/test_map_load.cpp DEPS nav::map)
+nav_test(test_map_load SOURCES unit/test_map_load.cpp DEPS nav::map_offline)
 nav_test(test_cli_golden SOURCES cli/golden_test.cpp DEPS nav::cli yaml-cpp)
 
 # The real binary, for the process exit codes the contract promises.
@@ -31,4 +31,8 @@ if(NOT NAV_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(package_find_package_consumer PROPERTIES TIMEOUT 300)
 endif()
+nav_test(test_bundle SOURCES unit/test_bundle.cpp DEPS nav::map_offline nlohmann_json::nlohmann_json)
+add_test(NAME nav_map_binary_builds_every_bundled_map
+  COMMAND sh -c "for m in maps/*.yaml; do $<TARGET_FILE:nav-map> build $m -o ${CMAKE_CURRENT_BINARY_DIR}/bundles/$(basename $m .yaml) || exit 1; done"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 nav_test(test_decompose SOURCES unit/test_decompose.cpp DEPS nav::geometry nav::geometry_exact)

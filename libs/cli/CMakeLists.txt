@@ -2,4 +2,4 @@
 nav_library(cli
   SOURCES src/nav_map.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::map nav::geometry CLI11::CLI11)
+  PRIVATE_DEPS nav::map nav::map_offline nav::geometry nav::geometry_exact CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -7,7 +7,14 @@
 #include <numbers>
 #include <ostream>
 
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "nav/core/error.hpp"
+#include "nav/geometry/decompose.hpp"
+#include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
 
 namespace nav::cli {
@@ -66,17 +73,117 @@ void print_summary(const map::Map& m, const std::string& path, std::ostream& out
   }
 }
 
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+geometry::DecompositionMethod method_or_throw(const std::string& name) {
+  const auto m = geometry::parse_decomposition_method(name);
+  if (!m) {
+    throw Error("unknown --decomposition '" + name +
+                "': expected keil-snoeyink, cgal-optimal or hertel-mehlhorn");
+  }
+  return *m;
+}
+
+// Runs one subcommand: broken input and I/O errors become a message and exit code 2, so no
+// exception ever escapes a tool.
+template <class Body>
+int guarded(std::ostream& err, Body&& body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    if (e.where().file.empty()) err << "nav-map: error: ";
+    err << e.what() << "\n";
+  } catch (const std::filesystem::filesystem_error& e) {
+    err << "nav-map: error: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    err << "nav-map: error: " << e.what() << "\n";
+  }
+  return code(ExitCode::bad_input);
+}
+
+const char* kDecompositionHelp =
+    "convex decomposition: keil-snoeyink (minimum pieces, exact predicates; default), "
+    "cgal-optimal (CGAL's Greene O(n^4) reference) or hertel-mehlhorn (fast, at most 4x the "
+    "minimum)";
+
 }  // namespace
 
+int run_decompose(const DecomposeOptions& options, std::ostream& out, std::ostream& err) {
+  return guarded(err, [&] {
+    const geometry::DecompositionMethod method = method_or_throw(options.method);
+    const map::Map m = map::load_map_file(options.map_path);
+    nlohmann::json obstacles = nlohmann::json::array();
+    for (const map::Obstacle& o : m.obstacles) {
+      const auto pieces = geometry::decompose_convex(o.polygon, method);
+      if (options.json) {
+        nlohmann::json js = nlohmann::json::array();
+        for (const auto& p : pieces) {
+          nlohmann::json pj = nlohmann::json::array();
+          for (const auto& v : p) pj.push_back({v.x, v.y});
+          js.push_back(std::move(pj));
+        }
+        obstacles.push_back({{"name", o.name}, {"pieces", std::move(js)}});
+      } else {
+        out << o.name << ": " << o.polygon.size() << " vertices, "
+            << geometry::reflex_vertices(o.polygon).size() << " reflex -> " << pieces.size()
+            << (pieces.size() == 1 ? " piece\n" : " pieces\n");
+      }
+    }
+    if (options.json) {
+      out << nlohmann::json{{"map", m.name}, {"method", options.method}, {"obstacles", obstacles}}
+                 .dump()
+          << "\n";
+    }
+    return code(ExitCode::ok);
+  });
+}
+
+int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err) {
+  return guarded(err, [&] {
+    method_or_throw(options.method);
+    if (!(options.max_overshoot_mm > 0.0)) {
+      throw Error("--max-overshoot-mm must be positive");
+    }
+    const map::Map m = map::load_map_file(options.map_path);
+    map::BuildOptions build;
+    build.parameters.decomposition = options.method;
+    build.parameters.max_overshoot_mm = options.max_overshoot_mm;
+    const map::Bundle bundle =
+        map::build_bundle(m, options.map_path, read_bytes(options.map_path), build);
+    map::write_bundle(bundle, options.output_dir);
+
+    std::size_t pieces = 0;
+    for (const auto& o : bundle.obstacles) pieces += o.border ? 0 : o.pieces.size();
+    out << "built " << options.output_dir << " from " << options.map_path << " (map '" << m.name
+        << "')\n";
+    out << "obstacles: " << m.obstacles.size() << " -> " << pieces << " convex pieces ("
+        << options.method << "), plus 4 table borders\n";
+    for (const auto& s : bundle.shapes) {
+      std::size_t elements = 0, vertices = 0;
+      for (const auto& p : s.pieces) {
+        elements += p.expanded.elements.size();
+        vertices += p.expanded.circumscribed.size();
+      }
+      out << "shape " << s.shape << ": radius " << fixed(s.radius_mm, 2) << " mm, "
+          << s.pieces.size() << " expanded pieces, " << elements << " boundary elements, "
+          << vertices << " circumscribed vertices (overshoot <= " << num(options.max_overshoot_mm)
+          << " mm)\n";
+    }
+    return code(ExitCode::ok);
+  });
+}
+
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err) {
-  try {
+  return guarded(err, [&] {
     const map::Map m = map::load_map_file(options.map_path);
     print_summary(m, options.map_path, out);
     return code(ExitCode::ok);
-  } catch (const Error& e) {
-    err << e.what() << "\n";
-    return code(ExitCode::bad_input);
-  }
+  });
 }
 
 int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
@@ -96,6 +203,46 @@ int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   check_cmd->add_option("MAP", check.map_path, "map file (YAML, format tablenav-map/1)")
       ->required();
 
+  const CLI::Validator kPositive(
+      [](std::string& text) {
+        double v = 0.0;
+        const bool ok = CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v > 0.0;
+        return ok ? std::string() : "must be a positive number, got " + text;
+      },
+      "POSITIVE");
+  const CLI::IsMember kMethods({"keil-snoeyink", "cgal-optimal", "hertel-mehlhorn"});
+  DecomposeOptions decompose;
+  CLI::App* decompose_cmd = app.add_subcommand(
+      "decompose", "Split every obstacle of MAP into convex pieces and print them.");
+  decompose_cmd->add_option("MAP", decompose.map_path, "map file (YAML, format tablenav-map/1)")
+      ->required();
+  decompose_cmd->add_option("--decomposition", decompose.method, kDecompositionHelp)
+      ->capture_default_str()
+      ->check(kMethods);
+  decompose_cmd->add_flag("--json", decompose.json,
+                          "print one JSON document: {\"obstacles\":[{\"name\":..., "
+                          "\"pieces\":[[[x_mm,y_mm],...],...]}]}");
+
+  BuildOptions build;
+  CLI::App* build_cmd = app.add_subcommand(
+      "build",
+      "Precompute the artefact bundle of MAP into DIR: convex pieces, the four table borders, "
+      "and for every robot shape the obstacles expanded by its circumcircle radius (exact "
+      "arcs), their circumscribed polygons and bounding boxes. Written atomically: a failed "
+      "build leaves a previous bundle in DIR intact.");
+  build_cmd->add_option("MAP", build.map_path, "map file (YAML, format tablenav-map/1)")
+      ->required();
+  build_cmd->add_option("-o,--output", build.output_dir, "bundle directory to write")->required();
+  build_cmd->add_option("--decomposition", build.method, kDecompositionHelp)
+      ->capture_default_str()
+      ->check(kMethods);
+  build_cmd
+      ->add_option("--max-overshoot-mm", build.max_overshoot_mm,
+                   "largest distance, in mm, by which a circumscribed polygon may stand "
+                   "out of the exact expanded shape")
+      ->capture_default_str()
+      ->check(kPositive);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -103,6 +250,8 @@ int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostr
     return rc == 0 ? code(ExitCode::ok) : code(ExitCode::bad_input);
   }
   if (check_cmd->parsed()) return run_check(check, out, err);
+  if (decompose_cmd->parsed()) return run_decompose(decompose, out, err);
+  if (build_cmd->parsed()) return run_build(build, out, err);
   return code(ExitCode::bad_input);
 }
 

@@ -21,6 +21,25 @@ struct CheckOptions {
 /// `nav-map check`: validates the map and prints a summary to `out`; errors go to `err`.
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err);
 
+struct DecomposeOptions {
+  std::string map_path;
+  std::string method = "keil-snoeyink";
+  bool json = false;
+};
+
+/// `nav-map decompose`: the convex pieces of every obstacle, as text or one JSON document.
+int run_decompose(const DecomposeOptions& options, std::ostream& out, std::ostream& err);
+
+struct BuildOptions {
+  std::string map_path;
+  std::string output_dir;
+  std::string method = "keil-snoeyink";
+  double max_overshoot_mm = 1.0;
+};
+
+/// `nav-map build`: writes the artefact bundle atomically and prints what it holds.
+int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err);
+
 /// Parses `nav-map` arguments (argv[0] is the program name) and runs the subcommand.
 int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
 
