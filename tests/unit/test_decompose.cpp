@@ -312,6 +312,16 @@ TEST(Decompose, ExhaustiveOracleSmallCases) {
   EXPECT_EQ(exhaustive_minimum_pieces({{0, 0}, {10, 0}, {10, 10}, {0, 10}}), 1);
 }
 
+// A reference method's partition; empty (so invalid) when CGAL reports a failed pre- or
+// postcondition, which it checks in debug builds.
+std::vector<Polygon> reference_partition(const Polygon& polygon, DecompositionMethod method) {
+  try {
+    return decompose_convex(polygon, method);
+  } catch (const nav::Error&) {
+    return {};
+  }
+}
+
 // Drops vertices with a straight angle (exactly), for references that mishandle them.
 Polygon without_collinear(const Polygon& p) {
   Polygon out;
@@ -331,7 +341,8 @@ Polygon without_collinear(const Polygon& p) {
 TEST(Decompose, RandomPolygonsAgainstReferences) {
   const int cases = nav::test::scaled(500);
   nav::test::Rng rng(20240603);
-  int cgal_more = 0, cgal_invalid = 0, cgal_reduced_invalid = 0, hm_invalid = 0;
+  int cgal_more = 0, cgal_more_reduced = 0, cgal_invalid = 0, cgal_reduced_invalid = 0,
+      hm_invalid = 0;
   int exhaustive_checked = 0, total_pieces = 0, max_n = 0;
   double ks_s = 0, cgal_s = 0;
   using Clock = std::chrono::steady_clock;
@@ -344,7 +355,7 @@ TEST(Decompose, RandomPolygonsAgainstReferences) {
     const auto t0 = Clock::now();
     const auto ks = decompose_convex(polygon);
     const auto t1 = Clock::now();
-    auto cgal = decompose_convex(polygon, DecompositionMethod::cgal_optimal);
+    auto cgal = reference_partition(polygon, DecompositionMethod::cgal_optimal);
     const auto t2 = Clock::now();
     ks_s += std::chrono::duration<double>(t1 - t0).count();
     cgal_s += std::chrono::duration<double>(t2 - t1).count();
@@ -353,26 +364,28 @@ TEST(Decompose, RandomPolygonsAgainstReferences) {
     total_pieces += static_cast<int>(ks.size());
 
     const PartitionCheck cgal_check = check_convex_partition(polygon, cgal);
-    bool cgal_valid = cgal_check.valid;
+    bool cgal_valid = cgal_check.valid, used_reduced = false;
     if (!cgal_valid) {
+      used_reduced = true;
       if (++cgal_invalid <= 3) {
         std::printf("  cgal-optimal invalid: %s: %s\n", where.c_str(), cgal_check.problem.c_str());
       }
       const Polygon reduced = without_collinear(polygon);
       if (exact::is_simple(reduced)) {
-        cgal = decompose_convex(reduced, DecompositionMethod::cgal_optimal);
+        cgal = reference_partition(reduced, DecompositionMethod::cgal_optimal);
         cgal_valid = check_convex_partition(reduced, cgal).valid;
       }
       if (!cgal_valid) ++cgal_reduced_invalid;
     }
     if (cgal_valid) {
       EXPECT_LE(ks.size(), cgal.size()) << where << "\n" << polygon_text(polygon);
-      if (ks.size() < cgal.size() && ++cgal_more <= 10) {
+      if (ks.size() < cgal.size() && used_reduced) ++cgal_more_reduced;
+      if (ks.size() < cgal.size() && !used_reduced && ++cgal_more <= 10) {
         std::printf("  cgal-optimal not optimal: %s: keil-snoeyink %zu, cgal %zu\n", where.c_str(),
                     ks.size(), cgal.size());
       }
     }
-    const auto hm = decompose_convex(polygon, DecompositionMethod::hertel_mehlhorn);
+    const auto hm = reference_partition(polygon, DecompositionMethod::hertel_mehlhorn);
     if (check_convex_partition(polygon, hm).valid) {
       EXPECT_LE(ks.size(), hm.size()) << where << "\n" << polygon_text(polygon);
     } else {
@@ -386,11 +399,12 @@ TEST(Decompose, RandomPolygonsAgainstReferences) {
     }
   }
   std::printf(
-      "%d random polygons (n <= %d): %d pieces, all valid; %d equal to the exhaustive "
-      "optimum (n <= 10)\n"
-      "cgal-optimal: more pieces than keil-snoeyink in %d, invalid in %d (%d still invalid "
-      "without collinear vertices); hertel-mehlhorn invalid in %d\n"
+      "%d random polygons (n <= %d): %d pieces, all valid; %d equal to the exhaustive optimum "
+      "(n <= 10)\n"
+      "cgal-optimal: more pieces than keil-snoeyink in %d; invalid (a non-convex piece) in %d, "
+      "and without collinear vertices still invalid in %d, more pieces in %d; "
+      "hertel-mehlhorn invalid in %d\n"
       "time keil-snoeyink %.3f s, cgal-optimal %.3f s\n",
       cases, max_n, total_pieces, exhaustive_checked, cgal_more, cgal_invalid, cgal_reduced_invalid,
-      hm_invalid, ks_s, cgal_s);
+      cgal_more_reduced, hm_invalid, ks_s, cgal_s);
 }

@@ -8,6 +8,7 @@
 #include <list>
 
 #include "decompose_internal.hpp"
+#include "nav/core/error.hpp"
 
 namespace nav::geometry::detail {
 namespace {
@@ -45,22 +46,32 @@ CGAL::Exact_rational twice_signed_area(std::span<const Vec2> polygon) {
   return sum;
 }
 
+// CGAL checks its pre- and postconditions unless NDEBUG; a failed one (seen on inputs with
+// collinear vertices) becomes nav::Error.
+template <class Partition>
+std::vector<Polygon> run_cgal(std::span<const Vec2> ccw, const char* name, Partition partition) {
+  const std::vector<Traits::Point_2> points = to_cgal(ccw);
+  std::list<Traits::Polygon_2> pieces;
+  try {
+    partition(points.begin(), points.end(), std::back_inserter(pieces), Traits());
+  } catch (const CGAL::Failure_exception& e) {
+    throw Error(std::string("decompose_convex: ") + name + " failed: " + e.expression());
+  }
+  return from_cgal(pieces);
+}
+
 }  // namespace
 
 std::vector<Polygon> cgal_optimal_partition(std::span<const Vec2> ccw) {
-  const std::vector<Traits::Point_2> points = to_cgal(ccw);
-  std::list<Traits::Polygon_2> partition;
-  CGAL::optimal_convex_partition_2(points.begin(), points.end(), std::back_inserter(partition),
-                                   Traits());
-  return from_cgal(partition);
+  return run_cgal(ccw, "cgal-optimal", [](auto first, auto beyond, auto out, const Traits& t) {
+    CGAL::optimal_convex_partition_2(first, beyond, out, t);
+  });
 }
 
 std::vector<Polygon> cgal_hertel_mehlhorn(std::span<const Vec2> ccw) {
-  const std::vector<Traits::Point_2> points = to_cgal(ccw);
-  std::list<Traits::Polygon_2> partition;
-  CGAL::approx_convex_partition_2(points.begin(), points.end(), std::back_inserter(partition),
-                                  Traits());
-  return from_cgal(partition);
+  return run_cgal(ccw, "hertel-mehlhorn", [](auto first, auto beyond, auto out, const Traits& t) {
+    CGAL::approx_convex_partition_2(first, beyond, out, t);
+  });
 }
 
 int compare_total_area(std::span<const Vec2> polygon, const std::vector<Polygon>& pieces) {
