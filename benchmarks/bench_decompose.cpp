@@ -89,10 +89,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
     }
   }
   void print_ratios() const {
-    std::printf("\nratio of each method's CPU time to keil-snoeyink's (same polygons, %d per set)\n",
-                kPolygonsPerSet);
-    std::printf("%-10s %5s %10s %10s %8s %22s %20s\n", "radii_mm", "n", "ks_ms", "cgal/ks", "hm/ks",
-                "pieces ks/cgal/hm", "invalid ks/cgal/hm");
+    std::printf(
+        "\nratio of each method's CPU time to keil-snoeyink's (same polygons, %d per set)\n",
+        kPolygonsPerSet);
+    std::printf("%-10s %5s %10s %10s %8s %22s %20s\n", "radii_mm", "n", "ks_ms/set", "cgal/ks",
+                "hm/ks", "pieces ks/cgal/hm", "invalid ks/cgal/hm");
     for (int band = 0; band < 2; ++band) {
       for (int n : {20, 50, 100, 200}) {
         const std::string args = "/n:" + std::to_string(n) + "/band:" + std::to_string(band);

@@ -69,9 +69,7 @@ class KeilSnoeyink {
     reflex_.resize(n_);
     for (int m = 0; m < n_; ++m) reflex_[m] = orient(prev(m), m, next(m)) < 0;
     classify_all();
-    for (int gap = 2; gap < n_; ++gap) {
-      for (int i = 0; i + gap < n_; ++i) solve(i, i + gap);
-    }
+    for (const auto& [i, k] : by_gap_) solve(i, k);
     return recover();
   }
 
@@ -101,17 +99,31 @@ class KeilSnoeyink {
   Chord classify(int p, int q) {
     if (!in_cone(p, q, true) || !in_cone(q, p, true)) return Chord::none;
     const Vec2 P = v_[p], Q = v_[q];
+    const Vec2 lo{std::min(P.x, Q.x), std::min(P.y, Q.y)},
+        hi{std::max(P.x, Q.x), std::max(P.y, Q.y)};
+    ++stamp_;
+    const auto side = [&](int m) {  // orientation of vertex m against the line PQ, cached
+      if (stamp_of_[m] != stamp_) {
+        stamp_of_[m] = stamp_;
+        side_[m] = static_cast<std::int8_t>((m == p || m == q) ? 0 : orient_sign(P, Q, v_[m]));
+      }
+      return static_cast<int>(side_[m]);
+    };
     on_.clear();
-    int before = 0;  // orientation of the previous vertex against the line PQ
     for (int t = 1; t <= n_; ++t) {
-      const int m = (p + t) % n_;
-      const int o = (m == p || m == q) ? 0 : orient_sign(P, Q, v_[m]);
-      if (before * o < 0) {  // edge (m-1, m) has its ends strictly on both sides of the line
-        const int s1 = orient(prev(m), m, p), s2 = orient(prev(m), m, q);
+      const int m = (p + t) % n_, l = prev(m);
+      const Vec2 a = v_[l], b = v_[m];
+      // An edge beyond one side of the chord's box can neither cross nor touch the chord.
+      if ((a.x < lo.x && b.x < lo.x) || (a.x > hi.x && b.x > hi.x) || (a.y < lo.y && b.y < lo.y) ||
+          (a.y > hi.y && b.y > hi.y)) {
+        continue;
+      }
+      const int sa = side(l), sb = side(m);
+      if (sa * sb < 0) {  // the edge's ends lie strictly on both sides of the line
+        const int s1 = orient(l, m, p), s2 = orient(l, m, q);
         if (s1 * s2 < 0) return Chord::none;
       }
-      if (o == 0 && m != p && m != q && strictly_between_collinear(P, Q, v_[m])) on_.push_back(m);
-      before = o;
+      if (sb == 0 && m != p && m != q && strictly_between_collinear(P, Q, b)) on_.push_back(m);
     }
     if (!on_.empty()) {
       const bool along_x = P.x != Q.x;
@@ -143,6 +155,10 @@ class KeilSnoeyink {
   void classify_all() {
     chords_.assign(static_cast<std::size_t>(n_) * n_, Chord::none);
     states_.assign(static_cast<std::size_t>(n_) * n_, State{});
+    side_.assign(n_, 0);
+    stamp_of_.assign(n_, 0);
+    forward_.assign(n_, {});
+    backward_.assign(n_, {});
     for (int i = 0; i < n_; ++i) {
       for (int k = i + 2; k < n_; ++k) {
         if (!reflex_[i] && !reflex_[k]) continue;
@@ -155,6 +171,16 @@ class KeilSnoeyink {
         if (c == Chord::straight) chains_[id(i, k)] = on_;
       }
     }
+    for (int i = 0; i < n_; ++i) {
+      for (int k = i + 1; k < n_; ++k) {
+        if (chord(i, k) == Chord::none) continue;
+        forward_[i].push_back(k);
+        backward_[k].push_back(i);
+        if (k - i >= 2) by_gap_.emplace_back(i, k);
+      }
+    }
+    std::stable_sort(by_gap_.begin(), by_gap_.end(),
+                     [](auto l, auto r) { return l.second - l.first < r.second - r.first; });
   }
 
   void solve(int i, int k) {
@@ -162,13 +188,29 @@ class KeilSnoeyink {
     const Chord c = chord(i, k);
     if (c == Chord::straight) return solve_chain(i, k);
     if (c != Chord::proper && c != Chord::touch && c != Chord::edge) return;
-    if (reflex_[i]) {
-      for (int j = i + 1; j < k; ++j) {
-        if (reflex_[k] || reflex_[j] || j == k - 1) type_a(i, j, k);
+    // Split vertices j need usable chords (i, j) and (j, k): walk both sorted lists.
+    const std::vector<int>& from_i = forward_[i];
+    const std::vector<int>& to_k = backward_[k];
+    std::size_t s = 0, t = 0;
+    while (s < from_i.size() && t < to_k.size()) {
+      const int j = from_i[s], other = to_k[t];
+      if (j >= k || other <= i) {
+        if (j >= k) break;
+        ++t;
+        continue;
       }
-    } else {
-      for (int j = i + 1; j < k; ++j) {
-        if (reflex_[j] || j == i + 1) type_b(i, j, k);
+      if (j < other) {
+        ++s;
+      } else if (other < j) {
+        ++t;
+      } else {
+        if (reflex_[i]) {
+          if (reflex_[k] || reflex_[j] || j == k - 1) type_a(i, j, k);
+        } else if (reflex_[j] || j == i + 1) {
+          type_b(i, j, k);
+        }
+        ++s;
+        ++t;
       }
     }
   }
@@ -336,6 +378,12 @@ class KeilSnoeyink {
   std::vector<State> states_;
   std::unordered_map<std::size_t, std::vector<int>> chains_;
   std::vector<int> on_;
+  std::vector<std::int8_t> side_;
+  std::vector<unsigned> stamp_of_;
+  unsigned stamp_ = 0;
+  std::vector<std::vector<int>> forward_;    // forward_[i]: j > i with a usable chord (i, j)
+  std::vector<std::vector<int>> backward_;   // backward_[k]: j < k with a usable chord (j, k)
+  std::vector<std::pair<int, int>> by_gap_;  // usable chords with a reflex end, by k - i
 };
 
 }  // namespace
