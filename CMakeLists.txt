@@ -31,6 +31,7 @@ endif()
 add_subdirectory(libs/core)
 add_subdirectory(libs/geometry)
 add_subdirectory(libs/map)
+add_subdirectory(libs/planning)
 add_subdirectory(libs/cli)
 add_subdirectory(apps/nav-map)
 

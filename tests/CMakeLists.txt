@@ -36,3 +36,6 @@ add_test(NAME nav_map_binary_builds_every_bundled_map
   COMMAND sh -c "for m in maps/*.yaml; do $<TARGET_FILE:nav-map> build $m -o ${CMAKE_CURRENT_BINARY_DIR}/bundles/$(basename $m .yaml) || exit 1; done"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 nav_test(test_decompose SOURCES unit/test_decompose.cpp DEPS nav::geometry nav::geometry_exact)
+nav_test(test_planning SOURCES unit/test_planning.cpp DEPS nav::planning)
+nav_test(test_planning_bundle SOURCES unit/test_planning_bundle.cpp
+  DEPS nav::planning nav::map_offline nav::cli nlohmann_json::nlohmann_json)

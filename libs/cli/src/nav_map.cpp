@@ -16,6 +16,7 @@
 #include "nav/geometry/decompose.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
+#include "nav_map_planning.hpp"
 
 namespace nav::cli {
 namespace {
@@ -153,8 +154,13 @@ int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err)
     map::BuildOptions build;
     build.parameters.decomposition = options.method;
     build.parameters.max_overshoot_mm = options.max_overshoot_mm;
-    const map::Bundle bundle =
+    map::Bundle bundle =
         map::build_bundle(m, options.map_path, read_bytes(options.map_path), build);
+    if (!(options.resolution_mm > 0.0) || !(options.corridor_mm >= 0.0)) {
+      throw Error("--resolution-mm must be positive and --corridor-mm at least 0");
+    }
+    std::ostringstream planning_summary;
+    add_planning(bundle, options.resolution_mm, options.corridor_mm, planning_summary, err);
     map::write_bundle(bundle, options.output_dir);
 
     std::size_t pieces = 0;
@@ -174,6 +180,7 @@ int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err)
           << vertices << " circumscribed vertices (overshoot <= " << num(options.max_overshoot_mm)
           << " mm)\n";
     }
+    out << planning_summary.str();
     return code(ExitCode::ok);
   });
 }
@@ -243,6 +250,47 @@ int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       ->capture_default_str()
       ->check(kPositive);
 
+  build_cmd
+      ->add_option("--resolution-mm", build.resolution_mm,
+                   "cell size, in mm, of the navigation-function grids (one per goal and robot "
+                   "shape; a 3000 x 2000 mm table at 10 mm is 300 x 200 cells)")
+      ->capture_default_str()
+      ->check(kPositive);
+  build_cmd
+      ->add_option("--corridor-mm", build.corridor_mm,
+                   "width, in mm, of the corridor round the tangent-graph paths to each goal "
+                   "(from every other goal) outside which its NF is left +inf; 0 = whole table")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+
+  PathOptions path;
+  CLI::App* path_cmd = app.add_subcommand(
+      "path",
+      "Shortest path for a robot shape on the tangent graph of BUNDLE, from --from to --to. A "
+      "start (goal) inside an expanded obstacle is left (entered) by its nearest boundary point. "
+      "Exit code 1 when there is no path.");
+  path_cmd->add_option("BUNDLE", path.bundle_dir, "bundle directory (nav-map build -o)")
+      ->required();
+  path_cmd->add_option("--from", path.from, "start X,Y in mm (world frame)")->required();
+  path_cmd->add_option("--to", path.to, "goal X,Y in mm (world frame)")->required();
+  path_cmd->add_option("--shape", path.shape, "robot shape name")->capture_default_str();
+  path_cmd->add_flag("--json", path.json,
+                     "print one JSON document: {\"length_mm\":L, \"status\":\"found\"|\"no_path\", "
+                     "\"waypoints\":[[x_mm,y_mm],...]}");
+
+  ExportRosOptions ros;
+  CLI::App* ros_cmd = app.add_subcommand(
+      "export-ros",
+      "Write ROS map_server PGM + YAML pairs into DIR: occupancy.{pgm,yaml} (the obstacles, "
+      "not expanded) and nf-GOAL-SHAPE.{pgm,yaml} (the goal's navigation function, white at the "
+      "goal, black where unreachable, mode: scale), at the NF's resolution, for RViz and "
+      "other tools.");
+  ros_cmd->add_option("BUNDLE", ros.bundle_dir, "bundle directory (nav-map build -o)")->required();
+  ros_cmd->add_option("--goal", ros.goal, "goal name (from the map's goals)")->required();
+  ros_cmd->add_option("--shape", ros.shape, "robot shape name")->capture_default_str();
+  ros_cmd->add_option("-o,--output", ros.output_dir, "directory to write the files into")
+      ->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -252,6 +300,8 @@ int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   if (check_cmd->parsed()) return run_check(check, out, err);
   if (decompose_cmd->parsed()) return run_decompose(decompose, out, err);
   if (build_cmd->parsed()) return run_build(build, out, err);
+  if (path_cmd->parsed()) return run_path(path, out, err);
+  if (ros_cmd->parsed()) return run_export_ros(ros, out, err);
   return code(ExitCode::bad_input);
 }
 

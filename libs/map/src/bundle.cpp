@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -26,6 +27,20 @@ using nlohmann::json;
 const ShapeGeometry* Bundle::find_shape(const std::string& name) const {
   for (const ShapeGeometry& s : shapes) {
     if (s.shape == name) return &s;
+  }
+  return nullptr;
+}
+
+const GraphData* Bundle::find_graph(const std::string& shape) const {
+  for (const GraphData& g : graphs) {
+    if (g.shape == shape) return &g;
+  }
+  return nullptr;
+}
+
+const NavGrid* Bundle::find_nav_grid(const std::string& goal, const std::string& shape) const {
+  for (const NavGrid& g : nav_grids) {
+    if (g.goal == goal && g.shape == shape) return &g;
   }
   return nullptr;
 }
@@ -221,6 +236,86 @@ void decode_geometry(const json& j, Bundle& b) {
   }
 }
 
+// ---- planning artefacts: graph-<shape>.json and nf-<goal>-<shape>.npy
+
+// Goal and shape names in file names: anything but letters, digits, '-' and '_' becomes '_'.
+std::string file_token(const std::string& name) {
+  std::string out = name;
+  for (char& c : out) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_';
+    if (!ok) c = '_';
+  }
+  return out;
+}
+std::string graph_file(const GraphData& g) { return "graph-" + file_token(g.shape) + ".json"; }
+std::string grid_file(const NavGrid& g) {
+  return "nf-" + file_token(g.goal) + "-" + file_token(g.shape) + ".npy";
+}
+
+json encode_graph(const GraphData& g) {
+  json nodes = json::array(), edges = json::array();
+  for (const auto& n : g.nodes) nodes.push_back({n[0], n[1]});
+  for (const auto& e : g.edges) edges.push_back({e[0], e[1]});
+  return {{"shape", g.shape}, {"nodes", nodes}, {"edges", edges}};
+}
+
+GraphData decode_graph(const json& j, const Bundle& b) {
+  GraphData g;
+  g.shape = j.at("shape").get<std::string>();
+  const ShapeGeometry* shape = b.find_shape(g.shape);
+  if (shape == nullptr) {
+    throw json::other_error::create(501, "tangent graph of an unknown shape", &j);
+  }
+  for (const json& n : j.at("nodes")) {
+    const std::array<int, 2> node = {n.at(0).get<int>(), n.at(1).get<int>()};
+    if (n.size() != 2 || node[0] < 0 || node[0] >= static_cast<int>(shape->pieces.size()) ||
+        node[1] < 0 ||
+        node[1] >= static_cast<int>(
+                       shape->pieces[static_cast<std::size_t>(node[0])].expanded.circumscribed.size())) {
+      throw json::out_of_range::create(401, "graph node is not a vertex of an expanded piece", &n);
+    }
+    g.nodes.push_back(node);
+  }
+  for (const json& e : j.at("edges")) {
+    const std::array<int, 2> edge = {e.at(0).get<int>(), e.at(1).get<int>()};
+    const int n = static_cast<int>(g.nodes.size());
+    if (e.size() != 2 || edge[0] < 0 || edge[1] < 0 || edge[0] >= n || edge[1] >= n) {
+      throw json::out_of_range::create(401, "graph edge refers to a missing node", &e);
+    }
+    g.edges.push_back(edge);
+  }
+  return g;
+}
+
+json grid_meta(const NavGrid& g) {
+  return {{"path", grid_file(g)},
+          {"goal", g.goal},
+          {"shape", g.shape},
+          {"dtype", "<f4"},
+          {"origin_mm", vec(g.origin_mm)},
+          {"resolution_mm", g.resolution_mm},
+          {"size", {g.width, g.height}},
+          {"clearance_mm", g.clearance_mm},
+          {"corridor_mm", g.corridor_mm}};
+}
+
+NavGrid decode_grid_meta(const json& j) {
+  NavGrid g;
+  g.goal = j.at("goal").get<std::string>();
+  g.shape = j.at("shape").get<std::string>();
+  g.origin_mm = to_vec(j.at("origin_mm"));
+  g.resolution_mm = j.at("resolution_mm").get<double>();
+  g.width = j.at("size").at(0).get<int>();
+  g.height = j.at("size").at(1).get<int>();
+  g.clearance_mm = j.at("clearance_mm").get<double>();
+  g.corridor_mm = j.at("corridor_mm").get<double>();
+  if (!(g.resolution_mm > 0.0) || g.width <= 0 || g.height <= 0) {
+    throw json::out_of_range::create(401, "NF grid with a non-positive size or resolution", &j);
+  }
+  return g;
+}
+
 // ---- files
 
 std::string read_file(const fs::path& path) {
@@ -302,10 +397,22 @@ void write_bundle(const Bundle& bundle, const std::string& dir, const BundleWrit
     bundle_error(tmp, "cannot create the temporary directory: " + ec.message());
   }
   try {
-    const std::vector<std::pair<std::string, std::string>> files = {
+    std::vector<std::pair<std::string, std::string>> files = {
         {kMapFile, encode_map(bundle.map).dump(1) + "\n"},
         {kGeometryFile, encode_geometry(bundle).dump() + "\n"},
     };
+    json graphs = json::array(), grids = json::array();
+    for (const GraphData& g : bundle.graphs) {
+      files.emplace_back(graph_file(g), encode_graph(g).dump() + "\n");
+      graphs.push_back({{"path", graph_file(g)},
+                        {"shape", g.shape},
+                        {"nodes", g.nodes.size()},
+                        {"edges", g.edges.size()}});
+    }
+    for (const NavGrid& g : bundle.nav_grids) {
+      files.emplace_back(grid_file(g), encode_npy(g));
+      grids.push_back(grid_meta(g));
+    }
     json listed = json::array();
     for (const auto& [name, bytes] : files) {
       write_file_synced(tmp / name, bytes);
@@ -318,7 +425,7 @@ void write_bundle(const Bundle& bundle, const std::string& dir, const BundleWrit
     }
     json goals = json::array();
     for (const Goal& g : bundle.map.goals) goals.push_back(g.name);
-    const json manifest = {
+    json manifest = {
         {"format", kBundleFormat},
         {"tool", "tablenav " + bundle.tool_version},
         {"map", bundle.map.name},
@@ -330,6 +437,8 @@ void write_bundle(const Bundle& bundle, const std::string& dir, const BundleWrit
         {"shapes", shapes},
         {"goals", goals},
         {"files", listed}};
+    if (!graphs.empty()) manifest["graphs"] = graphs;
+    if (!grids.empty()) manifest["nav_grids"] = grids;
     write_file_synced(tmp / kManifest, manifest.dump(2) + "\n");
     if (options.after_file != nullptr) options.after_file(kManifest);
     sync_directory(tmp);
@@ -388,6 +497,7 @@ Bundle read_bundle(const std::string& dir, const BundleReadOptions& options) {
 
   // Every listed file must be there with its size and digest before any of it is trusted.
   std::string map_bytes, geometry_bytes;
+  std::map<std::string, std::string> other_bytes;  // planning artefacts, verified
   try {
     for (const json& f : manifest.at("files")) {
       const std::string name = f.at("path").get<std::string>();
@@ -411,6 +521,7 @@ Bundle read_bundle(const std::string& dir, const BundleReadOptions& options) {
       }
       if (name == kMapFile) map_bytes = std::move(bytes);
       if (name == kGeometryFile) geometry_bytes = std::move(bytes);
+      if (name != kMapFile && name != kGeometryFile) other_bytes[name] = std::move(bytes);
     }
   } catch (const json::exception& e) {
     bundle_error(manifest_path, std::string("malformed file list (") + e.what() + ")" + kRebuild);
@@ -447,6 +558,46 @@ Bundle read_bundle(const std::string& dir, const BundleReadOptions& options) {
     bundle_error(geometry_path, "has " + std::to_string(b.shapes.size()) + " shape sets for " +
                                     std::to_string(b.map.robot.shapes.size()) + " robot shapes" +
                                     kRebuild);
+  }
+
+  // Planning artefacts named in the manifest must be among the verified files.
+  const auto artefact = [&](const std::string& name) -> const std::string& {
+    const auto it = other_bytes.find(name);
+    if (it == other_bytes.end()) {
+      bundle_error(manifest_path, "names '" + name + "' but does not list it in files" + kRebuild);
+    }
+    return it->second;
+  };
+  std::vector<std::pair<std::string, NavGrid>> grids;
+  try {
+    if (manifest.contains("nav_grids")) {
+      for (const json& g : manifest.at("nav_grids")) {
+        grids.emplace_back(g.at("path").get<std::string>(), decode_grid_meta(g));
+      }
+    }
+  } catch (const json::exception& e) {
+    bundle_error(manifest_path, std::string("malformed nav_grids (") + e.what() + ")" + kRebuild);
+  }
+  if (manifest.contains("graphs")) {
+    std::vector<std::string> graph_files;
+    try {
+      for (const json& g : manifest.at("graphs")) graph_files.push_back(g.at("path").get<std::string>());
+    } catch (const json::exception& e) {
+      bundle_error(manifest_path, std::string("malformed graphs (") + e.what() + ")" + kRebuild);
+    }
+    for (const std::string& name : graph_files) {
+      const fs::path path = root / name;
+      try {
+        b.graphs.push_back(decode_graph(parse_json(path, artefact(name)), b));
+      } catch (const json::exception& e) {
+        bundle_error(path, std::string("malformed (") + e.what() + ")" + kRebuild);
+      }
+    }
+  }
+  for (auto& [name, grid] : grids) {
+    const std::string why = decode_npy(artefact(name), grid);
+    if (!why.empty()) bundle_error(root / name, why + kRebuild);
+    b.nav_grids.push_back(std::move(grid));
   }
   return b;
 }

@@ -35,10 +35,34 @@ struct BuildOptions {
   std::string output_dir;
   std::string method = "keil-snoeyink";
   double max_overshoot_mm = 1.0;
+  double resolution_mm = 10.0;  ///< NF grid cell size
+  double corridor_mm = 0.0;     ///< NF corridor width round tangent-graph paths; 0: whole table
 };
 
 /// `nav-map build`: writes the artefact bundle atomically and prints what it holds.
 int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err);
+
+struct PathOptions {
+  std::string bundle_dir;
+  std::string from;  ///< "X,Y" in mm
+  std::string to;    ///< "X,Y" in mm
+  std::string shape = "default";
+  bool json = false;
+};
+
+/// `nav-map path`: the tangent-graph shortest path; exit 1 (and status no_path) when there is
+/// none. JSON: {"length_mm":L,"status":"found","waypoints":[[x,y],...]}.
+int run_path(const PathOptions& options, std::ostream& out, std::ostream& err);
+
+struct ExportRosOptions {
+  std::string bundle_dir;
+  std::string goal;
+  std::string shape = "default";
+  std::string output_dir;
+};
+
+/// `nav-map export-ros`: ROS map_server PGM + YAML pairs of the occupancy and of the goal's NF.
+int run_export_ros(const ExportRosOptions& options, std::ostream& out, std::ostream& err);
 
 /// Parses `nav-map` arguments (argv[0] is the program name) and runs the subcommand.
 int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err);

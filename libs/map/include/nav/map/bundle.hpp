@@ -9,6 +9,7 @@
 #include "nav/geometry/expansion.hpp"
 #include "nav/geometry/polygon.hpp"
 #include "nav/map/map.hpp"
+#include "nav/map/planning_data.hpp"
 
 namespace nav::map {
 
@@ -50,8 +51,13 @@ struct Bundle {
   Map map;  ///< the validated map model (obstacle polygons normalised, circles as polygons)
   std::vector<ObstacleGeometry> obstacles;
   std::vector<ShapeGeometry> shapes;  ///< one per robot shape, in the map's order
+  /// Planning artefacts (nav::planning::add_planning_artefacts); empty when not built.
+  std::vector<GraphData> graphs;    ///< tangent graph per robot shape
+  std::vector<NavGrid> nav_grids;   ///< NF grid per goal x shape
 
   const ShapeGeometry* find_shape(const std::string& name) const;
+  const GraphData* find_graph(const std::string& shape) const;
+  const NavGrid* find_nav_grid(const std::string& goal, const std::string& shape) const;
 };
 
 struct BundleReadOptions {
