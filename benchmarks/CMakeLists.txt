@@ -13,3 +13,5 @@ function(nav_benchmark name)
 endfunction()
 
 nav_benchmark(bench_decompose SOURCES bench_decompose.cpp DEPS nav::geometry nav::geometry_exact)
+nav_benchmark(bench_collision SOURCES bench_collision.cpp DEPS nav::collision nav::map_offline)
+target_compile_definitions(bench_collision PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -37,5 +37,10 @@ add_test(NAME nav_map_binary_builds_every_bundled_map
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 nav_test(test_decompose SOURCES unit/test_decompose.cpp DEPS nav::geometry nav::geometry_exact)
 nav_test(test_planning SOURCES unit/test_planning.cpp DEPS nav::planning)
+nav_test(test_collision SOURCES unit/test_collision.cpp
+  DEPS nav::collision nav::map_offline nav::geometry_exact)
+if(NAV_SANITIZE)
+  target_compile_definitions(test_collision PRIVATE NAV_SANITIZED=1)
+endif()
 nav_test(test_planning_bundle SOURCES unit/test_planning_bundle.cpp
   DEPS nav::planning nav::map_offline nav::cli nlohmann_json::nlohmann_json)

@@ -1,0 +1,162 @@
+// Collision check per query on the Eurobot table (maps/eurobot.yaml, shape `default`): the
+// three-step check, the same exact check on every edge (no steps 1-2), and a sampled-footprint
+// check as costmap planners do it (31 poses along the motion, first touching pose wins). The
+// queries are 4096 seeded random dynamic-window samples from free poses: wheel speeds within the
+// map's limits, maximum progress v·T + v²/(2a) (the arc the dynamic window admits). One
+// iteration is one query; the table after the run gives the median of the repetitions' CPU time
+// per query and the ratios.
+//
+//   bench_collision [--benchmark_repetitions=N] (Google Benchmark options apply)
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "nav/collision/free_distance.hpp"
+#include "nav/collision/motion.hpp"
+#include "nav/collision/world.hpp"
+#include "nav/map/build.hpp"
+#include "nav/map/load.hpp"
+
+namespace {
+
+using nav::collision::Motion;
+
+struct Query {
+  Motion motion;
+  double max_progress = 0;
+};
+
+struct Setup {
+  nav::map::Bundle bundle;
+  nav::collision::CollisionWorld world;
+  std::vector<Query> queries;
+};
+
+const Setup& setup() {
+  static const Setup s = [] {
+    Setup out;
+    const std::string path = std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml";
+    out.bundle = nav::map::build_bundle(nav::map::load_map_file(path), path, "");
+    out.world = nav::collision::make_collision_world(out.bundle, "default");
+    const auto& robot = out.bundle.map.robot;
+    std::mt19937_64 rng(4242);
+    std::uniform_real_distribution<double> x(0, out.bundle.map.table.width_mm),
+        y(0, out.bundle.map.table.height_mm), theta(-std::numbers::pi, std::numbers::pi),
+        wheel(-robot.max_wheel_speed_mm_s, robot.max_wheel_speed_mm_s);
+    while (out.queries.size() < 4096) {
+      const nav::geometry::Pose pose{x(rng), y(rng), theta(rng)};
+      if (nav::collision::footprint_touches(out.world, pose)) continue;
+      const double vl = wheel(rng), vr = wheel(rng);
+      Query q;
+      q.motion = nav::collision::motion_from_wheel_speeds(pose, vl, vr, robot.wheel_base_mm);
+      if (q.motion.kind == Motion::Kind::stationary) continue;
+      // Distance (or angle) covered in one cycle plus the braking distance at full deceleration.
+      const double rate = nav::collision::progress_per_s(vl, vr, robot.wheel_base_mm);
+      const double accel = q.motion.kind == Motion::Kind::turn_in_place
+                               ? 2 * robot.max_wheel_accel_mm_s2 / robot.wheel_base_mm
+                               : robot.max_wheel_accel_mm_s2;
+      q.max_progress = rate * robot.cycle_s + rate * rate / (2 * accel);
+      out.queries.push_back(q);
+    }
+    return out;
+  }();
+  return s;
+}
+
+void three_step(benchmark::State& state) {
+  const Setup& s = setup();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& q = s.queries[i++ & 4095];
+    benchmark::DoNotOptimize(
+        nav::collision::free_distance_along(s.world, q.motion, q.max_progress));
+  }
+}
+
+void all_edges(benchmark::State& state) {
+  const Setup& s = setup();
+  nav::collision::QueryOptions options;
+  options.prefilter = false;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& q = s.queries[i++ & 4095];
+    benchmark::DoNotOptimize(
+        nav::collision::free_distance_along(s.world, q.motion, q.max_progress, options));
+  }
+}
+
+void footprint_31(benchmark::State& state) {
+  const Setup& s = setup();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& q = s.queries[i++ & 4095];
+    double free = q.max_progress;
+    for (int k = 0; k <= 30; ++k) {
+      const double p = q.max_progress * k / 30;
+      if (nav::collision::footprint_touches(s.world, nav::collision::pose_after(q.motion, p))) {
+        free = p;
+        break;
+      }
+    }
+    benchmark::DoNotOptimize(free);
+  }
+}
+
+BENCHMARK(three_step)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(all_edges)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(footprint_31)->Repetitions(9)->ReportAggregatesOnly(true);
+
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median") {
+        median_ns_[run.run_name.function_name] = run.GetAdjustedCPUTime();  // ns (default unit)
+      }
+    }
+  }
+  void print_ratios() const {
+    const auto get = [&](const char* name) {
+      const auto it = median_ns_.find(name);
+      return it == median_ns_.end() ? -1.0 : it->second;
+    };
+    const double t3 = get("three_step"), ta = get("all_edges"), tf = get("footprint_31");
+    if (t3 <= 0) return;
+    // How often each outcome occurs in the query set (outside timing).
+    const Setup& s = setup();
+    int contact = 0;
+    for (const Query& q : s.queries) {
+      const auto r = nav::collision::free_distance_along(s.world, q.motion, q.max_progress);
+      contact += r.status == nav::collision::CollisionStatus::contact;
+    }
+    std::printf("\nmedian CPU ns per query (%zu queries, %d of them stopped by a contact)\n",
+                s.queries.size(), contact);
+    std::printf("  three-step check        %9.1f\n", t3);
+    std::printf("  all edges, exact        %9.1f   %.1fx the three-step time\n", ta, ta / t3);
+    std::printf("  footprint, 31 poses     %9.1f   %.1fx the three-step time\n", tf, tf / t3);
+  }
+
+ private:
+  std::map<std::string, double> median_ns_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  reporter.print_ratios();
+  benchmark::Shutdown();
+  return 0;
+}
