@@ -33,6 +33,7 @@ add_subdirectory(libs/geometry)
 add_subdirectory(libs/map)
 add_subdirectory(libs/planning)
 add_subdirectory(libs/collision)
+add_subdirectory(libs/can)
 add_subdirectory(libs/cli)
 add_subdirectory(apps/nav-map)
 

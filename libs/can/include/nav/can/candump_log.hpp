@@ -1,0 +1,100 @@
+#pragma once
+// can-utils `candump -L` log lines, `(1436509052.249713) can0 02D#0000204000000000`: six
+// fractional digits of wall-clock seconds, interface, compact frame (R for remote requests).
+// LogWriter records (used by RecordingBus), read_candump_log loads, LogReplayBus replays.
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "nav/can/bus.hpp"
+
+namespace nav::can {
+
+struct LogRecord {
+  std::int64_t wall_us = 0;  ///< microseconds since the Unix epoch
+  std::string interface;
+  CanFrame frame{};
+};
+
+/// Parses one line (trailing newline allowed); returns false and sets `reason` (a static
+/// string) when it is not a candump -L line of a classic frame.
+bool parse_candump_line(std::string_view line, LogRecord& out, const char** reason);
+
+/// Loads a whole log; throws nav::Error "FILE:LINE:COL: error: …" at the first bad line.
+std::vector<LogRecord> read_candump_log(const std::string& path);
+
+/// Appends candump -L lines to a file. Frame monotonic times are mapped to wall-clock time by
+/// the offset between the clocks when the writer was opened, so stamps in one log are
+/// mutually consistent. write() formats into a fixed buffer (no allocation).
+class LogWriter {
+ public:
+  /// Throws nav::Error when the file cannot be created.
+  explicit LogWriter(const std::string& path);
+  ~LogWriter();
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
+
+  void write(const CanFrame& frame, const std::string& interface) noexcept;
+  void flush() noexcept;
+
+  /// The `(SECONDS.MICROS) IFACE FRAME\n` line for a wall-clock stamp, into `out` (>= 96 bytes).
+  static std::size_t format_line(std::int64_t wall_us, const std::string& interface,
+                                 const CanFrame& frame, char* out);
+
+ private:
+  std::FILE* file_ = nullptr;
+  MonoTime mono_origin_{};
+  std::int64_t wall_origin_us_ = 0;
+};
+
+/// Wraps a bus and logs every frame sent successfully and every frame received.
+class RecordingBus final : public Bus {
+ public:
+  RecordingBus(std::unique_ptr<Bus> inner, const std::string& log_path);
+  SendStatus try_send(const CanFrame& frame) noexcept override;
+  void poll(Duration timeout, RxBatch& out) noexcept override;
+  int fd() const noexcept override { return inner_->fd(); }
+  const std::string& name() const noexcept override { return inner_->name(); }
+  void flush() noexcept { writer_.flush(); }
+
+ private:
+  std::unique_ptr<Bus> inner_;
+  LogWriter writer_;
+};
+
+struct LogReplayOptions {
+  std::string path;
+  bool paced = true;          ///< deliver frames at their recorded spacing; false: at once
+  std::string sent_log_path;  ///< if set, frames sent to the replay bus are logged there
+};
+
+/// `log:FILE`: plays a recorded log back as received traffic (every frame in it; the protocols
+/// ignore the command ids they send themselves) and accepts sends (optionally logging them, so
+/// a replay's commands can be compared with the recording's). No descriptor: fd() is -1.
+class LogReplayBus final : public Bus {
+ public:
+  explicit LogReplayBus(const LogReplayOptions& options);
+  SendStatus try_send(const CanFrame& frame) noexcept override;
+  void poll(Duration timeout, RxBatch& out) noexcept override;
+  int fd() const noexcept override { return -1; }
+  const std::string& name() const noexcept override { return name_; }
+  bool finished() const { return next_ == records_.size(); }
+  void flush() noexcept {
+    if (sent_log_) sent_log_->flush();
+  }
+
+ private:
+  std::vector<LogRecord> records_;
+  std::size_t next_ = 0;
+  bool paced_ = true;
+  bool started_ = false;
+  bool end_reported_ = false;
+  MonoTime start_{};
+  std::string name_;
+  std::unique_ptr<LogWriter> sent_log_;
+};
+
+}  // namespace nav::can

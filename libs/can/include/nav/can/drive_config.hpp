@@ -1,0 +1,80 @@
+#pragma once
+// Drive configuration, `tablenav-drives/1` YAML (see docs/can.md): protocol, wheel size and
+// gearing, node ids and signs, protocol rates, safety limits. Loading validates everything and
+// reports `FILE:LINE:COL: error: …` like the map loader.
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "nav/can/wheel_drives.hpp"
+
+namespace nav::can {
+
+enum class DriveProtocolKind : int { odrive = 0, cia402 = 1 };
+const char* to_string(DriveProtocolKind kind);
+
+struct WheelGeometry {
+  double diameter_mm = 0.0;  ///< wheel diameter (circumference = pi * diameter)
+  double gear_ratio = 1.0;   ///< motor revolutions per wheel revolution
+};
+
+struct WheelDriveConfig {
+  int node = 0;  ///< CAN node id (ODrive 0..63, CiA 402 1..127)
+  int sign = 1;  ///< +1 or -1: mirrored motors turn the other way for "forward"
+};
+
+/// Converts between wheel surface units (mm, mm/s, + forward) and motor units (rev, rev/s).
+struct WheelScale {
+  double mm_per_motor_rev = 1.0;  ///< signed: includes the wheel's sign
+  double to_motor_rev_s(double wheel_mm_s) const { return wheel_mm_s / mm_per_motor_rev; }
+  double to_wheel_mm_s(double motor_rev_s) const { return motor_rev_s * mm_per_motor_rev; }
+  double to_wheel_mm(double motor_rev) const { return motor_rev * mm_per_motor_rev; }
+};
+WheelScale make_wheel_scale(const WheelGeometry& geometry, int sign);
+
+enum class OdriveInputMode : int { passthrough = 1, vel_ramp = 2 };
+
+struct OdriveConfig {
+  double encoder_period_s = 0.01;   ///< the drives' encoder_msg_rate_ms
+  double heartbeat_period_s = 0.1;  ///< the drives' heartbeat_msg_rate_ms
+  OdriveInputMode input_mode = OdriveInputMode::passthrough;
+  double enable_retry_s = 0.2;  ///< re-send Set_Axis_State while not yet closed loop
+};
+
+struct Cia402Config {
+  double velocity_units_per_rev_s = 1.0;  ///< 0x60FF/0x606C units per motor rev/s
+  double position_units_per_rev = 1.0;    ///< 0x6064 units per motor revolution
+  double pdo_period_s = 0.01;             ///< TPDO event timer
+  double heartbeat_period_s = 0.1;        ///< producer heartbeat time (0x1017)
+  double sdo_timeout_s = 0.05;
+  int sdo_retries = 3;
+};
+
+struct SafetyConfig {
+  double stale_periods = 3.0;    ///< feedback older than this many of its periods is stale
+  int max_send_failures = 3;     ///< consecutive failed setpoint sends before stopping
+  int startup_zero_cycles = 2;   ///< zero setpoints sent before the drives are enabled
+  int shutdown_zero_cycles = 2;  ///< zero setpoints sent before the drives are idled
+  double enable_timeout_s = 2.0;
+};
+
+struct DriveConfig {
+  DriveProtocolKind protocol = DriveProtocolKind::odrive;
+  WheelGeometry wheel;
+  std::array<WheelDriveConfig, 2> drives{};  ///< left, right
+  OdriveConfig odrive;
+  Cia402Config cia402;
+  SafetyConfig safety;
+
+  WheelScale scale(Wheel w) const { return make_wheel_scale(wheel, drives[index(w)].sign); }
+  /// Period of odometry / heartbeat frames for the chosen protocol.
+  double odometry_period_s() const;
+  double heartbeat_period_s() const;
+};
+
+/// Throws nav::Error with FILE:LINE:COL on the first problem.
+DriveConfig load_drive_config_file(const std::string& path);
+DriveConfig load_drive_config_string(const std::string& yaml_text, const std::string& file_name);
+
+}  // namespace nav::can

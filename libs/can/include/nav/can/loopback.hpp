@@ -1,0 +1,22 @@
+#pragma once
+// In-process bus pair: what one end sends the other receives. Backs `--bus sim` (nav-run and
+// the simulated drives in one process) and the protocol tests. Each direction is a fixed ring
+// (no allocation after construction); a full ring makes try_send return would_block, like a
+// full kernel queue. Thread-safe, and each end has an eventfd so it fits an event loop.
+
+#include <memory>
+#include <utility>
+
+#include "nav/can/bus.hpp"
+
+namespace nav::can {
+
+struct LoopbackOptions {
+  std::size_t capacity = 1024;  ///< frames queued per direction before would_block
+};
+
+/// Two connected ends, `first` and `second`.
+std::pair<std::unique_ptr<Bus>, std::unique_ptr<Bus>> make_loopback_pair(
+    const LoopbackOptions& options = {});
+
+}  // namespace nav::can

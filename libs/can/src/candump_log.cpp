@@ -1,0 +1,192 @@
+#include "nav/can/candump_log.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <thread>
+
+#include "nav/core/error.hpp"
+
+namespace nav::can {
+namespace {
+
+std::int64_t wall_now_us() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t'; }
+
+}  // namespace
+
+bool parse_candump_line(std::string_view line, LogRecord& out, const char** reason) {
+  const auto fail = [&](const char* why) {
+    if (reason != nullptr) *reason = why;
+    return false;
+  };
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
+  std::size_t i = 0;
+  if (i >= line.size() || line[i] != '(') return fail("expected '(' and a timestamp");
+  ++i;
+  std::int64_t sec = 0;
+  std::size_t digits = 0;
+  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
+    sec = sec * 10 + (line[i] - '0');
+    ++i;
+    if (++digits > 12) return fail("timestamp seconds too long");
+  }
+  if (digits == 0 || i >= line.size() || line[i] != '.') {
+    return fail("timestamp must be SECONDS.MICROSECONDS");
+  }
+  ++i;
+  std::int64_t us = 0;
+  digits = 0;
+  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
+    us = us * 10 + (line[i] - '0');
+    ++i;
+    ++digits;
+  }
+  if (digits != 6) return fail("timestamp must have six fractional digits");
+  if (i >= line.size() || line[i] != ')') return fail("expected ')' after the timestamp");
+  ++i;
+  if (i >= line.size() || !is_space(line[i])) return fail("expected a space after ')'");
+  while (i < line.size() && is_space(line[i])) ++i;
+  const std::size_t iface_begin = i;
+  while (i < line.size() && !is_space(line[i])) ++i;
+  if (i == iface_begin) return fail("missing interface name");
+  std::string_view iface = line.substr(iface_begin, i - iface_begin);
+  while (i < line.size() && is_space(line[i])) ++i;
+  const std::size_t frame_begin = i;
+  while (i < line.size() && !is_space(line[i])) ++i;
+  std::string_view text = line.substr(frame_begin, i - frame_begin);
+  // candump of newer can-utils may append a direction flag (T/R); tolerate one trailing word.
+  while (i < line.size() && is_space(line[i])) ++i;
+  if (i < line.size()) {
+    const std::string_view rest = line.substr(i);
+    if (rest != "T" && rest != "R") return fail("unexpected text after the frame");
+  }
+  if (text.find("##") != std::string_view::npos) return fail("CAN FD frames are not supported");
+  CanFrame f;
+  if (!parse_compact(text.data(), text.size(), f)) {
+    return fail("frame must be III#DATA or IIIIIIII#DATA (hex, up to 8 bytes) or …#R");
+  }
+  out.wall_us = sec * 1000000 + us;
+  out.interface.assign(iface);
+  out.frame = f;
+  return true;
+}
+
+std::vector<LogRecord> read_candump_log(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open log: " + std::strerror(errno));
+  std::vector<LogRecord> records;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    LogRecord r;
+    const char* reason = "";
+    if (!parse_candump_line(line, r, &reason)) {
+      throw Error(SourceLocation{path, number, 1}, std::string("not a candump -L line: ") + reason);
+    }
+    records.push_back(std::move(r));
+  }
+  return records;
+}
+
+LogWriter::LogWriter(const std::string& path) {
+  file_ = std::fopen(path.c_str(), "w");
+  if (file_ == nullptr) throw Error(path + ": cannot create log: " + std::strerror(errno));
+  mono_origin_ = MonoClock::now();
+  wall_origin_us_ = wall_now_us();
+}
+
+LogWriter::~LogWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+std::size_t LogWriter::format_line(std::int64_t wall_us, const std::string& interface,
+                                   const CanFrame& frame, char* out) {
+  char compact[40];
+  format_compact(frame, compact);
+  const int n = std::snprintf(
+      out, 96, "(%010lld.%06lld) %.16s %s\n", static_cast<long long>(wall_us / 1000000),
+      static_cast<long long>(wall_us % 1000000), interface.c_str(), compact);
+  return n > 0 ? static_cast<std::size_t>(n) : 0;
+}
+
+void LogWriter::write(const CanFrame& frame, const std::string& interface) noexcept {
+  const MonoTime t = frame.time == MonoTime{} ? MonoClock::now() : frame.time;
+  const std::int64_t wall_us =
+      wall_origin_us_ +
+      std::chrono::duration_cast<std::chrono::microseconds>(t - mono_origin_).count();
+  char line[96];
+  const std::size_t n = format_line(wall_us, interface, frame, line);
+  std::fwrite(line, 1, n, file_);
+}
+
+void LogWriter::flush() noexcept { std::fflush(file_); }
+
+RecordingBus::RecordingBus(std::unique_ptr<Bus> inner, const std::string& log_path)
+    : inner_(std::move(inner)), writer_(log_path) {}
+
+SendStatus RecordingBus::try_send(const CanFrame& frame) noexcept {
+  const SendStatus s = inner_->try_send(frame);
+  if (s == SendStatus::ok) {
+    CanFrame f = frame;
+    if (f.time == MonoTime{}) f.time = MonoClock::now();
+    writer_.write(f, inner_->name());
+  }
+  return s;
+}
+
+void RecordingBus::poll(Duration timeout, RxBatch& out) noexcept {
+  inner_->poll(timeout, out);
+  for (std::size_t i = 0; i < out.frame_count; ++i) writer_.write(out.frames[i], inner_->name());
+}
+
+LogReplayBus::LogReplayBus(const LogReplayOptions& options)
+    : records_(read_candump_log(options.path)), paced_(options.paced) {
+  name_ = records_.empty() ? std::string("log0") : records_.front().interface;
+  if (!options.sent_log_path.empty())
+    sent_log_ = std::make_unique<LogWriter>(options.sent_log_path);
+}
+
+SendStatus LogReplayBus::try_send(const CanFrame& frame) noexcept {
+  if (!is_valid(frame)) return SendStatus::invalid;
+  if (sent_log_) sent_log_->write(frame, name_);
+  return SendStatus::ok;
+}
+
+void LogReplayBus::poll(Duration timeout, RxBatch& out) noexcept {
+  out.clear();
+  const MonoTime now = MonoClock::now();
+  if (!started_) {
+    started_ = true;
+    start_ = now;
+  }
+  const auto due = [&](std::size_t k) {
+    return start_ + std::chrono::microseconds(records_[k].wall_us - records_.front().wall_us);
+  };
+  if (paced_ && next_ < records_.size() && due(next_) > now && timeout > Duration::zero()) {
+    // Nothing due yet: wait for the next frame or the timeout, whichever comes first.
+    const MonoTime until = std::min(due(next_), now + timeout);
+    std::this_thread::sleep_until(until);
+  }
+  const MonoTime t = MonoClock::now();
+  while (next_ < records_.size() && !out.full() && (!paced_ || due(next_) <= t)) {
+    CanFrame f = records_[next_].frame;
+    f.time = paced_ ? due(next_) : t;
+    out.push_frame(f);
+    ++next_;
+  }
+  if (next_ == records_.size() && !end_reported_) {
+    end_reported_ = true;
+    out.push_event(BusEventKind::end_of_log, static_cast<std::uint32_t>(records_.size()), t);
+  }
+}
+
+}  // namespace nav::can

@@ -1,0 +1,385 @@
+#include "nav/can/cia402.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "nav/core/error.hpp"
+
+namespace nav::can::cia402 {
+namespace {
+
+void put_le(CanFrame& f, std::size_t at, std::uint32_t v, int size) {
+  for (int i = 0; i < size; ++i) {
+    f.data[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
+  }
+}
+std::uint32_t get_le(const CanFrame& f, std::size_t at, int size) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < size; ++i) {
+    v |= std::uint32_t{f.data[at + static_cast<std::size_t>(i)]} << (8 * i);
+  }
+  return v;
+}
+
+std::uint16_t period_ms(double s) {
+  return static_cast<std::uint16_t>(std::lround(std::min(std::max(s, 0.001), 65.535) * 1000.0));
+}
+
+std::int32_t saturate_i32(double v) {
+  if (!std::isfinite(v)) return 0;
+  constexpr double lo = std::numeric_limits<std::int32_t>::min();
+  constexpr double hi = std::numeric_limits<std::int32_t>::max();
+  return static_cast<std::int32_t>(std::lround(std::min(std::max(v, lo), hi)));
+}
+
+}  // namespace
+
+const char* to_string(PowerState s) {
+  switch (s) {
+    case PowerState::unknown:
+      return "unknown";
+    case PowerState::not_ready_to_switch_on:
+      return "not ready to switch on";
+    case PowerState::switch_on_disabled:
+      return "switch on disabled";
+    case PowerState::ready_to_switch_on:
+      return "ready to switch on";
+    case PowerState::switched_on:
+      return "switched on";
+    case PowerState::operation_enabled:
+      return "operation enabled";
+    case PowerState::quick_stop_active:
+      return "quick stop active";
+    case PowerState::fault_reaction_active:
+      return "fault reaction active";
+    case PowerState::fault:
+      return "fault";
+  }
+  return "?";
+}
+
+PowerState decode_statusword(std::uint16_t sw) {
+  // CiA 402 table: bits 0-3 (ready, switched on, op enabled, fault), 5 (quick stop),
+  // 6 (switch on disabled).
+  if ((sw & 0x4F) == 0x00) return PowerState::not_ready_to_switch_on;
+  if ((sw & 0x4F) == 0x40) return PowerState::switch_on_disabled;
+  if ((sw & 0x6F) == 0x21) return PowerState::ready_to_switch_on;
+  if ((sw & 0x6F) == 0x23) return PowerState::switched_on;
+  if ((sw & 0x6F) == 0x27) return PowerState::operation_enabled;
+  if ((sw & 0x6F) == 0x07) return PowerState::quick_stop_active;
+  if ((sw & 0x4F) == 0x0F) return PowerState::fault_reaction_active;
+  if ((sw & 0x4F) == 0x08) return PowerState::fault;
+  return PowerState::unknown;
+}
+
+std::uint16_t next_controlword(PowerState state) {
+  switch (state) {
+    case PowerState::switch_on_disabled:
+      return controlword::shutdown;
+    case PowerState::ready_to_switch_on:
+      return controlword::switch_on;
+    case PowerState::switched_on:
+    case PowerState::operation_enabled:
+      return controlword::enable_operation;
+    case PowerState::quick_stop_active:
+      return controlword::disable_voltage;
+    case PowerState::fault:
+      return controlword::fault_reset;
+    case PowerState::unknown:
+    case PowerState::not_ready_to_switch_on:
+    case PowerState::fault_reaction_active:
+      return controlword::disable_voltage;
+  }
+  return controlword::disable_voltage;
+}
+
+CanFrame nmt(NmtCommand command, int node) {
+  return make_frame(0x000, {static_cast<std::uint8_t>(command), static_cast<std::uint8_t>(node)});
+}
+
+CanFrame sdo_download(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                      int size) {
+  CanFrame f;
+  f.id = kSdoRequestBase + static_cast<std::uint32_t>(node);
+  f.dlc = 8;
+  // ccs=1 (download), expedited, size indicated; n = 4 - size unused bytes.
+  f.data[0] = static_cast<std::uint8_t>(0x23 | ((4 - size) << 2));
+  put_le(f, 1, index, 2);
+  f.data[3] = sub;
+  put_le(f, 4, value, size);
+  return f;
+}
+
+CanFrame rpdo1(int node, std::uint16_t cw, std::int32_t target_velocity) {
+  CanFrame f;
+  f.id = kRpdo1Base + static_cast<std::uint32_t>(node);
+  f.dlc = 6;
+  put_le(f, 0, cw, 2);
+  put_le(f, 2, static_cast<std::uint32_t>(target_velocity), 4);
+  return f;
+}
+
+CanFrame heartbeat(int node, NmtState state) {
+  return make_frame(kHeartbeatBase + static_cast<std::uint32_t>(node),
+                    {static_cast<std::uint8_t>(state)});
+}
+
+bool decode_sdo_reply(const CanFrame& f, int node, SdoReply& out) {
+  if (f.extended || f.rtr || f.id != kSdoResponseBase + static_cast<std::uint32_t>(node) ||
+      f.dlc < 4) {
+    return false;
+  }
+  out.index = static_cast<std::uint16_t>(get_le(f, 1, 2));
+  out.sub = f.data[3];
+  out.abort_code = 0;
+  const std::uint8_t scs = f.data[0] & 0xE0;
+  if (f.data[0] == 0x60) {
+    out.kind = SdoReplyKind::download_ok;
+  } else if (scs == 0x80 && f.dlc >= 8) {
+    out.kind = SdoReplyKind::abort;
+    out.abort_code = get_le(f, 4, 4);
+  } else {
+    out.kind = SdoReplyKind::other;
+  }
+  return true;
+}
+
+std::array<SdoWrite, kSetupWrites> setup_writes(int node, const Cia402Config& c) {
+  const auto n = static_cast<std::uint32_t>(node);
+  const std::uint32_t invalid = 0x80000000U;  // COB-ID bit 31: PDO disabled while remapped
+  const std::uint16_t hb = period_ms(c.heartbeat_period_s);
+  const std::uint16_t pdo = period_ms(c.pdo_period_s);
+  return {{
+      {0x1017, 0x00, hb, 2},
+      {0x6060, 0x00, static_cast<std::uint32_t>(kProfileVelocityMode), 1},
+      {0x1400, 0x01, invalid | (kRpdo1Base + n), 4},
+      {0x1600, 0x00, 0, 1},
+      {0x1600, 0x01, 0x60400010, 4},
+      {0x1600, 0x02, 0x60FF0020, 4},
+      {0x1600, 0x00, 2, 1},
+      {0x1400, 0x02, 0xFF, 1},
+      {0x1400, 0x01, kRpdo1Base + n, 4},
+      {0x1800, 0x01, invalid | (kTpdo1Base + n), 4},
+      {0x1A00, 0x00, 0, 1},
+      {0x1A00, 0x01, 0x60410010, 4},
+      {0x1A00, 0x00, 1, 1},
+      {0x1800, 0x02, 0xFF, 1},
+      {0x1800, 0x05, pdo, 2},
+      {0x1800, 0x01, kTpdo1Base + n, 4},
+      {0x1801, 0x01, invalid | (kTpdo2Base + n), 4},
+      {0x1A01, 0x00, 0, 1},
+      {0x1A01, 0x01, 0x60640020, 4},
+      {0x1A01, 0x02, 0x606C0020, 4},
+      {0x1A01, 0x00, 2, 1},
+      {0x1801, 0x02, 0xFF, 1},
+      {0x1801, 0x05, pdo, 2},
+      {0x1801, 0x01, kTpdo2Base + n, 4},
+  }};
+}
+
+Cia402Drives::Cia402Drives(Bus& bus, const DriveConfig& config)
+    : BusWheelDrives(bus), config_(config) {
+  for (std::size_t i = 0; i < 2; ++i) {
+    const int id = config.drives[i].node;
+    if (id < 1 || id > 127) {
+      throw Error("CiA 402 node id " + std::to_string(id) + " out of range 1..127");
+    }
+    nodes_[i].id = id;
+    nodes_[i].writes = setup_writes(id, config.cia402);
+    nodes_[i].scale = make_wheel_scale(config.wheel, config.drives[i].sign);
+  }
+  if (nodes_[0].id == nodes_[1].id) {
+    throw Error("CiA 402 left and right wheels share node id " + std::to_string(nodes_[0].id));
+  }
+}
+
+SendStatus Cia402Drives::send_velocity(double left_mm_s, double right_mm_s) noexcept {
+  const double mm_s[2] = {left_mm_s, right_mm_s};
+  SendStatus r = SendStatus::ok;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Node& n = nodes_[i];
+    const double units = n.scale.to_motor_rev_s(mm_s[i]) * config_.cia402.velocity_units_per_rev_s;
+    // Until operation is enabled the velocity is forced to zero whatever the caller asks.
+    const bool live = n.phase == Phase::enabled;
+    r = worse(r, send(rpdo1(n.id, n.controlword, live ? saturate_i32(units) : 0)));
+  }
+  return r;
+}
+
+void Cia402Drives::send_write(Node& n, MonoTime now) noexcept {
+  const SdoWrite& w = n.writes[n.next_write];
+  send(sdo_download(n.id, w.index, w.sub, w.value, w.size));
+  n.awaiting = true;
+  n.acked = false;
+  n.sent_time = now;
+  ++n.attempts;
+}
+
+EnableStatus Cia402Drives::step(Node& n, WheelFeedback& w, MonoTime now) noexcept {
+  switch (n.phase) {
+    case Phase::pre_operational:
+      send(nmt(NmtCommand::enter_pre_operational, n.id));
+      n.phase = Phase::configuring;
+      n.next_write = 0;
+      n.attempts = 0;
+      send_write(n, now);
+      w.status = AxisStatus::enabling;
+      return EnableStatus::in_progress;
+    case Phase::configuring:
+      if (n.abort_code != 0) {
+        n.phase = Phase::failed;
+        return EnableStatus::failed;
+      }
+      if (n.acked) {
+        ++n.next_write;
+        n.attempts = 0;
+        n.awaiting = false;
+        if (n.next_write == kSetupWrites) {
+          n.phase = Phase::starting;
+        } else {
+          send_write(n, now);
+          return EnableStatus::in_progress;
+        }
+      } else {
+        if (now - n.sent_time >= from_seconds(config_.cia402.sdo_timeout_s)) {
+          if (n.attempts > config_.cia402.sdo_retries) {
+            n.phase = Phase::failed;
+            return EnableStatus::failed;
+          }
+          send_write(n, now);
+        }
+        return EnableStatus::in_progress;
+      }
+      [[fallthrough]];
+    case Phase::starting:
+      send(nmt(NmtCommand::start, n.id));
+      n.phase = Phase::power;
+      n.controlword = controlword::shutdown;
+      return EnableStatus::in_progress;
+    case Phase::power:
+      if (n.power == PowerState::fault || n.power == PowerState::fault_reaction_active) {
+        n.phase = Phase::failed;
+        return EnableStatus::failed;
+      }
+      if (n.power == PowerState::operation_enabled) {
+        n.phase = Phase::enabled;
+        n.controlword = controlword::enable_operation;
+        return EnableStatus::enabled;
+      }
+      // Sent with the next setpoint (RPDO1 carries both).
+      n.controlword = next_controlword(n.power);
+      return EnableStatus::in_progress;
+    case Phase::enabled:
+      return n.power == PowerState::operation_enabled ? EnableStatus::enabled
+                                                      : EnableStatus::in_progress;
+    case Phase::failed:
+      return EnableStatus::failed;
+  }
+  return EnableStatus::failed;
+}
+
+EnableStatus Cia402Drives::enable(MonoTime now) noexcept {
+  EnableStatus all = EnableStatus::enabled;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const EnableStatus s = step(nodes_[i], feedback_.wheels[i], now);
+    if (s == EnableStatus::failed) all = EnableStatus::failed;
+    if (s == EnableStatus::in_progress && all != EnableStatus::failed) {
+      all = EnableStatus::in_progress;
+    }
+  }
+  return all;
+}
+
+SendStatus Cia402Drives::idle() noexcept {
+  SendStatus r = SendStatus::ok;
+  for (Node& n : nodes_) {
+    n.controlword = controlword::shutdown;
+    if (n.phase == Phase::enabled) n.phase = Phase::power;
+    r = worse(r, send(rpdo1(n.id, n.controlword, 0)));
+  }
+  return r;
+}
+
+SendStatus Cia402Drives::clear_errors() noexcept {
+  SendStatus r = SendStatus::ok;
+  for (std::size_t i = 0; i < 2; ++i) {
+    Node& n = nodes_[i];
+    r = worse(r, send(rpdo1(n.id, controlword::fault_reset, 0)));
+    n.controlword = controlword::disable_voltage;
+    n.abort_code = 0;
+    if (n.phase == Phase::failed) n.phase = Phase::pre_operational;
+    feedback_.wheels[i].fault = false;
+    feedback_.wheels[i].fault_code = 0;
+  }
+  return r;
+}
+
+void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
+  if (f.extended || f.rtr) return;
+  for (std::size_t i = 0; i < 2; ++i) {
+    Node& n = nodes_[i];
+    WheelFeedback& w = feedback_.wheels[i];
+    const auto id = static_cast<std::uint32_t>(n.id);
+    SdoReply reply;
+    if (decode_sdo_reply(f, n.id, reply)) {
+      if (!n.awaiting || n.phase != Phase::configuring) return;
+      const SdoWrite& want = n.writes[n.next_write];
+      if (reply.index != want.index || reply.sub != want.sub) return;
+      if (reply.kind == SdoReplyKind::download_ok) {
+        n.acked = true;
+      } else if (reply.kind == SdoReplyKind::abort) {
+        n.abort_code = reply.abort_code == 0 ? 0xFFFFFFFFU : reply.abort_code;
+      }
+      n.awaiting = false;
+      return;
+    }
+    if (f.id == kTpdo1Base + id && f.dlc >= 2) {
+      n.power = decode_statusword(static_cast<std::uint16_t>(get_le(f, 0, 2)));
+      const bool faulted =
+          n.power == PowerState::fault || n.power == PowerState::fault_reaction_active;
+      if (faulted) {
+        w.fault = true;
+        w.status = AxisStatus::fault;
+      } else if (n.power == PowerState::operation_enabled) {
+        w.status = AxisStatus::enabled;
+      } else {
+        w.status = n.phase == Phase::power ? AxisStatus::enabling : AxisStatus::idle;
+        // A drive that drops out of operation enabled by itself is disarmed, not enabling.
+        if (n.phase == Phase::enabled) w.status = AxisStatus::idle;
+      }
+      return;
+    }
+    if (f.id == kTpdo2Base + id && f.dlc >= 8) {
+      const auto pos = static_cast<std::int32_t>(get_le(f, 0, 4));
+      const auto vel = static_cast<std::int32_t>(get_le(f, 4, 4));
+      w.position_mm = n.scale.to_wheel_mm(pos / config_.cia402.position_units_per_rev);
+      w.velocity_mm_s = n.scale.to_wheel_mm_s(vel / config_.cia402.velocity_units_per_rev_s);
+      w.has_odometry = true;
+      w.odometry_time = f.time;
+      return;
+    }
+    if (f.id == kHeartbeatBase + id && f.dlc >= 1) {
+      w.has_heartbeat = true;
+      w.heartbeat_time = f.time;
+      // A boot-up message after set-up means the drive reset: its PDO mapping is gone.
+      if (f.data[0] == static_cast<std::uint8_t>(NmtState::boot_up) &&
+          n.phase != Phase::pre_operational && n.phase != Phase::configuring) {
+        n.phase = Phase::pre_operational;
+        n.power = PowerState::unknown;
+        w.status = AxisStatus::idle;
+      }
+      return;
+    }
+    if (f.id == kEmcyBase + id && f.dlc >= 2) {
+      const auto code = static_cast<std::uint16_t>(get_le(f, 0, 2));
+      if (code != 0) {  // 0x0000 is "error reset / no error"
+        w.fault = true;
+        w.fault_code = code;
+        w.status = AxisStatus::fault;
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace nav::can::cia402
