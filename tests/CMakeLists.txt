@@ -44,5 +44,6 @@ if(NAV_SANITIZE)
 endif()
 nav_test(test_planning_bundle SOURCES unit/test_planning_bundle.cpp
   DEPS nav::planning nav::map_offline nav::cli nlohmann_json::nlohmann_json)
+nav_test(test_dwa SOURCES unit/test_dwa.cpp DEPS nav::dwa nav::map_offline)
 nav_test(test_can_codecs SOURCES unit/test_can_codecs.cpp DEPS nav::can)
 nav_test(test_can_backends SOURCES unit/test_can_backends.cpp DEPS nav::can)

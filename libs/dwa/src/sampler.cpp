@@ -1,0 +1,301 @@
+#include "nav/dwa/sampler.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "nav/collision/motion.hpp"
+
+namespace nav::dwa {
+
+const char* to_string(SamplerKind kind) {
+  switch (kind) {
+    case SamplerKind::grid:
+      return "grid";
+    case SamplerKind::radial:
+      return "radial";
+    case SamplerKind::stochastic_grid:
+      return "stochastic-grid";
+    case SamplerKind::stochastic_radial:
+      return "stochastic-radial";
+  }
+  return "?";
+}
+
+std::optional<SamplerKind> parse_sampler_kind(std::string_view name) {
+  for (SamplerKind k : {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_grid,
+                        SamplerKind::stochastic_radial}) {
+    if (name == to_string(k)) return k;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Window coordinates normalised to the unit square: rays from the origin of wheel-speed space
+// stay rays (through the origin's image) under this affine map, and the lattice is uniform.
+struct UnitWindow {
+  double l0, sl, r0, sr;
+  explicit UnitWindow(const DynamicWindow& w)
+      : l0(w.left_min_mm_s),
+        sl(w.left_span_mm_s()),
+        r0(w.right_min_mm_s),
+        sr(w.right_span_mm_s()) {}
+  WheelSpeeds speeds(double u, double v) const { return {l0 + u * sl, r0 + v * sr}; }
+  // The origin (0, 0) of wheel-speed space in unit coordinates; a zero span maps it to 0.
+  geometry::Vec2 origin() const { return {sl > 0 ? -l0 / sl : 0.0, sr > 0 ? -r0 / sr : 0.0}; }
+};
+
+bool over_budget(const Budget& budget, int checks) {
+  if (checks >= budget.max_checks) return true;
+  if (budget.deadline != std::chrono::steady_clock::time_point::max() &&
+      std::chrono::steady_clock::now() >= budget.deadline) {
+    return true;
+  }
+  return false;
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+double unit_double(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+// Point at perimeter parameter t in [0, 4): the square's sides in turn, counter-clockwise from
+// (0, 0), with their outward normals.
+geometry::Vec2 perimeter_point(double t, geometry::Vec2& outward) {
+  const int side = std::min(3, static_cast<int>(t));
+  const double f = t - side;
+  switch (side) {
+    case 0:
+      outward = {0, -1};
+      return {f, 0.0};
+    case 1:
+      outward = {1, 0};
+      return {1.0, f};
+    case 2:
+      outward = {0, 1};
+      return {1.0 - f, 1.0};
+    default:
+      outward = {-1, 0};
+      return {0.0, 1.0 - f};
+  }
+}
+
+bool reverse(WheelSpeeds v) { return v.left_mm_s + v.right_mm_s < 0.0; }
+
+// One ray: the check at its far end b, then every lattice step back towards the origin while
+// inside the window. Returns false when the sample buffer filled up.
+bool sample_ray(const SamplingContext& ctx, const SamplerConfig& config, const UnitWindow& unit,
+                geometry::Vec2 origin, geometry::Vec2 b, int ray, SampleStats& stats,
+                SampleSet& out) {
+  const WheelSpeeds far = unit.speeds(b.x, b.y);
+  if (ctx.window.no_reverse && reverse(far)) return true;
+  if (out.full()) return false;
+  const Sample head = check_sample(ctx, far, config);
+  ++stats.checks;
+  ++stats.rays;
+  const geometry::Vec2 d = b - origin;
+  const double step_unit = 1.0 / std::max(1, config.resolution - 1);
+  const double dt = step_unit / std::max(std::abs(d.x), std::abs(d.y));  // lattice spacing in t
+  const double rate_far =
+      collision::progress_per_s(far.left_mm_s, far.right_mm_s, ctx.wheel_base_mm);
+  for (double t = 1.0; t > 1e-12; t -= dt) {
+    const geometry::Vec2 p = origin + d * t;
+    constexpr double eps = 1e-12;
+    if (p.x < -eps || p.x > 1 + eps || p.y < -eps || p.y > 1 + eps) break;  // left the window
+    if (out.full()) {
+      stats.cut_by_capacity = true;
+      return false;
+    }
+    Sample s = head;
+    s.ray = ray;
+    if (t < 1.0) {
+      s.speeds = unit.speeds(p.x, p.y);
+      // Same arc, slower: the free progress found at the far end holds for the whole ray.
+      s.required_progress =
+          required_progress(s.speeds, rate_far * t, ctx.cycle_s, ctx.max_accel_mm_s2);
+      s.admissible = s.required_progress <= head.free_progress;
+      s.own_check = false;
+    }
+    out.push(s);
+    ++stats.examined;
+    stats.admissible += s.admissible;
+  }
+  return true;
+}
+
+void add_stop_sample(const SamplingContext& ctx, const UnitWindow& unit, SampleStats& stats,
+                     SampleSet& out) {
+  // Standing still is always admissible when the window reaches it (nothing moves).
+  const geometry::Vec2 o = unit.origin();
+  if (o.x < 0 || o.x > 1 || o.y < 0 || o.y > 1 || out.full()) return;
+  Sample s;
+  s.speeds = {0.0, 0.0};
+  s.admissible = true;
+  s.own_check = false;
+  s.free_progress = kInf;
+  out.push(s);
+  ++stats.examined;
+  ++stats.admissible;
+  (void)ctx;
+}
+
+void sample_grid(const SamplingContext& ctx, const SamplerConfig& config, const Budget& budget,
+                 SampleStats& stats, SampleSet& out) {
+  const UnitWindow unit(ctx.window);
+  const int n = std::max(2, config.resolution);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const WheelSpeeds v =
+          unit.speeds(static_cast<double>(i) / (n - 1), static_cast<double>(j) / (n - 1));
+      if (ctx.window.no_reverse && reverse(v)) continue;
+      if (over_budget(budget, stats.checks)) {
+        stats.cut_by_budget = true;
+        return;
+      }
+      if (out.full()) {
+        stats.cut_by_capacity = true;
+        return;
+      }
+      const Sample& s = out.push(check_sample(ctx, v, config));
+      ++stats.checks;
+      ++stats.examined;
+      stats.admissible += s.admissible;
+    }
+  }
+}
+
+void sample_stochastic_grid(const SamplingContext& ctx, const SamplerConfig& config,
+                            const Budget& budget, SampleStats& stats, SampleSet& out) {
+  // R2 sequence (Roberts 2018): the additive recurrence with the plastic number, shifted by a
+  // seeded offset (Cranley-Patterson rotation) keeps its low discrepancy for every prefix.
+  constexpr double g = 1.32471795724474602596;
+  constexpr double a1 = 1.0 / g, a2 = 1.0 / (g * g);
+  const std::uint64_t h = splitmix64(config.seed ^ splitmix64(ctx.cycle_index));
+  const double o1 = unit_double(h), o2 = unit_double(splitmix64(h));
+  const UnitWindow unit(ctx.window);
+  const int n = std::max(2, config.resolution);
+  const int total = n * n;
+  for (int k = 0; k < total; ++k) {
+    const double u = std::fmod(o1 + a1 * k, 1.0), v = std::fmod(o2 + a2 * k, 1.0);
+    const WheelSpeeds s = unit.speeds(u, v);
+    if (ctx.window.no_reverse && reverse(s)) continue;
+    if (over_budget(budget, stats.checks)) {
+      stats.cut_by_budget = true;
+      return;
+    }
+    if (out.full()) {
+      stats.cut_by_capacity = true;
+      return;
+    }
+    const Sample& added = out.push(check_sample(ctx, s, config));
+    ++stats.checks;
+    ++stats.examined;
+    stats.admissible += added.admissible;
+  }
+}
+
+// Perimeter points whose ray from the origin leaves the window there (the far sides).
+bool far_side(geometry::Vec2 b, geometry::Vec2 outward, geometry::Vec2 origin) {
+  return geometry::dot(outward, b - origin) > 1e-12;
+}
+
+void sample_radial(const SamplingContext& ctx, const SamplerConfig& config, const Budget& budget,
+                   bool stochastic, SampleStats& stats, SampleSet& out) {
+  const UnitWindow unit(ctx.window);
+  const geometry::Vec2 origin = unit.origin();
+  add_stop_sample(ctx, unit, stats, out);
+  const int per_side = std::max(1, config.resolution - 1);
+  const int points = 4 * per_side;  // perimeter lattice, each corner once
+  double offset = 0.0;
+  if (stochastic) {
+    offset = unit_double(splitmix64(config.seed ^ splitmix64(ctx.cycle_index)));
+  }
+  constexpr double inv_phi = 0.6180339887498949;
+  for (int k = 0; k < points; ++k) {
+    const double t = stochastic ? 4.0 * std::fmod(offset + inv_phi * k, 1.0)
+                                : 4.0 * static_cast<double>(k) / points;
+    geometry::Vec2 outward;
+    const geometry::Vec2 b = perimeter_point(t, outward);
+    // A corner belongs to two sides: it is a far point when either side is far.
+    geometry::Vec2 other = outward;
+    if (!stochastic && k % per_side == 0) perimeter_point(t == 0 ? 3.999999 : t - 1e-9, other);
+    if (!far_side(b, outward, origin) && !far_side(b, other, origin)) continue;
+    if (over_budget(budget, stats.checks)) {
+      stats.cut_by_budget = true;
+      return;
+    }
+    if (!sample_ray(ctx, config, unit, origin, b, k, stats, out)) return;
+  }
+}
+
+}  // namespace
+
+std::size_t sample_capacity(const SamplerConfig& config) {
+  const std::size_t n = static_cast<std::size_t>(std::max(2, config.resolution));
+  // Radial: 4(n-1) rays of at most ~sqrt(2) n samples each (plus the stop); grid: n^2.
+  return std::max(n * n, 4 * (n - 1) * (2 * n + 2) + 1);
+}
+
+Sample check_sample(const SamplingContext& ctx, WheelSpeeds speeds, const SamplerConfig& config) {
+  Sample s;
+  s.speeds = speeds;
+  s.own_check = true;
+  const collision::Motion motion = collision::motion_from_wheel_speeds(
+      ctx.pose, speeds.left_mm_s, speeds.right_mm_s, ctx.wheel_base_mm);
+  if (motion.kind == collision::Motion::Kind::stationary) {
+    s.admissible = true;
+    s.free_progress = kInf;
+    return s;
+  }
+  const double rate =
+      collision::progress_per_s(speeds.left_mm_s, speeds.right_mm_s, ctx.wheel_base_mm);
+  s.required_progress = required_progress(speeds, rate, ctx.cycle_s, ctx.max_accel_mm_s2);
+  const double lookahead = motion.kind == collision::Motion::Kind::turn_in_place
+                               ? config.lookahead_rad
+                               : config.lookahead_mm;
+  collision::QueryOptions options;
+  options.moving = ctx.moving;
+  const collision::CollisionResult r = collision::free_distance_along(
+      *ctx.world, motion, std::max(s.required_progress, lookahead), options);
+  switch (r.status) {
+    case collision::CollisionStatus::free:
+    case collision::CollisionStatus::contact:
+      s.free_progress = r.progress;
+      s.admissible = r.progress >= s.required_progress;
+      break;
+    default:  // overlap deepened, invalid: never admissible
+      s.free_progress = 0.0;
+      s.admissible = false;
+      break;
+  }
+  return s;
+}
+
+SampleStats sample_window(const SamplingContext& context, const SamplerConfig& config,
+                          const Budget& budget, SampleSet& out) {
+  out.clear();
+  SampleStats stats;
+  switch (config.kind) {
+    case SamplerKind::grid:
+      sample_grid(context, config, budget, stats, out);
+      break;
+    case SamplerKind::stochastic_grid:
+      sample_stochastic_grid(context, config, budget, stats, out);
+      break;
+    case SamplerKind::radial:
+      sample_radial(context, config, budget, false, stats, out);
+      break;
+    case SamplerKind::stochastic_radial:
+      sample_radial(context, config, budget, true, stats, out);
+      break;
+  }
+  return stats;
+}
+
+}  // namespace nav::dwa

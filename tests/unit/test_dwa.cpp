@@ -1,0 +1,471 @@
+// nav::dwa: the window, the samplers (radial against grid on the same rays, stochastic
+// reproducibility and coverage), the rankings, and the safety options.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <random>
+
+#include "nav/collision/motion.hpp"
+#include "nav/dwa/controller.hpp"
+#include "nav/dwa/sampler.hpp"
+#include "nav/geometry/expansion.hpp"
+#include "nav/map/build.hpp"
+#include "nav/map/load.hpp"
+#include "test_support.hpp"
+
+using namespace nav;
+using namespace nav::dwa;
+using geometry::Pose;
+using geometry::Vec2;
+
+namespace {
+
+const map::Bundle& eurobot() {
+  static const map::Bundle b = [] {
+    const std::string path = test::source_path("maps/eurobot.yaml");
+    return map::build_bundle(map::load_map_file(path), path, "");
+  }();
+  return b;
+}
+
+const collision::CollisionWorld& eurobot_world() {
+  static const collision::CollisionWorld w = collision::make_collision_world(eurobot(), "default");
+  return w;
+}
+
+RobotLimits eurobot_limits() {
+  const map::Robot& r = eurobot().map.robot;
+  return {r.wheel_base_mm, {r.max_wheel_speed_mm_s, r.max_wheel_accel_mm_s2}, r.cycle_s};
+}
+
+// A table with only its borders.
+struct EmptyTable {
+  map::Bundle bundle;
+  collision::CollisionWorld world;
+  EmptyTable() {
+    map::Map m = eurobot().map;
+    m.obstacles.clear();
+    m.goals.clear();
+    bundle = map::build_bundle(m, "", "");
+    world = collision::make_collision_world(bundle, "default");
+  }
+};
+const EmptyTable& empty_table() {
+  static const EmptyTable t;
+  return t;
+}
+
+SamplingContext context_at(const collision::CollisionWorld& world, Pose pose, WheelSpeeds now,
+                           bool no_reverse = false) {
+  const RobotLimits l = eurobot_limits();
+  SamplingContext c;
+  c.world = &world;
+  c.pose = pose;
+  c.window = dynamic_window(now, l.wheels, l.cycle_s, no_reverse);
+  c.wheel_base_mm = l.wheel_base_mm;
+  c.cycle_s = l.cycle_s;
+  c.max_accel_mm_s2 = l.wheels.max_accel_mm_s2;
+  return c;
+}
+
+// Poses where the default robot is clear of every obstacle (fulcrum outside the expanded shapes
+// is sufficient: expansion uses the circumcircle radius).
+Pose random_free_pose(std::mt19937_64& rng, const map::Bundle& b) {
+  std::uniform_real_distribution<double> x(0, b.map.table.width_mm), y(0, b.map.table.height_mm),
+      th(-std::numbers::pi, std::numbers::pi);
+  const map::ShapeGeometry& s = *b.find_shape("default");
+  for (;;) {
+    const Vec2 p{x(rng), y(rng)};
+    bool clear = true;
+    for (const auto& e : s.pieces) clear = clear && !geometry::inside_expanded(e.expanded, p);
+    if (clear) return {p.x, p.y, th(rng)};
+  }
+}
+
+WheelSpeeds random_speeds(std::mt19937_64& rng, double vmax) {
+  std::uniform_real_distribution<double> v(-vmax, vmax);
+  return {v(rng), v(rng)};
+}
+
+// A synthetic navigation function: Euclidean distance to a goal (no obstacles in the way).
+struct DistanceToGoal : NavigationField {
+  Vec2 goal;
+  explicit DistanceToGoal(Vec2 g) : goal(g) {}
+  double value_mm(Vec2 p) const override { return geometry::distance(p, goal); }
+  double resolution_mm() const override { return 10.0; }
+};
+
+}  // namespace
+
+// ---- window and braking
+
+TEST(Window, ReachableSquareClippedToTheLimits) {
+  const WheelLimits l{800, 1500};
+  const DynamicWindow w = dynamic_window({0, 790}, l, 0.02);
+  EXPECT_DOUBLE_EQ(w.left_min_mm_s, -30);
+  EXPECT_DOUBLE_EQ(w.left_max_mm_s, 30);
+  EXPECT_DOUBLE_EQ(w.right_min_mm_s, 760);
+  EXPECT_DOUBLE_EQ(w.right_max_mm_s, 800);  // clipped
+  EXPECT_TRUE(w.contains({0, 800}));
+  EXPECT_FALSE(w.contains({0, 801}));
+  const DynamicWindow nr = dynamic_window({0, 0}, l, 0.02, true);
+  EXPECT_FALSE(nr.contains({-20, 10}));
+  EXPECT_TRUE(nr.contains({-10, 20}));
+}
+
+TEST(Window, RequiredProgressIsOneCycleThenBrakingOnTheSameArc) {
+  // Straight at 600 mm/s, a = 1500 mm/s^2, T = 0.02 s: 12 mm + 600 * 0.4 / 2 = 132 mm.
+  const WheelSpeeds v{600, 600};
+  EXPECT_DOUBLE_EQ(stop_time_s(v, 1500), 0.4);
+  EXPECT_NEAR(required_progress(v, 600, 0.02, 1500), 132.0, 1e-12);
+  // Braking keeps the curvature: the faster wheel loses a*T, the other in proportion.
+  const WheelSpeeds b = braking_command({300, 600}, 1500, 0.02);
+  EXPECT_DOUBLE_EQ(b.right_mm_s, 570);
+  EXPECT_DOUBLE_EQ(b.left_mm_s, 285);
+  EXPECT_EQ(braking_command({10, -5}, 1500, 0.02), (WheelSpeeds{0, 0}));
+}
+
+TEST(Names, RoundTrip) {
+  for (auto k : {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_grid,
+                 SamplerKind::stochastic_radial}) {
+    EXPECT_EQ(parse_sampler_kind(to_string(k)), k);
+  }
+  EXPECT_EQ(parse_ranking("gdwa-rhc"), Ranking::gdwa_rhc);
+  EXPECT_FALSE(parse_sampler_kind("spiral").has_value());
+}
+
+// ---- samplers
+
+TEST(Radial, InferredAdmissibilityMatchesAnOwnCheckOnTheSameRay) {
+  std::mt19937_64 rng(11);
+  const auto& world = eurobot_world();
+  SampleSet set(40000);
+  SamplerConfig config;
+  config.kind = SamplerKind::radial;
+  config.resolution = 15;
+  long compared = 0, admissible = 0, mismatches = 0;
+  for (int round = 0; round < test::scaled(60); ++round) {
+    const Pose pose = random_free_pose(rng, eurobot());
+    const WheelSpeeds now = random_speeds(rng, 800);
+    const SamplingContext c = context_at(world, pose, now);
+    sample_window(c, config, {}, set);
+    for (const Sample& s : set.samples()) {
+      if (s.own_check || s.ray < 0) continue;
+      const Sample direct = check_sample(c, s.speeds, config);
+      ++compared;
+      admissible += direct.admissible;
+      // Differences only where the two free progresses straddle the requirement by rounding.
+      if (direct.admissible != s.admissible &&
+          std::abs(direct.free_progress - s.required_progress) > 1e-6 * (1 + s.required_progress)) {
+        ++mismatches;
+        ADD_FAILURE() << "speeds " << s.speeds.left_mm_s << "," << s.speeds.right_mm_s
+                      << " radial says " << s.admissible << " grid check says "
+                      << direct.admissible;
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(admissible, compared / 10);
+  EXPECT_EQ(mismatches, 0);
+}
+
+TEST(Radial, FindsManyMoreAdmissibleSamplesPerCheckThanGrid) {
+  std::mt19937_64 rng(5);
+  SampleSet set(40000);
+  double grid_found = 0, grid_checks = 0, radial_found = 0, radial_checks = 0;
+  for (int round = 0; round < test::scaled(40); ++round) {
+    const SamplingContext c =
+        context_at(eurobot_world(), random_free_pose(rng, eurobot()), random_speeds(rng, 800));
+    SamplerConfig g;
+    g.kind = SamplerKind::grid;
+    auto st = sample_window(c, g, {}, set);
+    grid_found += st.admissible;
+    grid_checks += st.checks;
+    SamplerConfig r;
+    r.kind = SamplerKind::radial;
+    st = sample_window(c, r, {}, set);
+    radial_found += st.admissible;
+    radial_checks += st.checks;
+  }
+  const double ratio = (radial_found / radial_checks) / (grid_found / grid_checks);
+  std::printf("admissible per check: grid %.3f, radial %.3f, ratio %.1f\n",
+              grid_found / grid_checks, radial_found / radial_checks, ratio);
+  EXPECT_GE(ratio, 5.0);
+}
+
+TEST(Stochastic, ReproducibleWithASeedAndDifferentWithAnother) {
+  const SamplingContext c = context_at(eurobot_world(), {1000, 1000, 0.3}, {200, 250});
+  for (SamplerKind k : {SamplerKind::stochastic_grid, SamplerKind::stochastic_radial}) {
+    SamplerConfig config;
+    config.kind = k;
+    config.seed = 42;
+    SampleSet a(40000), b(40000), other(40000);
+    Budget budget;
+    budget.max_checks = 30;
+    sample_window(c, config, budget, a);
+    sample_window(c, config, budget, b);
+    config.seed = 43;
+    sample_window(c, config, budget, other);
+    ASSERT_EQ(a.size(), b.size());
+    bool differs = a.size() != other.size();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a.samples()[i].speeds, b.samples()[i].speeds);
+      EXPECT_EQ(a.samples()[i].admissible, b.samples()[i].admissible);
+      if (i < other.size())
+        differs = differs || !(a.samples()[i].speeds == other.samples()[i].speeds);
+    }
+    EXPECT_TRUE(differs) << to_string(k);
+  }
+}
+
+// Stated bound: cut at 25 % of the budget (N^2 / 4 checks), the stochastic grid puts in each
+// cell of a 4 x 4 partition of the window between 0.5 and 1.5 times the expected count, for
+// every seed and cycle; a row-major grid cut there leaves 12 of 16 cells empty.
+TEST(Stochastic, GridCoverageWhenCutAtAQuarter) {
+  const SamplingContext base = context_at(empty_table().world, {1500, 1000, 0}, {100, 100});
+  SamplerConfig config;
+  config.kind = SamplerKind::stochastic_grid;
+  config.resolution = 21;
+  SampleSet set(4000);
+  Budget budget;
+  budget.max_checks = config.resolution * config.resolution / 4;
+  double worst_low = 1e9, worst_high = 0;
+  for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(test::scaled(50)); ++seed) {
+    config.seed = seed;
+    SamplingContext c = base;
+    c.cycle_index = seed * 7;
+    sample_window(c, config, budget, set);
+    int cells[4][4] = {};
+    for (const Sample& s : set.samples()) {
+      const int i = std::min(3, static_cast<int>(4 * (s.speeds.left_mm_s - c.window.left_min_mm_s) /
+                                                 c.window.left_span_mm_s()));
+      const int j =
+          std::min(3, static_cast<int>(4 * (s.speeds.right_mm_s - c.window.right_min_mm_s) /
+                                       c.window.right_span_mm_s()));
+      ++cells[i][j];
+    }
+    const double expected = static_cast<double>(set.size()) / 16.0;
+    for (auto& row : cells) {
+      for (int n : row) {
+        worst_low = std::min(worst_low, n / expected);
+        worst_high = std::max(worst_high, n / expected);
+      }
+    }
+  }
+  std::printf("stochastic grid at 25%%: cell counts between %.2f and %.2f of expected\n", worst_low,
+              worst_high);
+  EXPECT_GE(worst_low, 0.5);
+  EXPECT_LE(worst_high, 1.5);
+}
+
+// Stated bound: cut at 25 % of its rays, the stochastic radial sampler leaves no gap between
+// neighbouring rays' boundary points wider than 3 / (rays examined) of the far boundary (the
+// three-gap theorem gives at most about 2.62 / n for the golden-ratio sequence on a circle).
+TEST(Stochastic, RadialCoverageWhenCutAtAQuarter) {
+  SamplerConfig config;
+  config.kind = SamplerKind::stochastic_radial;
+  config.resolution = 21;
+  SampleSet set(40000);
+  double worst = 0;
+  for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(test::scaled(50)); ++seed) {
+    config.seed = seed;
+    // Standing still: the origin is inside the window, every side is far.
+    SamplingContext c = context_at(empty_table().world, {1500, 1000, 0}, {0, 0});
+    c.cycle_index = seed;
+    Budget budget;
+    budget.max_checks = 4 * (config.resolution - 1) / 4;
+    sample_window(c, config, budget, set);
+    std::vector<double> angles;
+    for (const Sample& s : set.samples()) {
+      if (s.own_check) angles.push_back(std::atan2(s.speeds.right_mm_s, s.speeds.left_mm_s));
+    }
+    ASSERT_EQ(static_cast<int>(angles.size()), budget.max_checks);
+    std::sort(angles.begin(), angles.end());
+    double gap = angles.front() + 2 * std::numbers::pi - angles.back();
+    for (std::size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
+    // Angles of a square's perimeter points are not uniform in angle: compare in boundary
+    // fractions through the worst angular stretch of the square (sqrt 2 at the corners).
+    worst = std::max(worst, gap / (2 * std::numbers::pi) * static_cast<double>(angles.size()));
+  }
+  std::printf("stochastic radial at 25%%: widest gap %.2f / n\n", worst);
+  EXPECT_LE(worst, 3.0 * std::sqrt(2.0));
+}
+
+TEST(Samplers, HonourTheBudget) {
+  const SamplingContext c = context_at(eurobot_world(), {1000, 1000, 0}, {300, 300});
+  SampleSet set(40000);
+  for (SamplerKind k : {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_grid,
+                        SamplerKind::stochastic_radial}) {
+    SamplerConfig config;
+    config.kind = k;
+    Budget budget;
+    budget.max_checks = 7;
+    const SampleStats st = sample_window(c, config, budget, set);
+    EXPECT_EQ(st.checks, 7) << to_string(k);
+    EXPECT_TRUE(st.cut_by_budget) << to_string(k);
+    budget.max_checks = 1 << 30;
+    budget.deadline = std::chrono::steady_clock::now();  // already past
+    const SampleStats late = sample_window(c, config, budget, set);
+    EXPECT_EQ(late.checks, 0) << to_string(k);
+  }
+}
+
+TEST(Samplers, NoReverseNeverYieldsNegativeSpeed) {
+  std::mt19937_64 rng(3);
+  SampleSet set(40000);
+  for (int round = 0; round < test::scaled(100); ++round) {
+    const SamplingContext c = context_at(eurobot_world(), random_free_pose(rng, eurobot()),
+                                         random_speeds(rng, 300), true);
+    for (SamplerKind k : {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_grid,
+                          SamplerKind::stochastic_radial}) {
+      SamplerConfig config;
+      config.kind = k;
+      sample_window(c, config, {}, set);
+      for (const Sample& s : set.samples()) {
+        EXPECT_GE(s.speeds.left_mm_s + s.speeds.right_mm_s, 0.0) << to_string(k);
+      }
+    }
+  }
+}
+
+// ---- the controller
+
+namespace {
+// Perfect tracking: the robot does what it is told for one cycle.
+Pose advance(const Pose& p, WheelSpeeds v, const RobotLimits& l) {
+  const collision::Motion m =
+      collision::motion_from_wheel_speeds(p, v.left_mm_s, v.right_mm_s, l.wheel_base_mm);
+  return collision::pose_after(
+      m, collision::progress_per_s(v.left_mm_s, v.right_mm_s, l.wheel_base_mm) * l.cycle_s);
+}
+}  // namespace
+
+TEST(Controller, DwaSteersToAGoalInFreeSpace) {
+  for (SamplerKind k : {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_grid,
+                        SamplerKind::stochastic_radial}) {
+    ControllerParams params;
+    params.sampler.kind = k;
+    const RobotLimits limits = eurobot_limits();
+    Controller c(empty_table().world, limits, params);
+    Pose pose{600, 600, 0};
+    WheelSpeeds v{0, 0};
+    const Vec2 goal{2200, 1400};
+    double best = 1e9;
+    int turning = 0;
+    for (int i = 0; i < 400 && best > 15; ++i) {
+      CycleInput in;
+      in.pose = pose;
+      in.measured = v;
+      in.target = goal;
+      in.stop_at_target = true;
+      const CycleResult r = c.cycle(in);
+      ASSERT_NE(r.status, CycleStatus::braking_nothing_admissible) << to_string(k);
+      turning += r.status == CycleStatus::turning_in_place;
+      v = r.command;
+      pose = advance(pose, v, limits);
+      best = std::min(best, geometry::distance(pose.position(), goal));
+    }
+    EXPECT_LT(best, 20.0) << to_string(k);
+    EXPECT_EQ(turning, 0) << "heading error 0.46 rad is below the turn-first threshold";
+  }
+}
+
+TEST(Controller, GdwaPicksTheLowestNfOfTheAdmissibleSamples) {
+  const DistanceToGoal field({2500, 1500});
+  ControllerParams params;
+  params.ranking = Ranking::gdwa_rhc;
+  const RobotLimits limits = eurobot_limits();
+  Controller c(eurobot_world(), limits, params);
+  std::mt19937_64 rng(8);
+  for (int i = 0; i < test::scaled(50); ++i) {
+    CycleInput in;
+    in.pose = random_free_pose(rng, eurobot());
+    in.pose.theta_rad = std::atan2(1500 - in.pose.y_mm, 2500 - in.pose.x_mm);  // no turn-first
+    in.measured = random_speeds(rng, 400);
+    in.field = &field;
+    const CycleResult r = c.cycle(in);
+    if (r.status != CycleStatus::ok) continue;
+    double best = 1e18;
+    for (const Sample& s : c.samples()) {
+      if (!s.admissible) continue;
+      const collision::Motion m = collision::motion_from_wheel_speeds(
+          in.pose, s.speeds.left_mm_s, s.speeds.right_mm_s, limits.wheel_base_mm);
+      const double rate =
+          collision::progress_per_s(s.speeds.left_mm_s, s.speeds.right_mm_s, limits.wheel_base_mm);
+      best = std::min(best,
+                      field.value_mm(collision::pose_after(m, rate * params.horizon_s).position()));
+    }
+    const Sample& chosen = c.samples()[static_cast<std::size_t>(r.chosen)];
+    EXPECT_DOUBLE_EQ(chosen.score, best);
+  }
+}
+
+TEST(Controller, TurnsInPlaceFirstWhenFacingAway) {
+  ControllerParams params;
+  const RobotLimits limits = eurobot_limits();
+  Controller c(empty_table().world, limits, params);
+  CycleInput in;
+  in.pose = {1500, 1000, 0};
+  in.target = {500, 1100};  // behind, slightly to the left: turn counter-clockwise
+  const CycleResult r = c.cycle(in);
+  EXPECT_EQ(r.status, CycleStatus::turning_in_place);
+  EXPECT_LT(r.command.left_mm_s, 0);
+  EXPECT_DOUBLE_EQ(r.command.left_mm_s, -r.command.right_mm_s);
+  // It keeps turning until the error is below the threshold, without overshooting the heading.
+  Pose pose = in.pose;
+  WheelSpeeds v = r.command;
+  for (int i = 0; i < 200; ++i) {
+    pose = advance(pose, v, limits);
+    in.pose = pose;
+    in.measured = v;
+    const CycleResult next = c.cycle(in);
+    v = next.command;
+    if (next.status != CycleStatus::turning_in_place) break;
+  }
+  const double err = std::remainder(std::atan2(100, -1000) - pose.theta_rad, 2 * std::numbers::pi);
+  EXPECT_LE(std::abs(err), params.turn_first_threshold_rad + 1e-9);
+  EXPECT_GE(err, -1e-9) << "overshot the desired heading";
+}
+
+TEST(Controller, BrakesAlongTheArcWhenNothingIsAdmissibleOrNoBudget) {
+  ControllerParams params;
+  params.max_checks = 0;
+  const RobotLimits limits = eurobot_limits();
+  Controller c(empty_table().world, limits, params);
+  CycleInput in;
+  in.pose = {1500, 1000, 0};
+  in.measured = {400, 600};
+  in.target = {2500, 1000};
+  CycleResult r = c.cycle(in);
+  EXPECT_EQ(r.status, CycleStatus::braking_no_budget);
+  EXPECT_EQ(r.command, braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s));
+
+  // Facing the right border at full speed, 150 mm away: no motion in the window is admissible.
+  params.max_checks = 1 << 30;
+  Controller boxed(empty_table().world, limits, params);
+  in.pose = {3000 - 150 - 200, 1000, 0};
+  in.measured = {800, 800};
+  in.target = {3500, 1000};
+  r = boxed.cycle(in);
+  EXPECT_EQ(r.status, CycleStatus::braking_nothing_admissible);
+  EXPECT_EQ(r.command, braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s));
+}
+
+TEST(Controller, InvalidInputBrakes) {
+  ControllerParams params;
+  params.ranking = Ranking::gdwa_rhc;
+  Controller c(empty_table().world, eurobot_limits(), params);
+  CycleInput in;
+  in.pose = {1500, 1000, 0};
+  in.measured = {100, 100};
+  EXPECT_EQ(c.cycle(in).status, CycleStatus::invalid_input);  // no field
+  in.pose.x_mm = std::nan("");
+  params.ranking = Ranking::dwa;
+  Controller d(empty_table().world, eurobot_limits(), params);
+  const CycleResult r = d.cycle(in);
+  EXPECT_EQ(r.status, CycleStatus::invalid_input);
+  EXPECT_TRUE(std::isfinite(r.command.left_mm_s));
+}
