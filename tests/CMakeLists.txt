@@ -47,3 +47,5 @@ nav_test(test_planning_bundle SOURCES unit/test_planning_bundle.cpp
 nav_test(test_dwa SOURCES unit/test_dwa.cpp DEPS nav::dwa nav::map_offline)
 nav_test(test_can_codecs SOURCES unit/test_can_codecs.cpp DEPS nav::can)
 nav_test(test_can_backends SOURCES unit/test_can_backends.cpp DEPS nav::can)
+nav_test(test_can_drives SOURCES unit/test_can_drives.cpp DEPS nav::can)
+nav_test(test_can_loop SOURCES unit/test_can_loop.cpp DEPS nav::can)

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "free_port.hpp"
 #include "nav/can/bus_spec.hpp"
 #include "nav/can/candump_log.hpp"
 #include "nav/can/cannelloni.hpp"
@@ -64,9 +65,11 @@ std::filesystem::path temp_dir() {
   return dir;
 }
 
-// Ports unlikely to collide between concurrent test runs.
+// Free ports, fixed per process (the peers must know each other's port).
 std::uint16_t test_port(int k) {
-  return static_cast<std::uint16_t>(30000 + (::getpid() % 10000) * 3 + k);
+  static const std::array<std::uint16_t, 3> ports = {
+      nav::test::free_udp_port(), nav::test::free_udp_port(), nav::test::free_udp_port()};
+  return ports[static_cast<std::size_t>(k)];
 }
 
 struct Pty {

@@ -1,0 +1,599 @@
+// Drive protocols behind WheelDrives (ODrive CAN Simple, CiA 402 against a scripted drive), the
+// drive configuration YAML, and every DriveSupervisor transition.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <vector>
+
+#include "nav/can/cia402.hpp"
+#include "nav/can/drive_config.hpp"
+#include "nav/can/loopback.hpp"
+#include "nav/can/odrive.hpp"
+#include "nav/can/supervisor.hpp"
+#include "nav/core/error.hpp"
+
+using namespace nav::can;
+using namespace std::chrono_literals;
+
+namespace {
+
+const char* kOdriveYaml = R"(format: tablenav-drives/1
+protocol: odrive
+wheel: {diameter_mm: 80, gear_ratio: 2}
+left: {node: 0, sign: -1}
+right: {node: 1}
+odrive: {encoder_period_s: 0.01, heartbeat_period_s: 0.1, input_mode: vel_ramp}
+safety: {stale_periods: 3, max_send_failures: 2}
+)";
+
+std::string load_error(const std::string& yaml) {
+  try {
+    load_drive_config_string(yaml, "drives.yaml");
+  } catch (const nav::Error& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+std::vector<CanFrame> drain(Bus& bus) {
+  std::vector<CanFrame> out;
+  RxBatch batch;
+  do {
+    bus.poll(0ms, batch);
+    for (std::size_t i = 0; i < batch.frame_count; ++i) out.push_back(batch.frames[i]);
+  } while (batch.frame_count > 0);
+  return out;
+}
+
+}  // namespace
+
+TEST(DriveConfig, LoadsAndConvertsUnits) {
+  const DriveConfig c = load_drive_config_string(kOdriveYaml, "drives.yaml");
+  EXPECT_EQ(c.protocol, DriveProtocolKind::odrive);
+  EXPECT_EQ(c.drives[0].node, 0);
+  EXPECT_EQ(c.drives[0].sign, -1);
+  EXPECT_EQ(c.drives[1].sign, 1);
+  EXPECT_EQ(c.odrive.input_mode, OdriveInputMode::vel_ramp);
+  // 80 mm wheel, 2:1 gearing: one motor rev is 40π mm of travel.
+  const WheelScale right = c.scale(Wheel::right);
+  EXPECT_NEAR(right.to_wheel_mm_s(1.0), 40.0 * std::numbers::pi, 1e-9);
+  EXPECT_NEAR(right.to_motor_rev_s(40.0 * std::numbers::pi), 1.0, 1e-12);
+  EXPECT_NEAR(c.scale(Wheel::left).to_motor_rev_s(40.0 * std::numbers::pi), -1.0, 1e-12);
+  const SupervisorLimits l = supervisor_limits(c);
+  EXPECT_NEAR(l.odometry_stale_s, 0.03, 1e-12);
+  EXPECT_NEAR(l.heartbeat_stale_s, 0.3, 1e-12);
+  EXPECT_EQ(l.max_send_failures, 2);
+  const DriveConfig by_circumference = load_drive_config_string(
+      "format: tablenav-drives/1\nprotocol: cia402\nwheel: {circumference_mm: 300}\n"
+      "left: {node: 1}\nright: {node: 2, sign: -1}\ncia402: {velocity_units_per_rev_s: 4096}\n",
+      "c.yaml");
+  EXPECT_NEAR(by_circumference.scale(Wheel::left).mm_per_motor_rev, 300.0, 1e-9);
+  EXPECT_EQ(by_circumference.cia402.velocity_units_per_rev_s, 4096.0);
+}
+
+TEST(DriveConfig, ErrorsPointAtTheNode) {
+  EXPECT_EQ(load_error(""),
+            "drives.yaml:1:1: error: empty drive configuration: expected format: "
+            "tablenav-drives/1");
+  EXPECT_EQ(load_error("format: tablenav-drives/2\n"),
+            "drives.yaml:1:9: error: format must be tablenav-drives/1");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: canopen\n"),
+            "drives.yaml:2:11: error: protocol must be one of odrive, cia402, got 'canopen'");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: -3}\n"),
+            "drives.yaml:3:22: error: wheel.diameter_mm must be positive, got -3");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: 80}\n"
+                       "left: {node: 64}\n"),
+            "drives.yaml:4:14: error: left.node must be between 0 and 63, got 64");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: 80}\n"
+                       "left: {node: 1, sign: 0}\n"),
+            "drives.yaml:4:23: error: left.sign must be 1 or -1, got 0");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: 80}\n"
+                       "left: {node: 1}\nright: {node: 1}\n"),
+            "drives.yaml:5:8: error: left and right drives share node id 1");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: 80}\n"
+                       "left: {node: 1}\nright: {node: 2}\nodrive: {rate: 3}\n"),
+            "drives.yaml:6:10: error: unknown key 'rate' in odrive: expected one of "
+            "encoder_period_s, heartbeat_period_s, input_mode, enable_retry_s");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: 80}\n"
+                       "right: {node: 2}\n"),
+            "drives.yaml:1:1: error: missing key 'left': expected {node, sign}");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nformat: x\n").substr(0, 14), "drives.yaml:2:");
+  EXPECT_EQ(load_error("format: [\n").substr(0, 12), "drives.yaml:");
+}
+
+// OdriveDrives against frames scripted on the other end of a loopback bus.
+TEST(OdriveDrives, SetpointsEnableFeedbackAndIdle) {
+  auto [host_bus, drive_bus] = make_loopback_pair();
+  const DriveConfig config = load_drive_config_string(kOdriveYaml, "drives.yaml");
+  odrive::OdriveDrives drives(*host_bus, config);
+  const double mm_per_rev = 40.0 * std::numbers::pi;
+
+  // Setpoints: left is mirrored (sign -1).
+  ASSERT_EQ(drives.send_velocity(2.5 * mm_per_rev, 2.5 * mm_per_rev), SendStatus::ok);
+  auto frames = drain(*drive_bus);
+  ASSERT_EQ(frames.size(), 2U);
+  EXPECT_EQ(to_string(frames[0]), "00D#000020C000000000");
+  EXPECT_EQ(to_string(frames[1]), "02D#0000204000000000");
+  // Non-finite setpoints never reach the wire.
+  drives.send_velocity(std::nan(""), std::numeric_limits<double>::infinity());
+  frames = drain(*drive_bus);
+  EXPECT_EQ(to_string(frames[0]), "00D#0000000000000000");
+
+  // Enable: controller mode then closed loop, per axis; in progress until heartbeats say so.
+  const MonoTime t0 = MonoClock::now();
+  EXPECT_EQ(drives.enable(t0), EnableStatus::in_progress);
+  frames = drain(*drive_bus);
+  ASSERT_EQ(frames.size(), 4U);
+  EXPECT_EQ(to_string(frames[0]), "00B#0200000002000000");
+  EXPECT_EQ(to_string(frames[1]), "007#08000000");
+  EXPECT_EQ(to_string(frames[3]), "027#08000000");
+  EXPECT_EQ(drives.enable(t0 + 10ms), EnableStatus::in_progress);
+  EXPECT_TRUE(drain(*drive_bus).empty()) << "no repeat before the retry interval";
+  EXPECT_EQ(drives.enable(t0 + 250ms), EnableStatus::in_progress);
+  EXPECT_EQ(drain(*drive_bus).size(), 4U) << "a lost request is repeated";
+
+  odrive::Heartbeat hb;
+  hb.axis_state = odrive::AxisState::closed_loop_control;
+  drive_bus->try_send(odrive::heartbeat_frame(0, hb));
+  drive_bus->try_send(odrive::heartbeat_frame(1, hb));
+  drive_bus->try_send(odrive::encoder_estimates_frame(1, {1.5f, -2.0f}));
+  drive_bus->try_send(odrive::encoder_estimates_frame(0, {1.5f, -2.0f}));
+  drive_bus->try_send(odrive::encoder_estimates_frame(7, {9.0f, 9.0f}));  // another node
+  drives.poll(100ms);
+  EXPECT_EQ(drives.enable(t0 + 300ms), EnableStatus::enabled);
+  const DrivesFeedback& fb = drives.feedback();
+  EXPECT_TRUE(fb[Wheel::left].has_heartbeat);
+  EXPECT_EQ(fb[Wheel::right].status, AxisStatus::enabled);
+  EXPECT_NEAR(fb[Wheel::right].position_mm, 1.5 * mm_per_rev, 1e-4);
+  EXPECT_NEAR(fb[Wheel::right].velocity_mm_s, -2.0 * mm_per_rev, 1e-4);
+  EXPECT_NEAR(fb[Wheel::left].position_mm, -1.5 * mm_per_rev, 1e-4);
+  EXPECT_GE(fb[Wheel::left].odometry_time, t0);
+
+  // The drive's own watchdog disarms it: idle, not a fault. Then an axis error: a fault.
+  hb.axis_state = odrive::AxisState::idle;
+  drive_bus->try_send(odrive::heartbeat_frame(1, hb));
+  drives.poll(100ms);
+  EXPECT_EQ(drives.feedback()[Wheel::right].status, AxisStatus::idle);
+  hb.axis_error = 0x800;
+  drive_bus->try_send(odrive::heartbeat_frame(0, hb));
+  drives.poll(100ms);
+  EXPECT_TRUE(drives.feedback()[Wheel::left].fault);
+  EXPECT_EQ(drives.feedback()[Wheel::left].fault_code, 0x800U);
+  EXPECT_EQ(drives.enable(t0 + 1s), EnableStatus::failed);
+
+  drain(*drive_bus);
+  EXPECT_EQ(drives.idle(), SendStatus::ok);
+  frames = drain(*drive_bus);
+  ASSERT_EQ(frames.size(), 2U);
+  EXPECT_EQ(to_string(frames[0]), "007#01000000");
+  EXPECT_EQ(to_string(frames[1]), "027#01000000");
+  EXPECT_EQ(drives.clear_errors(), SendStatus::ok);
+  EXPECT_EQ(to_string(drain(*drive_bus)[0]), "018#00");
+}
+
+TEST(OdriveDrives, BusEventsReachTheFeedback) {
+  auto [host_bus, drive_bus] = make_loopback_pair({.capacity = 2});
+  const DriveConfig config = load_drive_config_string(kOdriveYaml, "drives.yaml");
+  odrive::OdriveDrives drives(*host_bus, config);
+  EXPECT_EQ(drives.send_velocity(0, 0), SendStatus::ok);
+  EXPECT_EQ(drives.send_velocity(0, 0), SendStatus::would_block);  // ring full
+  EXPECT_THROW(odrive::OdriveDrives(*host_bus,
+                                    [] {
+                                      DriveConfig c;
+                                      c.wheel.diameter_mm = 80;
+                                      c.drives = {WheelDriveConfig{2, 1}, WheelDriveConfig{2, 1}};
+                                      return c;
+                                    }()),
+               nav::Error);
+}
+
+namespace {
+
+// A scripted CiA 402 drive: an object dictionary written by SDO, NMT state, the power state
+// machine driven by the RPDO1 controlword, TPDOs on request.
+class FakeCia402Drive {
+ public:
+  explicit FakeCia402Drive(int node) : node_(node) {}
+
+  std::map<std::pair<int, int>, std::uint32_t> od;
+  std::uint32_t obj(int index, int sub) { return od[{index, sub}]; }
+  std::vector<std::uint16_t> controlwords;
+  std::int32_t target_velocity = 0;
+  std::uint16_t statusword = 0x0250;  // switch on disabled
+  bool operational = false;
+  std::uint32_t abort_index = 0;  // reply with an abort when this object is written
+  bool mute = false;              // ignore SDO requests (timeout test)
+
+  void handle(const CanFrame& f, Bus& bus) {
+    const auto n = static_cast<std::uint32_t>(node_);
+    if (f.id == 0 && f.dlc == 2 && (f.data[1] == node_ || f.data[1] == 0)) {
+      operational = f.data[0] == 0x01;
+    } else if (f.id == 0x600 + n && !mute) {
+      const int index = f.data[1] | (f.data[2] << 8);
+      CanFrame r = make_frame(0x580 + n, {0x60, f.data[1], f.data[2], f.data[3], 0, 0, 0, 0});
+      if (static_cast<std::uint32_t>(index) == abort_index) {
+        r = make_frame(0x580 + n, {0x80, f.data[1], f.data[2], f.data[3], 0x00, 0x00, 0x02, 0x06});
+      } else {
+        const int unused = (f.data[0] >> 2) & 3;
+        std::uint32_t v = 0;
+        for (int i = 0; i < 4 - unused; ++i) v |= std::uint32_t{f.data[4 + i]} << (8 * i);
+        od[{index, f.data[3]}] = v;
+      }
+      bus.try_send(r);
+    } else if (f.id == 0x200 + n && operational && f.dlc == 6) {
+      const auto cw = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+      target_velocity = static_cast<std::int32_t>(
+          std::uint32_t{f.data[2]} | (std::uint32_t{f.data[3]} << 8) |
+          (std::uint32_t{f.data[4]} << 16) | (std::uint32_t{f.data[5]} << 24));
+      if (controlwords.empty() || controlwords.back() != cw) controlwords.push_back(cw);
+      apply(cw);
+    }
+  }
+
+  void apply(std::uint16_t cw) {
+    using cia402::PowerState;
+    const PowerState s = cia402::decode_statusword(statusword);
+    if ((cw & 0x80) != 0 && s == PowerState::fault)
+      statusword = 0x0250;
+    else if ((cw & 0x87) == 0x06)
+      statusword = 0x0231;  // shutdown → ready to switch on
+    else if ((cw & 0x8F) == 0x07 && s == PowerState::ready_to_switch_on)
+      statusword = 0x0233;
+    else if ((cw & 0x8F) == 0x0F &&
+             (s == PowerState::switched_on || s == PowerState::operation_enabled))
+      statusword = 0x0237;
+    else if ((cw & 0x82) == 0x00)
+      statusword = 0x0250;  // disable voltage
+  }
+
+  void publish(Bus& bus, std::int32_t position, std::int32_t velocity) const {
+    const auto n = static_cast<std::uint32_t>(node_);
+    bus.try_send(cia402::heartbeat(
+        node_, operational ? cia402::NmtState::operational : cia402::NmtState::pre_operational));
+    if (!operational) return;
+    bus.try_send(make_frame(0x180 + n, {static_cast<std::uint8_t>(statusword),
+                                        static_cast<std::uint8_t>(statusword >> 8)}));
+    const auto p = static_cast<std::uint32_t>(position);
+    const auto v = static_cast<std::uint32_t>(velocity);
+    bus.try_send(make_frame(
+        0x280 + n, {static_cast<std::uint8_t>(p), static_cast<std::uint8_t>(p >> 8),
+                    static_cast<std::uint8_t>(p >> 16), static_cast<std::uint8_t>(p >> 24),
+                    static_cast<std::uint8_t>(v), static_cast<std::uint8_t>(v >> 8),
+                    static_cast<std::uint8_t>(v >> 16), static_cast<std::uint8_t>(v >> 24)}));
+  }
+
+ private:
+  int node_;
+};
+
+const char* kCiaYaml = R"(format: tablenav-drives/1
+protocol: cia402
+wheel: {diameter_mm: 100, gear_ratio: 10}
+left: {node: 3, sign: -1}
+right: {node: 4}
+cia402: {velocity_units_per_rev_s: 60, position_units_per_rev: 4096, pdo_period_s: 0.01,
+         heartbeat_period_s: 0.05, sdo_timeout_s: 0.02, sdo_retries: 2}
+)";
+
+struct CiaRig {
+  std::pair<std::unique_ptr<Bus>, std::unique_ptr<Bus>> buses = make_loopback_pair();
+  DriveConfig config = load_drive_config_string(kCiaYaml, "cia.yaml");
+  cia402::Cia402Drives drives{*buses.first, config};
+  FakeCia402Drive left{3}, right{4};
+  MonoTime now = MonoClock::now();
+
+  // One control cycle: zero setpoints, an enable step, the drives answer, the host reads.
+  EnableStatus cycle(std::int32_t position = 0, std::int32_t velocity = 0) {
+    drives.send_velocity(0, 0);
+    const EnableStatus s = drives.enable(now);
+    for (const CanFrame& f : drain(*buses.second)) {
+      left.handle(f, *buses.second);
+      right.handle(f, *buses.second);
+    }
+    left.publish(*buses.second, position, velocity);
+    right.publish(*buses.second, position, velocity);
+    drives.poll(0ms);
+    now += 10ms;
+    return s;
+  }
+};
+
+}  // namespace
+
+TEST(Cia402Drives, ConfiguresPdosAndWalksThePowerStateMachine) {
+  CiaRig rig;
+  EnableStatus s = EnableStatus::in_progress;
+  int cycles = 0;
+  while (s == EnableStatus::in_progress && cycles < 100) {
+    s = rig.cycle();
+    ++cycles;
+  }
+  ASSERT_EQ(s, EnableStatus::enabled) << "after " << cycles << " cycles";
+  for (FakeCia402Drive* d : {&rig.left, &rig.right}) {
+    EXPECT_TRUE(d->operational);
+    EXPECT_EQ(d->obj(0x6060, 0), 3U) << "profile velocity mode";
+    EXPECT_EQ(d->obj(0x1017, 0), 50U) << "heartbeat producer ms";
+    EXPECT_EQ(d->obj(0x1600, 0), 2U);
+    EXPECT_EQ(d->obj(0x1600, 1), 0x60400010U);
+    EXPECT_EQ(d->obj(0x1600, 2), 0x60FF0020U);
+    EXPECT_EQ(d->obj(0x1A00, 1), 0x60410010U);
+    EXPECT_EQ(d->obj(0x1A01, 1), 0x60640020U);
+    EXPECT_EQ(d->obj(0x1A01, 2), 0x606C0020U);
+    EXPECT_EQ(d->obj(0x1800, 5), 10U) << "TPDO event timer ms";
+    // Shutdown → switch on → enable operation, never skipping a step.
+    ASSERT_GE(d->controlwords.size(), 3U);
+    const std::vector<std::uint16_t> tail(d->controlwords.end() - 3, d->controlwords.end());
+    EXPECT_EQ(tail, (std::vector<std::uint16_t>{0x0006, 0x0007, 0x000F}));
+    EXPECT_EQ(d->target_velocity, 0) << "zero while enabling";
+  }
+  EXPECT_EQ(rig.left.obj(0x1400, 1), 0x203U) << "RPDO1 COB-ID re-enabled";
+  EXPECT_EQ(rig.right.obj(0x1801, 1), 0x284U);
+  EXPECT_EQ(rig.drives.power_state(Wheel::left), cia402::PowerState::operation_enabled);
+
+  // Setpoints in drive units: 100π mm/s is one wheel rev/s = 10 motor rev/s = 600 units.
+  rig.drives.send_velocity(100.0 * std::numbers::pi, 100.0 * std::numbers::pi);
+  for (const CanFrame& f : drain(*rig.buses.second)) {
+    rig.left.handle(f, *rig.buses.second);
+    rig.right.handle(f, *rig.buses.second);
+  }
+  EXPECT_EQ(rig.right.target_velocity, 600);
+  EXPECT_EQ(rig.left.target_velocity, -600);
+
+  // Feedback: 40960 position units = 10 motor revs = one wheel rev = 100π mm.
+  rig.cycle(40960, 600);
+  const DrivesFeedback& fb = rig.drives.feedback();
+  EXPECT_NEAR(fb[Wheel::right].position_mm, 100.0 * std::numbers::pi, 1e-9);
+  EXPECT_NEAR(fb[Wheel::right].velocity_mm_s, 100.0 * std::numbers::pi, 1e-9);
+  EXPECT_NEAR(fb[Wheel::left].position_mm, -100.0 * std::numbers::pi, 1e-9);
+  EXPECT_TRUE(fb[Wheel::left].has_heartbeat);
+  EXPECT_EQ(fb[Wheel::left].status, AxisStatus::enabled);
+
+  // A fault in the statusword, then an EMCY.
+  rig.right.statusword = 0x0218;
+  rig.cycle();
+  EXPECT_TRUE(rig.drives.feedback()[Wheel::right].fault);
+  rig.buses.second->try_send(make_frame(0x083, {0x10, 0x23, 0x01, 0, 0, 0, 0, 0}));
+  rig.drives.poll(0ms);
+  EXPECT_TRUE(rig.drives.feedback()[Wheel::left].fault);
+  EXPECT_EQ(rig.drives.feedback()[Wheel::left].fault_code, 0x2310U);
+
+  // Idle: shutdown with zero velocity.
+  drain(*rig.buses.second);
+  rig.drives.idle();
+  const auto frames = drain(*rig.buses.second);
+  ASSERT_EQ(frames.size(), 2U);
+  EXPECT_EQ(to_string(frames[0]), "203#060000000000");
+}
+
+TEST(Cia402Drives, SdoAbortFailsEnable) {
+  CiaRig rig;
+  rig.right.abort_index = 0x6060;  // drive without profile velocity mode
+  EnableStatus s = EnableStatus::in_progress;
+  for (int i = 0; i < 50 && s == EnableStatus::in_progress; ++i) s = rig.cycle();
+  EXPECT_EQ(s, EnableStatus::failed);
+  EXPECT_EQ(rig.drives.abort_code(Wheel::right), 0x06020000U);
+  EXPECT_EQ(rig.drives.abort_code(Wheel::left), 0U);
+}
+
+TEST(Cia402Drives, SilentDriveFailsAfterRetries) {
+  CiaRig rig;
+  rig.left.mute = true;
+  EnableStatus s = EnableStatus::in_progress;
+  int cycles = 0;
+  int sdo_requests = 0;
+  while (s == EnableStatus::in_progress && cycles < 100) {
+    rig.drives.send_velocity(0, 0);
+    s = rig.drives.enable(rig.now);
+    for (const CanFrame& f : drain(*rig.buses.second)) sdo_requests += f.id == 0x603 ? 1 : 0;
+    rig.now += 10ms;
+    ++cycles;
+  }
+  EXPECT_EQ(s, EnableStatus::failed);
+  EXPECT_EQ(sdo_requests, 3) << "first attempt and two retries";
+}
+
+// --- DriveSupervisor -------------------------------------------------------------------------
+
+namespace {
+
+struct SupervisorRig {
+  SupervisorLimits limits;
+  DrivesFeedback fb;
+  MonoTime now = MonoTime{} + 100s;
+  SendStatus last_send = SendStatus::ok;
+  EnableStatus enable = EnableStatus::in_progress;
+
+  SupervisorRig() {
+    limits.odometry_stale_s = 0.03;
+    limits.heartbeat_stale_s = 0.3;
+    limits.max_send_failures = 3;
+    limits.startup_zero_cycles = 2;
+    limits.shutdown_zero_cycles = 2;
+    limits.enable_timeout_s = 1.0;
+  }
+  void fresh() {
+    for (WheelFeedback& w : fb.wheels) {
+      w.has_heartbeat = w.has_odometry = true;
+      w.heartbeat_time = w.odometry_time = now;
+      if (!w.fault) w.status = AxisStatus::enabled;
+    }
+  }
+  SupervisorDecision step(DriveSupervisor& s) {
+    const SupervisorDecision d = s.step({now, &fb, last_send, enable});
+    now += 10ms;
+    return d;
+  }
+  // Drives the supervisor to running.
+  void start(DriveSupervisor& s) {
+    step(s);
+    step(s);
+    enable = EnableStatus::enabled;
+    fresh();
+    const SupervisorDecision d = step(s);
+    ASSERT_EQ(d.mode, SupervisorMode::running);
+  }
+};
+
+}  // namespace
+
+TEST(DriveSupervisor, SendsZeroBeforeEnablingThenRuns) {
+  SupervisorRig rig;
+  DriveSupervisor s(rig.limits);
+  SupervisorDecision d = rig.step(s);
+  EXPECT_EQ(d.mode, SupervisorMode::starting);
+  EXPECT_EQ(d.action, DriveAction::send_zero);
+  EXPECT_FALSE(d.integrate_pose);
+  d = rig.step(s);
+  EXPECT_EQ(d.mode, SupervisorMode::enabling);
+  EXPECT_EQ(d.action, DriveAction::send_zero) << "second start-up zero";
+  d = rig.step(s);
+  EXPECT_EQ(d.action, DriveAction::send_zero_and_enable);
+  rig.enable = EnableStatus::enabled;  // enabled, but no odometry yet: keep enabling
+  d = rig.step(s);
+  EXPECT_EQ(d.action, DriveAction::send_zero_and_enable);
+  rig.fresh();
+  d = rig.step(s);
+  EXPECT_EQ(d.mode, SupervisorMode::running);
+  EXPECT_EQ(d.action, DriveAction::send_setpoints);
+  EXPECT_TRUE(d.integrate_pose);
+  EXPECT_EQ(d.reason, StopReason::none);
+}
+
+TEST(DriveSupervisor, EnableFailureAndTimeoutStop) {
+  {
+    SupervisorRig rig;
+    DriveSupervisor s(rig.limits);
+    rig.step(s);
+    rig.step(s);
+    rig.enable = EnableStatus::failed;
+    const SupervisorDecision d = rig.step(s);
+    EXPECT_EQ(d.mode, SupervisorMode::stopped);
+    EXPECT_EQ(d.reason, StopReason::enable_failed);
+  }
+  SupervisorRig rig;
+  DriveSupervisor s(rig.limits);
+  SupervisorDecision d;
+  for (int i = 0; i < 200 && d.mode != SupervisorMode::stopped; ++i) d = rig.step(s);
+  EXPECT_EQ(d.reason, StopReason::enable_timeout);
+  EXPECT_EQ(d.action, DriveAction::send_zero);
+}
+
+TEST(DriveSupervisor, StaleOdometryStopsAndLatches) {
+  SupervisorRig rig;
+  DriveSupervisor s(rig.limits);
+  rig.start(s);
+  rig.fresh();
+  rig.fb.wheels[1].odometry_time = rig.now - 31ms;
+  SupervisorDecision d = rig.step(s);
+  EXPECT_EQ(d.mode, SupervisorMode::stopped);
+  EXPECT_EQ(d.reason, StopReason::stale_odometry);
+  EXPECT_EQ(d.wheel, 1);
+  EXPECT_EQ(d.action, DriveAction::send_zero);
+  EXPECT_FALSE(d.integrate_pose);
+  rig.fresh();  // feedback recovers: the stop stays
+  d = rig.step(s);
+  EXPECT_EQ(d.mode, SupervisorMode::stopped);
+  EXPECT_EQ(d.action, DriveAction::send_zero);
+  EXPECT_EQ(d.reason, StopReason::stale_odometry);
+}
+
+TEST(DriveSupervisor, EachFailureHasItsReason) {
+  struct Case {
+    const char* name;
+    void (*spoil)(SupervisorRig&);
+    StopReason reason;
+    int wheel;
+  };
+  const Case cases[] = {
+      {"stale heartbeat", [](SupervisorRig& r) { r.fb.wheels[0].heartbeat_time = r.now - 301ms; },
+       StopReason::stale_heartbeat, 0},
+      {"never heard", [](SupervisorRig& r) { r.fb.wheels[1].has_odometry = false; },
+       StopReason::stale_odometry, 1},
+      {"fault", [](SupervisorRig& r) { r.fb.wheels[1].fault = true; }, StopReason::drive_fault, 1},
+      {"disarmed", [](SupervisorRig& r) { r.fb.wheels[0].status = AxisStatus::idle; },
+       StopReason::drive_disarmed, 0},
+      {"bus off", [](SupervisorRig& r) { r.fb.bus.bus_off = true; }, StopReason::bus_off, -1},
+      {"device lost", [](SupervisorRig& r) { r.fb.bus.device_lost = true; },
+       StopReason::device_lost, -1},
+  };
+  for (const Case& c : cases) {
+    SupervisorRig rig;
+    DriveSupervisor s(rig.limits);
+    rig.start(s);
+    rig.fresh();
+    c.spoil(rig);
+    const SupervisorDecision d = rig.step(s);
+    EXPECT_EQ(d.mode, SupervisorMode::stopped) << c.name;
+    EXPECT_EQ(d.reason, c.reason) << c.name << ": " << to_string(d.reason);
+    EXPECT_EQ(d.wheel, c.wheel) << c.name;
+    EXPECT_EQ(d.action, DriveAction::send_zero) << c.name;
+  }
+}
+
+TEST(DriveSupervisor, RepeatedSendFailuresStopButOneDoesNot) {
+  SupervisorRig rig;
+  DriveSupervisor s(rig.limits);
+  rig.start(s);
+  rig.last_send = SendStatus::would_block;
+  rig.fresh();
+  EXPECT_EQ(rig.step(s).mode, SupervisorMode::running);
+  rig.last_send = SendStatus::ok;
+  rig.fresh();
+  EXPECT_EQ(rig.step(s).mode, SupervisorMode::running);
+  EXPECT_EQ(s.consecutive_send_failures(), 0);
+  rig.last_send = SendStatus::would_block;
+  SupervisorDecision d;
+  for (int i = 0; i < 3; ++i) {
+    rig.fresh();
+    d = rig.step(s);
+  }
+  EXPECT_EQ(d.mode, SupervisorMode::stopped);
+  EXPECT_EQ(d.reason, StopReason::send_failures);
+}
+
+TEST(DriveSupervisor, FaultDuringStartupStops) {
+  SupervisorRig rig;
+  DriveSupervisor s(rig.limits);
+  rig.fb.wheels[0].fault = true;
+  const SupervisorDecision d = rig.step(s);
+  EXPECT_EQ(d.mode, SupervisorMode::stopped);
+  EXPECT_EQ(d.reason, StopReason::drive_fault);
+}
+
+TEST(DriveSupervisor, ShutdownSendsZeroTwiceThenIdles) {
+  for (bool from_stop : {false, true}) {
+    SupervisorRig rig;
+    DriveSupervisor s(rig.limits);
+    rig.start(s);
+    if (from_stop) {
+      rig.fb.bus.bus_off = true;
+      ASSERT_EQ(rig.step(s).mode, SupervisorMode::stopped);
+    }
+    s.request_shutdown();
+    rig.fresh();
+    SupervisorDecision d = rig.step(s);
+    EXPECT_EQ(d.mode, SupervisorMode::shutting_down);
+    EXPECT_EQ(d.action, DriveAction::send_zero);
+    EXPECT_FALSE(d.integrate_pose);
+    EXPECT_EQ(d.reason, from_stop ? StopReason::bus_off : StopReason::shutdown)
+        << "the first reason is kept";
+    EXPECT_EQ(rig.step(s).action, DriveAction::send_zero);
+    d = rig.step(s);
+    EXPECT_EQ(d.action, DriveAction::idle);
+    EXPECT_EQ(d.mode, SupervisorMode::done);
+    EXPECT_EQ(rig.step(s).action, DriveAction::nothing);
+  }
+}
+
+TEST(DriveSupervisor, ShutdownDuringStartupStillZeroesFirst) {
+  SupervisorRig rig;
+  DriveSupervisor s(rig.limits);
+  s.request_shutdown();
+  EXPECT_EQ(rig.step(s).action, DriveAction::send_zero);
+  EXPECT_EQ(rig.step(s).action, DriveAction::send_zero);
+  EXPECT_EQ(rig.step(s).action, DriveAction::idle);
+}

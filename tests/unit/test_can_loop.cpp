@@ -1,0 +1,261 @@
+// The CAN safety stack end to end without the controller: OdriveDrives + DriveSupervisor on one
+// side, two simulated ODrive axes (with their command watchdog) on the other, over UDP on
+// 127.0.0.1 and SLCAN over a pty, with frame loss, a silent drive side and a dead host.
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+
+#include "free_port.hpp"
+#include "nav/can/cannelloni.hpp"
+#include "nav/can/lossy_bus.hpp"
+#include "nav/can/odrive.hpp"
+#include "nav/can/odrive_sim.hpp"
+#include "nav/can/slcan.hpp"
+#include "nav/can/supervisor.hpp"
+
+using namespace nav::can;
+using namespace std::chrono_literals;
+
+namespace {
+
+const char* kYaml = R"(format: tablenav-drives/1
+protocol: odrive
+wheel: {diameter_mm: 80}
+left: {node: 0, sign: -1}
+right: {node: 1}
+odrive: {encoder_period_s: 0.01, heartbeat_period_s: 0.05}
+safety: {stale_periods: 3}
+)";
+
+constexpr Duration kCycle = 20ms;
+
+struct Loop {
+  Bus& host_bus;
+  Bus& sim_bus;
+  DriveConfig config;
+  odrive::OdriveDrives drives;
+  DriveSupervisor supervisor;
+  std::array<odrive::SimulatedAxis, 2> axes;
+  std::array<double, 2> pos_rev{0, 0};
+  double cmd_mm_s = 0.0;  // what the "controller" asks for, both wheels
+  SendStatus last_send = SendStatus::ok;
+  EnableStatus last_enable = EnableStatus::in_progress;
+  SupervisorDecision decision;
+  int cycles = 0;
+  bool host_alive = true;
+  MonoTime last_host_send{};
+  RxBatch sim_batch;
+  MonoTime last_physics = MonoClock::now();
+
+  Loop(Bus& host, Bus& sim, const DriveConfig& c)
+      : host_bus(host),
+        sim_bus(sim),
+        config(c),
+        drives(host, c),
+        supervisor(supervisor_limits(c)),
+        axes{odrive::SimulatedAxis({0, 0.05, 0.01, 0.1}),
+             odrive::SimulatedAxis({1, 0.05, 0.01, 0.1})} {}
+
+  void sim_step() {
+    sim_bus.poll(0ms, sim_batch);
+    const MonoTime now = MonoClock::now();
+    for (std::size_t i = 0; i < sim_batch.frame_count; ++i) {
+      for (auto& a : axes) a.handle(sim_batch.frames[i], now, sim_bus);
+    }
+    const double dt = seconds(now - last_physics);
+    last_physics = now;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double v = axes[i].velocity_setpoint_rev_s();  // an ideal motor
+      pos_rev[i] += v * dt;
+      axes[i].set_measured(pos_rev[i], v);
+      axes[i].update(now, sim_bus);
+    }
+  }
+
+  void host_cycle(MonoTime now) {
+    decision = supervisor.step({now, &drives.feedback(), last_send, last_enable});
+    ++cycles;
+    switch (decision.action) {
+      case DriveAction::send_zero:
+        last_send = drives.send_velocity(0, 0);
+        break;
+      case DriveAction::send_zero_and_enable:
+        last_send = drives.send_velocity(0, 0);
+        last_enable = drives.enable(now);
+        break;
+      case DriveAction::send_setpoints:
+        last_send = drives.send_velocity(cmd_mm_s, cmd_mm_s);
+        break;
+      case DriveAction::idle:
+        last_send = drives.idle();
+        break;
+      case DriveAction::nothing:
+        break;
+    }
+    last_host_send = now;
+  }
+
+  // Runs both sides for `duration` or until `until` holds.
+  void run(
+      Duration duration, const std::function<bool()>& until = [] { return false; }) {
+    const MonoTime end = MonoClock::now() + duration;
+    MonoTime next_cycle = MonoClock::now();
+    while (MonoClock::now() < end && !until()) {
+      sim_step();
+      if (host_alive) {
+        drives.poll(1ms);
+        const MonoTime now = MonoClock::now();
+        if (now >= next_cycle) {
+          host_cycle(now);
+          next_cycle += kCycle;
+        }
+      } else {
+        RxBatch sink;
+        host_bus.poll(1ms, sink);  // a dead process reads nothing; keep the loop paced
+      }
+    }
+  }
+
+  void start() {
+    run(2s, [&] {
+      return decision.mode == SupervisorMode::running || decision.mode == SupervisorMode::stopped;
+    });
+    ASSERT_EQ(decision.mode, SupervisorMode::running) << to_string(decision.reason);
+  }
+};
+
+DriveConfig config() { return load_drive_config_string(kYaml, "drives.yaml"); }
+
+void drive_and_shut_down(Loop& loop) {
+  loop.start();
+  loop.cmd_mm_s = 100.0;
+  const double start_mm = loop.drives.feedback()[Wheel::right].position_mm;
+  loop.run(400ms);
+  EXPECT_EQ(loop.decision.mode, SupervisorMode::running) << to_string(loop.decision.reason);
+  const double travelled = loop.drives.feedback()[Wheel::right].position_mm - start_mm;
+  EXPECT_NEAR(travelled, 40.0, 12.0);  // 100 mm/s for 0.4 s
+  // The left motor turns the other way for "forward" but reports forward travel.
+  EXPECT_NEAR(loop.drives.feedback()[Wheel::left].velocity_mm_s, 100.0, 1e-3);
+  EXPECT_LT(loop.pos_rev[0], 0.0);
+  loop.supervisor.request_shutdown();
+  loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::done; });
+  ASSERT_EQ(loop.decision.mode, SupervisorMode::done);
+  loop.run(50ms);
+  for (const auto& a : loop.axes) EXPECT_EQ(a.state(), odrive::AxisState::idle);
+  for (const auto& a : loop.axes) EXPECT_EQ(a.axis_error(), 0U) << "idled, not watchdogged";
+}
+
+struct UdpPair {
+  std::unique_ptr<Bus> host;
+  std::unique_ptr<Bus> sim;
+  UdpPair() {
+    UdpOptions h, s;
+    h.remote_port = nav::test::free_udp_port();
+    h.local_port = nav::test::free_udp_port();
+    s.remote_port = h.local_port;
+    s.local_port = h.remote_port;
+    host = open_udp(h);
+    sim = open_udp(s);
+  }
+};
+
+}  // namespace
+
+TEST(CanLoop, UdpStartDriveAndShutDown) {
+  UdpPair udp;
+  Loop loop(*udp.host, *udp.sim, config());
+  drive_and_shut_down(loop);
+}
+
+TEST(CanLoop, SlcanOverAPtyStartDriveAndShutDown) {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  SlcanOptions host_options;
+  host_options.tty = ::ptsname(master);
+  auto host = open_slcan(host_options);
+  // The simulated adapter end: SLCAN lines both ways; the host's C/S/O set-up lines are
+  // "unknown replies" to it and are only counted.
+  SlcanOptions sim_options;
+  sim_options.configure_adapter = false;
+  auto sim = make_slcan_on_fd(master, sim_options);
+  Loop loop(*host, *sim, config());
+  drive_and_shut_down(loop);
+}
+
+TEST(CanLoop, TenPercentFrameLossStillRunsSafely) {
+  UdpPair udp;
+  LossyBus host(*udp.host, {.drop_sent = 0.1, .drop_received = 0.1, .seed = 7});
+  DriveConfig c = config();
+  c.safety.stale_periods = 6;  // tolerate a few lost encoder frames in a row
+  Loop loop(host, *udp.sim, c);
+  loop.start();
+  loop.cmd_mm_s = 150.0;
+  loop.run(600ms);
+  EXPECT_GT(host.dropped(), 20U);
+  // Either it kept running, or it stopped for a staleness reason with zero commanded; never
+  // anything unsafe.
+  if (loop.decision.mode != SupervisorMode::running) {
+    EXPECT_EQ(loop.decision.mode, SupervisorMode::stopped);
+    EXPECT_EQ(loop.decision.action, DriveAction::send_zero);
+  }
+  EXPECT_EQ(loop.decision.mode, SupervisorMode::running) << to_string(loop.decision.reason);
+  loop.supervisor.request_shutdown();
+  loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::done; });
+  EXPECT_EQ(loop.decision.mode, SupervisorMode::done);
+}
+
+TEST(CanLoop, DeadHostMakesTheDrivesStopWithinTheirWatchdog) {
+  UdpPair udp;
+  Loop loop(*udp.host, *udp.sim, config());
+  loop.start();
+  loop.cmd_mm_s = 200.0;
+  loop.run(100ms);
+  ASSERT_GT(loop.axes[1].velocity_setpoint_rev_s(), 0.0);
+  loop.host_alive = false;  // SIGKILL: nothing more is sent
+  const MonoTime killed = loop.last_host_send;
+  loop.run(1s, [&] {
+    return loop.axes[0].velocity_setpoint_rev_s() == 0.0 &&
+           loop.axes[1].velocity_setpoint_rev_s() == 0.0;
+  });
+  const double stopped_after_s = seconds(MonoClock::now() - killed);
+  EXPECT_EQ(loop.axes[1].state(), odrive::AxisState::idle);
+  EXPECT_EQ(loop.axes[1].axis_error(), odrive::kErrorWatchdogTimerExpired);
+  EXPECT_LE(stopped_after_s, 0.1 + 0.02) << "watchdog 0.1 s";
+}
+
+TEST(CanLoop, SilentDrivesMakeTheHostCommandZeroWithinThreeCycles) {
+  UdpPair udp;
+  Loop loop(*udp.host, *udp.sim, config());
+  loop.start();
+  loop.cmd_mm_s = 200.0;
+  loop.run(100ms);
+  ASSERT_EQ(loop.decision.mode, SupervisorMode::running);
+  for (auto& a : loop.axes) a.silent = true;  // nav-sim stopped
+  const int at = loop.cycles;
+  loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::stopped; });
+  ASSERT_EQ(loop.decision.mode, SupervisorMode::stopped);
+  EXPECT_EQ(loop.decision.reason, StopReason::stale_odometry);
+  EXPECT_LE(loop.cycles - at, 3);
+  EXPECT_EQ(loop.decision.action, DriveAction::send_zero);
+  loop.run(60ms);  // the zero setpoints reach the (silent but listening) drives
+  for (const auto& a : loop.axes) EXPECT_EQ(a.velocity_setpoint_rev_s(), 0.0);
+}
+
+TEST(CanLoop, DriveFaultStopsTheHost) {
+  UdpPair udp;
+  Loop loop(*udp.host, *udp.sim, config());
+  loop.start();
+  loop.axes[0].raise_error(0x40);  // motor failed
+  loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::stopped; });
+  EXPECT_EQ(loop.decision.reason, StopReason::drive_fault);
+  EXPECT_EQ(loop.decision.wheel, 0);
+  EXPECT_EQ(loop.drives.feedback()[Wheel::left].fault_code, 0x40U);
+}
