@@ -30,6 +30,7 @@ endif()
 
 add_subdirectory(libs/core)
 add_subdirectory(libs/geometry)
+add_subdirectory(libs/yamlio)
 add_subdirectory(libs/map)
 add_subdirectory(libs/planning)
 add_subdirectory(libs/collision)

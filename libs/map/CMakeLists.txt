@@ -11,5 +11,5 @@ nav_library(map
 nav_library(map_offline
   SOURCES src/load.cpp src/build.cpp
   DEPS nav::map
-  PRIVATE_DEPS nav::geometry_exact yaml-cpp)
+  PRIVATE_DEPS nav::geometry_exact nav::yamlio yaml-cpp)
 target_compile_definitions(nav_map_offline PRIVATE NAV_VERSION="${PROJECT_VERSION}")

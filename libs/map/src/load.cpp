@@ -12,6 +12,7 @@
 
 #include "nav/geometry/exact.hpp"
 #include "nav/geometry/polygon.hpp"
+#include "nav/yamlio/reader.hpp"
 
 namespace nav::map {
 namespace {
@@ -35,209 +36,53 @@ std::string fmt_point(Vec2 p) {
   return s.str();
 }
 
-std::string join(std::initializer_list<const char*> keys) {
-  std::string out;
-  for (const char* k : keys) {
-    if (!out.empty()) out += ", ";
-    out += k;
+using yamlio::Reader;
+
+// A simple polygon, validated and returned counter-clockwise.
+Polygon read_polygon(const Reader& r, const YAML::Node& node, const std::string& what,
+                     const YAML::Node* owner) {
+  if (!node.IsSequence()) {
+    r.fail(r.at(node, owner), what + " must be a list of points [[x_mm, y_mm], ...]");
   }
-  return out;
-}
-
-// Reads one YAML document with locations. Every check throws nav::Error at the offending node.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  SourceLocation at(const YAML::Node& node, const YAML::Node* fallback = nullptr) const {
-    YAML::Mark m = node.Mark();
-    if ((m.line < 0 || node.IsNull()) && fallback != nullptr) m = fallback->Mark();
-    if (m.line < 0) return {file_, 1, 1};
-    return {file_, m.line + 1, m.column + 1};
-  }
-
-  [[noreturn]] void fail(const SourceLocation& where, const std::string& message) const {
-    throw Error(where, message);
-  }
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
-    fail(at(node), message);
-  }
-
-  // The key node and value node of a mapping entry, so messages can point at either.
-  struct Entry {
-    YAML::Node key;
-    YAML::Node value;
-  };
-
-  // Checks that `node` is a mapping with only `allowed` keys, none twice, and returns its
-  // entries in file order.
-  std::vector<Entry> mapping(const YAML::Node& node, const std::string& what,
-                             std::initializer_list<const char*> allowed, const YAML::Node* owner) {
-    if (!node.IsMap()) {
-      fail(at(node, owner), what + " must be a mapping with keys " + join(allowed));
-    }
-    std::vector<Entry> out;
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node key = it->first;
-      if (!key.IsScalar()) fail(key, what + " has a key that is not a plain name");
-      const std::string& name = key.Scalar();
-      bool known = allowed.size() == 0;
-      for (const char* a : allowed) known = known || name == a;
-      if (!known) {
-        fail(key, "unknown key '" + name + "' in " + what + ": expected one of " + join(allowed));
-      }
-      for (const Entry& e : out) {
-        if (e.key.Scalar() == name) {
-          fail(key, "duplicate key '" + name + "' in " + what + " (first at line " +
-                        std::to_string(e.key.Mark().line + 1) + ")");
-        }
-      }
-      out.push_back({key, it->second});
-    }
-    return out;
-  }
-
-  // Same, for mappings whose keys are free names (robot shapes, goals).
-  std::vector<Entry> named_mapping(const YAML::Node& node, const std::string& what,
-                                   const YAML::Node* owner) {
-    return mapping(node, what, {}, owner);
-  }
-
-  static const Entry* find(const std::vector<Entry>& entries, const char* key) {
-    for (const Entry& e : entries) {
-      if (e.key.Scalar() == key) return &e;
-    }
-    return nullptr;
-  }
-
-  const Entry& require(const std::vector<Entry>& entries, const char* key, const std::string& what,
-                       const YAML::Node& owner, const std::string& expected) const {
-    const Entry* e = find(entries, key);
-    if (e == nullptr) fail(owner, what + " is missing key '" + key + "': expected " + expected);
-    return *e;
-  }
-
-  double number(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
-    if (!node.IsScalar()) fail(at(node, owner), what + " must be a number");
-    const std::string& text = node.Scalar();
-    if (node.Tag() == "!") fail(node, what + " must be a number, got the string \"" + text + "\"");
-    std::string lowered;
-    for (char c : text) lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    for (const char* special : {".nan", "nan", ".inf", "+.inf", "-.inf", "inf", "+inf", "-inf",
-                                "infinity", "-infinity"}) {
-      if (lowered == special) {
-        fail(node, what + " must be a finite number, got '" + text + "'");
-      }
-    }
-    const char* first = text.data();
-    const char* last = text.data() + text.size();
-    if (first != last && *first == '+') ++first;
-    double value = 0.0;
-    const auto [ptr, ec] = std::from_chars(first, last, value);
-    if (ec == std::errc::result_out_of_range) {
-      fail(node, what + " is out of range: '" + text + "' does not fit a double");
-    }
-    if (ec != std::errc() || ptr != last || first == last) {
-      fail(node, what + " must be a number, got '" + text + "'");
-    }
-    if (!std::isfinite(value)) fail(node, what + " must be a finite number, got '" + text + "'");
-    return value;
-  }
-
-  double positive(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
-    const double v = number(node, what, owner);
-    if (!(v > 0.0)) fail(node, what + " must be positive, got " + text_of(node));
-    return v;
-  }
-
-  int integer(const YAML::Node& node, const std::string& what, int min, int max) const {
-    if (!node.IsScalar() || node.Tag() == "!") fail(node, what + " must be a whole number");
-    const std::string& text = node.Scalar();
-    int value = 0;
-    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || ptr != text.data() + text.size()) {
-      fail(node, what + " must be a whole number, got '" + text + "'");
-    }
-    if (value < min || value > max) {
-      fail(node, what + " must be between " + std::to_string(min) + " and " + std::to_string(max) +
-                     ", got " + text);
-    }
-    return value;
-  }
-
-  std::string string(const YAML::Node& node, const std::string& what,
-                     const YAML::Node* owner) const {
-    if (!node.IsScalar() || node.Scalar().empty()) fail(at(node, owner), what + " must be a name");
-    return node.Scalar();
-  }
-
-  std::vector<double> numbers(const YAML::Node& node, std::size_t count, const std::string& what,
-                              const std::string& form, const YAML::Node* owner) const {
-    if (!node.IsSequence() || node.size() != count) {
-      fail(at(node, owner), what + " must be " + form);
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < count; ++i) out.push_back(number(node[i], what, &node));
-    return out;
-  }
-
-  Vec2 point(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
-    const auto v = numbers(node, 2, what, "a point [x_mm, y_mm]", owner);
-    return {v[0], v[1]};
-  }
-
-  // A simple polygon, validated and returned counter-clockwise.
-  Polygon polygon(const YAML::Node& node, const std::string& what, const YAML::Node* owner) const {
-    if (!node.IsSequence()) {
-      fail(at(node, owner), what + " must be a list of points [[x_mm, y_mm], ...]");
-    }
-    if (node.size() < 3) {
-      fail(node,
+  if (node.size() < 3) {
+    r.fail(node,
            what + " has " + std::to_string(node.size()) + " vertices: a polygon needs at least 3");
-    }
-    Polygon p;
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      const Vec2 v = point(node[i], what + " vertex " + std::to_string(i + 1), &node);
-      for (std::size_t j = 0; j < p.size(); ++j) {
-        if (p[j] == v) {
-          fail(node[i], what + " vertex " + std::to_string(i + 1) + " repeats vertex " +
+  }
+  Polygon p;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const Vec2 v = r.point(node[i], what + " vertex " + std::to_string(i + 1), &node);
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (p[j] == v) {
+        r.fail(node[i], what + " vertex " + std::to_string(i + 1) + " repeats vertex " +
                             std::to_string(j + 1) + " " + fmt_point(v) +
                             ": a simple polygon visits each point once");
-        }
       }
-      p.push_back(v);
     }
-    if (geometry::exact::all_collinear(p)) {
-      fail(node, what + " has zero area: all its " + std::to_string(p.size()) +
+    p.push_back(v);
+  }
+  if (geometry::exact::all_collinear(p)) {
+    r.fail(node, what + " has zero area: all its " + std::to_string(p.size()) +
                      " vertices lie on one line");
+  }
+  if (!geometry::exact::is_simple(p)) {
+    std::string detail;
+    if (const auto edges = geometry::exact::first_edge_contact(p)) {
+      const auto edge_name = [&](int e) {
+        return "edge " + std::to_string(e + 1) + "-" + std::to_string((e + 1) % p.size() + 1);
+      };
+      detail = ": " + edge_name(edges->first) + " meets " + edge_name(edges->second);
     }
-    if (!geometry::exact::is_simple(p)) {
-      std::string detail;
-      if (const auto edges = geometry::exact::first_edge_contact(p)) {
-        const auto edge_name = [&](int e) {
-          return "edge " + std::to_string(e + 1) + "-" + std::to_string((e + 1) % p.size() + 1);
-        };
-        detail = ": " + edge_name(edges->first) + " meets " + edge_name(edges->second);
-      }
-      fail(node, what + " is self-intersecting" + detail +
+    r.fail(node, what + " is self-intersecting" + detail +
                      " (vertices are numbered from 1); expected a simple polygon");
-    }
-    const double a = geometry::area(p);
-    if (a < kMinPolygonArea_mm2) {
-      fail(node, what + " has an area of " + fmt_number(a) + " mm^2: expected at least " +
+  }
+  const double a = geometry::area(p);
+  if (a < kMinPolygonArea_mm2) {
+    r.fail(node, what + " has an area of " + fmt_number(a) + " mm^2: expected at least " +
                      fmt_number(kMinPolygonArea_mm2) + " mm^2 (a degenerate sliver)");
-    }
-    geometry::make_counter_clockwise(p);
-    return p;
   }
-
-  static std::string text_of(const YAML::Node& node) {
-    return node.IsScalar() ? node.Scalar() : std::string("?");
-  }
-
- private:
-  std::string file_;
-};
+  geometry::make_counter_clockwise(p);
+  return p;
+}
 
 Table read_table(Reader& r, const Reader::Entry& e) {
   const auto entries = r.mapping(e.value, "table", {"width_mm", "height_mm"}, &e.key);
@@ -269,11 +114,11 @@ Robot read_robot(Reader& r, const Reader::Entry& e) {
 
   const Reader::Entry& shapes =
       r.require(entries, "shapes", "robot", e.key, "a mapping of shape names to polygons");
-  for (const Reader::Entry& s : r.named_mapping(shapes.value, "robot.shapes", &shapes.key)) {
+  for (const Reader::Entry& s : r.mapping(shapes.value, "robot.shapes", {}, &shapes.key)) {
     RobotShape shape;
     shape.name = s.key.Scalar();
     const std::string what = "robot shape '" + shape.name + "'";
-    shape.polygon = r.polygon(s.value, what, &s.key);
+    shape.polygon = read_polygon(r, s.value, what, &s.key);
     if (geometry::locate(shape.polygon, {0.0, 0.0}) == geometry::Side::outside) {
       r.fail(s.value, what +
                           " does not contain the fulcrum (0, 0): the robot frame's origin is the "
@@ -311,7 +156,7 @@ Obstacle read_obstacle(Reader& r, const YAML::Node& node, std::size_t index, con
     r.fail(node, named + " must have exactly one of 'polygon' or 'circle'");
   }
   if (polygon != nullptr) {
-    o.polygon = r.polygon(polygon->value, named + " polygon", &polygon->key);
+    o.polygon = read_polygon(r, polygon->value, named + " polygon", &polygon->key);
     for (std::size_t i = 0; i < o.polygon.size(); ++i) {
       if (!inside_table(table, o.polygon[i])) {
         r.fail(polygon->value, named + " reaches outside the table: vertex " +
@@ -349,7 +194,7 @@ Obstacle read_obstacle(Reader& r, const YAML::Node& node, std::size_t index, con
 
 std::vector<Goal> read_goals(Reader& r, const Reader::Entry& e, const Map& m) {
   std::vector<Goal> goals;
-  for (const Reader::Entry& g : r.named_mapping(e.value, "goals", &e.key)) {
+  for (const Reader::Entry& g : r.mapping(e.value, "goals", {}, &e.key)) {
     Goal goal;
     goal.name = g.key.Scalar();
     const std::string what = "goal '" + goal.name + "'";
@@ -420,14 +265,7 @@ Map read_map(Reader& r, const YAML::Node& root) {
 
 Map load_map_string(const std::string& yaml_text, const std::string& file_name) {
   Reader reader(file_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    reader.fail(
-        SourceLocation{file_name, std::max(1, e.mark.line + 1), std::max(1, e.mark.column + 1)},
-        "not valid YAML (" + e.msg + ")");
-  }
+  const YAML::Node root = yamlio::parse(yaml_text, file_name);
   try {
     return read_map(reader, root);
   } catch (const YAML::Exception& e) {
@@ -439,13 +277,7 @@ Map load_map_string(const std::string& yaml_text, const std::string& file_name) 
 }
 
 Map load_map_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error(SourceLocation{path, 0, 0}, std::string("cannot open: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(SourceLocation{path, 0, 0}, "cannot read the file");
-  return load_map_string(text.str(), path);
+  return load_map_string(yamlio::read_file(path), path);
 }
 
 }  // namespace nav::map
