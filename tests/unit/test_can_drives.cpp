@@ -7,11 +7,13 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "nav/can/cia402.hpp"
 #include "nav/can/drive_config.hpp"
 #include "nav/can/loopback.hpp"
+#include "nav/can/mapped.hpp"
 #include "nav/can/odrive.hpp"
 #include "nav/can/supervisor.hpp"
 #include "nav/core/error.hpp"
@@ -81,8 +83,9 @@ TEST(DriveConfig, ErrorsPointAtTheNode) {
             "tablenav-drives/1");
   EXPECT_EQ(load_error("format: tablenav-drives/2\n"),
             "drives.yaml:1:9: error: format must be tablenav-drives/1");
-  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: canopen\n"),
-            "drives.yaml:2:11: error: protocol must be one of odrive, cia402, got 'canopen'");
+  EXPECT_EQ(
+      load_error("format: tablenav-drives/1\nprotocol: canopen\n"),
+      "drives.yaml:2:11: error: protocol must be one of odrive, cia402, mapped, got 'canopen'");
   EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: -3}\n"),
             "drives.yaml:3:22: error: wheel.diameter_mm must be positive, got -3");
   EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: 80}\n"
@@ -596,4 +599,155 @@ TEST(DriveSupervisor, ShutdownDuringStartupStillZeroesFirst) {
   EXPECT_EQ(rig.step(s).action, DriveAction::send_zero);
   EXPECT_EQ(rig.step(s).action, DriveAction::send_zero);
   EXPECT_EQ(rig.step(s).action, DriveAction::idle);
+}
+
+// --- YAML-described (mapped) drives ----------------------------------------------------------
+
+namespace {
+
+const char* kMappedYaml = R"(format: tablenav-drives/1
+protocol: mapped
+left: {sign: -1}
+mapped:
+  left:
+    setpoint: {id: 0x300, dlc: 4, offset_bits: 0, bits: 16, type: signed, scale: 0.5}
+    velocity: {id: 0x310, offset_bits: 0, bits: 16, type: signed, scale: 0.5, period_s: 0.01}
+    position: {id: 0x310, offset_bits: 16, bits: 32, type: signed, endian: big, scale: 0.1}
+    fault: {id: 0x310, offset_bits: 48, bits: 8, type: unsigned}
+  right:
+    setpoint: {id: 0x300, dlc: 4, offset_bits: 16, bits: 16, type: signed, scale: 0.5}
+    velocity: {id: 0x311, offset_bits: 0, bits: 32, type: float32, period_s: 0.02,
+               stale_after_s: 0.05}
+    heartbeat: {id: 0x18FF0001, period_s: 0.1}
+)";
+
+}  // namespace
+
+TEST(MappedSignals, ExtractAndEncodeBitFields) {
+  SignalSpec s;
+  s.present = true;
+  s.id = 0x123;
+  s.offset_bits = 4;
+  s.bits = 12;
+  s.type = SignalType::signed_int;
+  s.scale = 2.0;
+  CanFrame f = make_frame(0x123, {0x0F, 0, 0, 0, 0, 0, 0, 0xFF});
+  mapped::encode(f, s, -10.0);  // raw -5 = 0xFFB in 12 bits
+  EXPECT_EQ(to_string(f), "123#BFFF0000000000FF") << "low nibble and other bytes kept";
+  double v = 0;
+  ASSERT_TRUE(mapped::decode(f, s, v));
+  EXPECT_EQ(v, -10.0);
+  mapped::encode(f, s, 1e9);  // saturates at 2047
+  ASSERT_TRUE(mapped::extract(f, s, v));
+  EXPECT_EQ(v, 2047.0);
+  s.type = SignalType::unsigned_int;
+  mapped::encode(f, s, -4.0);  // unsigned saturates at 0
+  ASSERT_TRUE(mapped::extract(f, s, v));
+  EXPECT_EQ(v, 0.0);
+
+  SignalSpec be;
+  be.id = 0x123;
+  be.offset_bits = 16;
+  be.bits = 32;
+  be.big_endian = true;
+  be.type = SignalType::signed_int;
+  CanFrame g = make_frame(0x123, {0, 0, 0, 0, 0, 0, 0, 0});
+  mapped::encode(g, be, -2.0);
+  EXPECT_EQ(to_string(g), "123#0000FFFFFFFE0000");
+  SignalSpec fl = be;
+  fl.type = SignalType::float32;
+  fl.big_endian = false;
+  fl.offset_bits = 0;
+  mapped::encode(g, fl, 2.5);
+  EXPECT_EQ(to_string(g), "123#00002040FFFE0000");
+  ASSERT_TRUE(mapped::decode(g, fl, v));
+  EXPECT_EQ(v, 2.5);
+  EXPECT_FALSE(mapped::decode(make_frame(0x124, {0, 0, 0, 0}), fl, v)) << "other id";
+  EXPECT_FALSE(mapped::decode(make_frame(0x123, {0, 0}), fl, v)) << "too short";
+
+  std::mt19937 rng(3);
+  for (int i = 0; i < 2000; ++i) {
+    SignalSpec r;
+    r.id = 0x10;
+    r.type = static_cast<SignalType>(rng() % 2);
+    r.bits = 1 + static_cast<int>(rng() % 32);
+    r.offset_bits = static_cast<int>(rng() % static_cast<unsigned>(65 - r.bits));
+    const double lo = r.type == SignalType::signed_int ? -std::ldexp(1.0, r.bits - 1) : 0.0;
+    const double span = std::ldexp(1.0, r.bits) - 1.0;
+    const double raw = std::floor(lo + span * std::uniform_real_distribution<double>(0, 1)(rng));
+    CanFrame h = make_frame(0x10, {1, 2, 3, 4, 5, 6, 7, 8});
+    mapped::encode(h, r, raw);
+    ASSERT_TRUE(mapped::extract(h, r, v));
+    ASSERT_EQ(v, raw) << r.bits << " bits at " << r.offset_bits;
+  }
+}
+
+TEST(MappedDrives, SharedSetpointFrameFeedbackAndLimits) {
+  const DriveConfig c = load_drive_config_string(kMappedYaml, "mapped.yaml");
+  EXPECT_EQ(c.protocol, DriveProtocolKind::mapped);
+  EXPECT_TRUE(c.mapped.wheels[1].heartbeat.extended);
+  const SupervisorLimits l = supervisor_limits(c);
+  EXPECT_NEAR(l.odometry_stale_s, 0.05, 1e-12) << "max(3 × 0.01, explicit 0.05)";
+  EXPECT_NEAR(l.heartbeat_stale_s, 0.3, 1e-12) << "right heartbeat 3 × 0.1";
+
+  auto [host, drive] = make_loopback_pair();
+  mapped::MappedDrives drives(*host, c);
+  ASSERT_EQ(drives.send_velocity(100.0, 100.0), SendStatus::ok);
+  auto frames = drain(*drive);
+  ASSERT_EQ(frames.size(), 1U) << "both setpoints in one frame";
+  // left mirrored: -100 / 0.5 = -200 = 0xFF38; right 200 = 0x00C8.
+  EXPECT_EQ(to_string(frames[0]), "300#38FFC800");
+  EXPECT_EQ(drives.enable(MonoClock::now()), EnableStatus::in_progress);
+
+  drive->try_send(make_frame(0x310, {0x38, 0xFF, 0x00, 0x00, 0x03, 0xE8, 0x00, 0x00}));
+  CanFrame right_vel = make_frame(0x311, {0, 0, 0, 0});
+  SignalSpec fl = c.mapped.wheels[1].velocity;
+  mapped::encode(right_vel, fl, 123.5);
+  drive->try_send(right_vel);
+  drive->try_send(make_frame(0x18FF0001, {}, true));
+  drives.poll(50ms);
+  const DrivesFeedback& fb = drives.feedback();
+  EXPECT_EQ(fb[Wheel::left].velocity_mm_s, 100.0);
+  EXPECT_NEAR(fb[Wheel::left].position_mm, -100.0, 1e-9);  // 1000 × 0.1, mirrored
+  EXPECT_TRUE(fb[Wheel::left].has_heartbeat) << "feedback frames are the heartbeat";
+  EXPECT_EQ(fb[Wheel::right].velocity_mm_s, 123.5);
+  EXPECT_TRUE(fb[Wheel::right].has_heartbeat);
+  EXPECT_EQ(drives.enable(MonoClock::now()), EnableStatus::enabled);
+  EXPECT_EQ(fb[Wheel::right].status, AxisStatus::enabled);
+
+  drive->try_send(make_frame(0x310, {0, 0, 0, 0, 0, 0, 0x07, 0}));
+  drives.poll(50ms);
+  EXPECT_TRUE(drives.feedback()[Wheel::left].fault);
+  EXPECT_EQ(drives.feedback()[Wheel::left].fault_code, 7U);
+  EXPECT_EQ(drives.enable(MonoClock::now()), EnableStatus::failed);
+  drain(*drive);
+  drives.idle();
+  EXPECT_EQ(to_string(drain(*drive)[0]), "300#00000000");
+}
+
+TEST(MappedDrives, ConfigErrors) {
+  const std::string head = "format: tablenav-drives/1\nprotocol: mapped\nmapped:\n  left:\n";
+  const std::string right =
+      "  right:\n    setpoint: {id: 0x301}\n    velocity: {id: 0x311, period_s: 0.01}\n";
+  EXPECT_EQ(load_error(head + "    setpoint: {id: 0x300}\n    velocity: {id: 0x310}\n" + right),
+            "drives.yaml:6:15: error: mapped.left.velocity needs period_s (how often the drive "
+            "sends it)");
+  EXPECT_EQ(load_error(head + "    setpoint: {id: 0x300, dlc: 2, offset_bits: 8}\n" + right),
+            "drives.yaml:5:15: error: mapped.left.setpoint: bits 8..23 do not fit in dlc 2");
+  EXPECT_EQ(load_error(head + "    setpoint: {id: 0x300, endian: big, bits: 12}\n" + right),
+            "drives.yaml:5:15: error: mapped.left.setpoint: big-endian and float32 signals must "
+            "be byte-aligned (offset_bits and bits multiples of 8)");
+  EXPECT_EQ(load_error(head + "    setpoint: {id: 0x300}\n" + right),
+            "drives.yaml:5:5: error: mapped.left is missing signal 'velocity'");
+  EXPECT_EQ(load_error(head + "    setpoint: {id: 0x20000000}\n" + right),
+            "drives.yaml:5:20: error: mapped.left.setpoint.id must be a CAN id 0..0x1FFFFFFF, "
+            "got '0x20000000'");
+  EXPECT_EQ(load_error(head +
+                       "    setpoint: {id: 0x301, bits: 8}\n    velocity: {id: 0x310, "
+                       "period_s: 0.01}\n" +
+                       right),
+            "drives.yaml:8:5: error: mapped: the left and right setpoints overlap in frame 769");
+  EXPECT_EQ(load_error("format: tablenav-drives/1\nprotocol: odrive\nwheel: {diameter_mm: 1}\n"
+                       "left: {node: 1}\nright: {node: 2}\nmapped: {}\n"),
+            "drives.yaml:6:1: error: a 'mapped' section needs protocol: mapped");
 }

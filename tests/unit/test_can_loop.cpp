@@ -8,11 +8,17 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
+#include <new>
 
 #include "free_port.hpp"
+#include "nav/can/candump_log.hpp"
 #include "nav/can/cannelloni.hpp"
+#include "nav/can/drive_session.hpp"
 #include "nav/can/lossy_bus.hpp"
 #include "nav/can/odrive.hpp"
 #include "nav/can/odrive_sim.hpp"
@@ -21,6 +27,23 @@
 
 using namespace nav::can;
 using namespace std::chrono_literals;
+
+// Counts heap allocations while `g_counting` is set: the per-cycle paths must not allocate.
+// The replacement new/delete pair malloc and free on purpose; g++ cannot see that they match.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  void* p = std::malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -39,13 +62,12 @@ struct Loop {
   Bus& host_bus;
   Bus& sim_bus;
   DriveConfig config;
-  odrive::OdriveDrives drives;
-  DriveSupervisor supervisor;
+  std::unique_ptr<WheelDrives> drives_owner;
+  WheelDrives& drives;
+  DriveSession session;
   std::array<odrive::SimulatedAxis, 2> axes;
   std::array<double, 2> pos_rev{0, 0};
   double cmd_mm_s = 0.0;  // what the "controller" asks for, both wheels
-  SendStatus last_send = SendStatus::ok;
-  EnableStatus last_enable = EnableStatus::in_progress;
   SupervisorDecision decision;
   int cycles = 0;
   bool host_alive = true;
@@ -57,8 +79,9 @@ struct Loop {
       : host_bus(host),
         sim_bus(sim),
         config(c),
-        drives(host, c),
-        supervisor(supervisor_limits(c)),
+        drives_owner(make_wheel_drives(host, c)),
+        drives(*drives_owner),
+        session(drives, supervisor_limits(c)),
         axes{odrive::SimulatedAxis({0, 0.05, 0.01, 0.1}),
              odrive::SimulatedAxis({1, 0.05, 0.01, 0.1})} {}
 
@@ -79,25 +102,8 @@ struct Loop {
   }
 
   void host_cycle(MonoTime now) {
-    decision = supervisor.step({now, &drives.feedback(), last_send, last_enable});
+    decision = session.cycle(now, cmd_mm_s, cmd_mm_s).decision;
     ++cycles;
-    switch (decision.action) {
-      case DriveAction::send_zero:
-        last_send = drives.send_velocity(0, 0);
-        break;
-      case DriveAction::send_zero_and_enable:
-        last_send = drives.send_velocity(0, 0);
-        last_enable = drives.enable(now);
-        break;
-      case DriveAction::send_setpoints:
-        last_send = drives.send_velocity(cmd_mm_s, cmd_mm_s);
-        break;
-      case DriveAction::idle:
-        last_send = drives.idle();
-        break;
-      case DriveAction::nothing:
-        break;
-    }
     last_host_send = now;
   }
 
@@ -143,7 +149,7 @@ void drive_and_shut_down(Loop& loop) {
   // The left motor turns the other way for "forward" but reports forward travel.
   EXPECT_NEAR(loop.drives.feedback()[Wheel::left].velocity_mm_s, 100.0, 1e-3);
   EXPECT_LT(loop.pos_rev[0], 0.0);
-  loop.supervisor.request_shutdown();
+  loop.session.request_shutdown();
   loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::done; });
   ASSERT_EQ(loop.decision.mode, SupervisorMode::done);
   loop.run(50ms);
@@ -207,7 +213,7 @@ TEST(CanLoop, TenPercentFrameLossStillRunsSafely) {
     EXPECT_EQ(loop.decision.action, DriveAction::send_zero);
   }
   EXPECT_EQ(loop.decision.mode, SupervisorMode::running) << to_string(loop.decision.reason);
-  loop.supervisor.request_shutdown();
+  loop.session.request_shutdown();
   loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::done; });
   EXPECT_EQ(loop.decision.mode, SupervisorMode::done);
 }
@@ -258,4 +264,28 @@ TEST(CanLoop, DriveFaultStopsTheHost) {
   EXPECT_EQ(loop.decision.reason, StopReason::drive_fault);
   EXPECT_EQ(loop.decision.wheel, 0);
   EXPECT_EQ(loop.drives.feedback()[Wheel::left].fault_code, 0x40U);
+}
+
+TEST(CanLoop, CyclesDoNotAllocate) {
+  UdpPair udp;
+  const auto log_path = std::filesystem::temp_directory_path() /
+                        ("tablenav-can-alloc-" + std::to_string(::getpid()) + ".log");
+  RecordingBus recorded(std::move(udp.host), log_path.string());
+  LossyBus lossy(recorded, {.drop_sent = 0.05, .drop_received = 0.05, .seed = 3});
+  Loop loop(lossy, *udp.sim, config());
+  loop.start();  // warm-up: set-up may allocate (stdio buffers, first sends)
+  loop.cmd_mm_s = 50.0;
+  g_allocations = 0;
+  g_counting = true;
+  ::operator delete(::operator new(16));  // the counter itself works (not elidable)
+  g_counting = false;
+  ASSERT_EQ(g_allocations.load(), 1);
+  g_allocations = 0;
+  g_counting = true;
+  const int before = loop.cycles;
+  loop.run(200ms);
+  g_counting = false;
+  EXPECT_GE(loop.cycles - before, 8);
+  EXPECT_EQ(g_allocations.load(), 0) << "allocations in " << loop.cycles - before << " cycles";
+  std::filesystem::remove(log_path);
 }

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -20,6 +21,8 @@ const char* to_string(DriveProtocolKind kind) {
       return "odrive";
     case DriveProtocolKind::cia402:
       return "cia402";
+    case DriveProtocolKind::mapped:
+      return "mapped";
   }
   return "?";
 }
@@ -31,11 +34,57 @@ WheelScale make_wheel_scale(const WheelGeometry& g, int sign) {
 }
 
 double DriveConfig::odometry_period_s() const {
-  return protocol == DriveProtocolKind::odrive ? odrive.encoder_period_s : cia402.pdo_period_s;
+  switch (protocol) {
+    case DriveProtocolKind::odrive:
+      return odrive.encoder_period_s;
+    case DriveProtocolKind::cia402:
+      return cia402.pdo_period_s;
+    case DriveProtocolKind::mapped:
+      return std::max(mapped.wheels[0].velocity.period_s, mapped.wheels[1].velocity.period_s);
+  }
+  return 0.0;
 }
+
 double DriveConfig::heartbeat_period_s() const {
-  return protocol == DriveProtocolKind::odrive ? odrive.heartbeat_period_s
-                                               : cia402.heartbeat_period_s;
+  switch (protocol) {
+    case DriveProtocolKind::odrive:
+      return odrive.heartbeat_period_s;
+    case DriveProtocolKind::cia402:
+      return cia402.heartbeat_period_s;
+    case DriveProtocolKind::mapped: {
+      double p = 0.0;
+      for (const MappedWheelConfig& w : mapped.wheels) {
+        // Without a heartbeat signal the feedback frames are the sign of life.
+        p = std::max(p, w.heartbeat.present ? w.heartbeat.period_s : w.velocity.period_s);
+      }
+      return p;
+    }
+  }
+  return 0.0;
+}
+
+double DriveConfig::odometry_stale_s() const {
+  if (protocol == DriveProtocolKind::mapped) {
+    double s = 0.0;
+    for (const MappedWheelConfig& w : mapped.wheels) {
+      s = std::max(s, w.velocity.stale_after_s > 0.0 ? w.velocity.stale_after_s
+                                                     : safety.stale_periods * w.velocity.period_s);
+    }
+    return s;
+  }
+  return safety.stale_periods * odometry_period_s();
+}
+
+double DriveConfig::heartbeat_stale_s() const {
+  if (protocol == DriveProtocolKind::mapped) {
+    double s = 0.0;
+    for (const MappedWheelConfig& w : mapped.wheels) {
+      const SignalSpec& h = w.heartbeat.present ? w.heartbeat : w.velocity;
+      s = std::max(s, h.stale_after_s > 0.0 ? h.stale_after_s : safety.stale_periods * h.period_s);
+    }
+    return s;
+  }
+  return safety.stale_periods * heartbeat_period_s();
 }
 
 namespace {
@@ -167,19 +216,148 @@ void read_drive(const Reader& r, const Reader::Entry& e, DriveProtocolKind proto
   const std::string what = e.key.Scalar();
   const auto entries = r.mapping(e.value, what, {"node", "sign"});
   const auto* node = Reader::find(entries, "node");
-  if (node == nullptr) r.fail(e.value, what + " is missing key 'node'");
-  out.node = protocol == DriveProtocolKind::odrive ? r.integer(node->value, what + ".node", 0, 63)
-                                                   : r.integer(node->value, what + ".node", 1, 127);
+  if (protocol == DriveProtocolKind::mapped) {
+    // Mapped drives are addressed by their signals' ids; a node is accepted for reference.
+    if (node != nullptr) out.node = r.integer(node->value, what + ".node", 0, 127);
+  } else {
+    if (node == nullptr) r.fail(e.value, what + " is missing key 'node'");
+    out.node = protocol == DriveProtocolKind::odrive
+                   ? r.integer(node->value, what + ".node", 0, 63)
+                   : r.integer(node->value, what + ".node", 1, 127);
+  }
   if (const auto* s = Reader::find(entries, "sign")) {
     out.sign = r.integer(s->value, what + ".sign", -1, 1);
     if (out.sign == 0) r.fail(s->value, what + ".sign must be 1 or -1, got 0");
   }
 }
 
+std::uint32_t can_id(const Reader& r, const YAML::Node& node, const std::string& what) {
+  if (!node.IsScalar()) r.fail(node, what + " must be a CAN id (decimal or 0x hex)");
+  const std::string& t = node.Scalar();
+  const bool hex = t.size() > 2 && t[0] == '0' && (t[1] == 'x' || t[1] == 'X');
+  const char* first = t.data() + (hex ? 2 : 0);
+  const char* last = t.data() + t.size();
+  std::uint32_t v = 0;
+  const auto [ptr, ec] = std::from_chars(first, last, v, hex ? 16 : 10);
+  if (ec != std::errc() || ptr != last || first == last || v > kExtendedIdMask) {
+    r.fail(node, what + " must be a CAN id 0..0x1FFFFFFF, got '" + t + "'");
+  }
+  return v;
+}
+
+SignalSpec read_signal(const Reader& r, const Reader::Entry& e, const std::string& what,
+                       bool sent) {
+  const auto entries = r.mapping(e.value, what,
+                                 {"id", "extended", "dlc", "offset_bits", "bits", "type", "endian",
+                                  "scale", "period_s", "stale_after_s"});
+  SignalSpec s;
+  s.present = true;
+  const auto* id = Reader::find(entries, "id");
+  if (id == nullptr) r.fail(e.value, what + " is missing key 'id'");
+  s.id = can_id(r, id->value, what + ".id");
+  s.extended = s.id > kStandardIdMask;
+  if (const auto* x = Reader::find(entries, "extended")) {
+    s.extended = r.word(x->value, what + ".extended", {"true", "false"}) == "true";
+    if (!s.extended && s.id > kStandardIdMask) {
+      r.fail(x->value, what + ".extended is false but the id needs 29 bits");
+    }
+  }
+  if (const auto* x = Reader::find(entries, "dlc"))
+    s.dlc = r.integer(x->value, what + ".dlc", 0, 8);
+  if (const auto* x = Reader::find(entries, "offset_bits")) {
+    s.offset_bits = r.integer(x->value, what + ".offset_bits", 0, 63);
+  }
+  if (const auto* x = Reader::find(entries, "type")) {
+    const std::string t = r.word(x->value, what + ".type", {"unsigned", "signed", "float32"});
+    s.type = t == "unsigned" ? SignalType::unsigned_int
+             : t == "signed" ? SignalType::signed_int
+                             : SignalType::float32;
+  }
+  if (s.type == SignalType::float32) s.bits = 32;
+  if (const auto* x = Reader::find(entries, "bits")) {
+    s.bits = r.integer(x->value, what + ".bits", 1, 32);
+    if (s.type == SignalType::float32 && s.bits != 32)
+      r.fail(x->value, what + ": float32 has 32 bits");
+  }
+  if (const auto* x = Reader::find(entries, "endian")) {
+    s.big_endian = r.word(x->value, what + ".endian", {"little", "big"}) == "big";
+  }
+  if ((s.big_endian || s.type == SignalType::float32) &&
+      (s.offset_bits % 8 != 0 || s.bits % 8 != 0)) {
+    r.fail(e.value, what +
+                        ": big-endian and float32 signals must be byte-aligned (offset_bits "
+                        "and bits multiples of 8)");
+  }
+  if (s.offset_bits + s.bits > s.dlc * 8) {
+    r.fail(e.value, what + ": bits " + std::to_string(s.offset_bits) + ".." +
+                        std::to_string(s.offset_bits + s.bits - 1) + " do not fit in dlc " +
+                        std::to_string(s.dlc));
+  }
+  if (const auto* x = Reader::find(entries, "scale")) {
+    s.scale = r.number(x->value, what + ".scale");
+    if (s.scale == 0.0) r.fail(x->value, what + ".scale must not be 0");
+  }
+  if (const auto* x = Reader::find(entries, "period_s")) {
+    s.period_s = r.positive(x->value, what + ".period_s");
+  }
+  if (const auto* x = Reader::find(entries, "stale_after_s")) {
+    if (sent) r.fail(x->key, what + ": stale_after_s applies to received signals only");
+    s.stale_after_s = r.positive(x->value, what + ".stale_after_s");
+  }
+  return s;
+}
+
+bool overlaps(const SignalSpec& a, const SignalSpec& b) {
+  return a.id == b.id && a.extended == b.extended && a.offset_bits < b.offset_bits + b.bits &&
+         b.offset_bits < a.offset_bits + a.bits;
+}
+
+void read_mapped(const Reader& r, const YAML::Node& node, MappedConfig& out) {
+  const auto sides = r.mapping(node, "mapped", {"left", "right"});
+  const char* names[2] = {"left", "right"};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto* side = Reader::find(sides, names[i]);
+    if (side == nullptr) r.fail(node, std::string("mapped is missing key '") + names[i] + "'");
+    const std::string base = std::string("mapped.") + names[i];
+    const auto sig =
+        r.mapping(side->value, base, {"setpoint", "velocity", "position", "heartbeat", "fault"});
+    MappedWheelConfig& w = out.wheels[i];
+    const auto get = [&](const char* key, SignalSpec& spec, bool required, bool sent) {
+      const auto* e = Reader::find(sig, key);
+      if (e == nullptr) {
+        if (required) r.fail(side->value, base + " is missing signal '" + key + "'");
+        return;
+      }
+      spec = read_signal(r, *e, base + "." + key, sent);
+    };
+    get("setpoint", w.setpoint, true, true);
+    get("velocity", w.velocity, true, false);
+    get("position", w.position, false, false);
+    get("heartbeat", w.heartbeat, false, false);
+    get("fault", w.fault, false, false);
+    if (w.velocity.period_s <= 0.0) {
+      r.fail(Reader::find(sig, "velocity")->value,
+             base + ".velocity needs period_s (how often the drive sends it)");
+    }
+    if (w.heartbeat.present && w.heartbeat.period_s <= 0.0) {
+      r.fail(Reader::find(sig, "heartbeat")->value, base + ".heartbeat needs period_s");
+    }
+  }
+  // Setpoints of both wheels may share a frame, but not bits, and the frame has one length.
+  const SignalSpec& a = out.wheels[0].setpoint;
+  const SignalSpec& b = out.wheels[1].setpoint;
+  const YAML::Node right = Reader::find(sides, "right")->value;
+  if (overlaps(a, b))
+    r.fail(right, "mapped: the left and right setpoints overlap in frame " + std::to_string(a.id));
+  if (a.id == b.id && a.extended == b.extended && a.dlc != b.dlc) {
+    r.fail(right, "mapped: the left and right setpoints share a frame but give different dlc");
+  }
+}
+
 DriveConfig read_config(const Reader& r, const YAML::Node& root) {
-  const auto entries =
-      r.mapping(root, "the drive configuration",
-                {"format", "protocol", "wheel", "left", "right", "odrive", "cia402", "safety"});
+  const auto entries = r.mapping(
+      root, "the drive configuration",
+      {"format", "protocol", "wheel", "left", "right", "odrive", "cia402", "mapped", "safety"});
   DriveConfig c;
   const auto* format = Reader::find(entries, "format");
   if (format == nullptr) r.fail(root, std::string("missing key 'format': expected ") + kFormat);
@@ -187,21 +365,35 @@ DriveConfig read_config(const Reader& r, const YAML::Node& root) {
     r.fail(format->value, std::string("format must be ") + kFormat);
   }
   const auto* protocol = Reader::find(entries, "protocol");
-  if (protocol == nullptr) r.fail(root, "missing key 'protocol': expected odrive or cia402");
-  c.protocol = r.word(protocol->value, "protocol", {"odrive", "cia402"}) == "odrive"
-                   ? DriveProtocolKind::odrive
-                   : DriveProtocolKind::cia402;
+  if (protocol == nullptr) {
+    r.fail(root, "missing key 'protocol': expected odrive, cia402 or mapped");
+  }
+  const std::string kind = r.word(protocol->value, "protocol", {"odrive", "cia402", "mapped"});
+  c.protocol = kind == "odrive"   ? DriveProtocolKind::odrive
+               : kind == "cia402" ? DriveProtocolKind::cia402
+                                  : DriveProtocolKind::mapped;
+  const bool mapped = c.protocol == DriveProtocolKind::mapped;
   const auto* wheel = Reader::find(entries, "wheel");
-  if (wheel == nullptr) r.fail(root, "missing key 'wheel': expected {diameter_mm, gear_ratio}");
-  read_wheel(r, wheel->value, c.wheel);
+  if (wheel == nullptr && !mapped) {
+    r.fail(root, "missing key 'wheel': expected {diameter_mm, gear_ratio}");
+  }
+  if (wheel != nullptr) read_wheel(r, wheel->value, c.wheel);
   const char* sides[2] = {"left", "right"};
   for (std::size_t i = 0; i < 2; ++i) {
     const auto* d = Reader::find(entries, sides[i]);
+    if (d == nullptr && mapped) continue;
     if (d == nullptr)
       r.fail(root, std::string("missing key '") + sides[i] + "': expected {node, sign}");
     read_drive(r, *d, c.protocol, c.drives[i]);
   }
-  if (c.drives[0].node == c.drives[1].node) {
+  if (mapped) {
+    const auto* m = Reader::find(entries, "mapped");
+    if (m == nullptr) r.fail(root, "protocol mapped needs a 'mapped' section with left and right");
+    read_mapped(r, m->value, c.mapped);
+  } else if (Reader::find(entries, "mapped") != nullptr) {
+    r.fail(Reader::find(entries, "mapped")->key, "a 'mapped' section needs protocol: mapped");
+  }
+  if (!mapped && c.drives[0].node == c.drives[1].node) {
     r.fail(Reader::find(entries, "right")->value,
            "left and right drives share node id " + std::to_string(c.drives[0].node));
   }

@@ -66,8 +66,8 @@ const char* to_string(DriveAction action) {
 
 SupervisorLimits supervisor_limits(const DriveConfig& c) {
   SupervisorLimits l;
-  l.odometry_stale_s = c.safety.stale_periods * c.odometry_period_s();
-  l.heartbeat_stale_s = c.safety.stale_periods * c.heartbeat_period_s();
+  l.odometry_stale_s = c.odometry_stale_s();
+  l.heartbeat_stale_s = c.heartbeat_stale_s();
   l.max_send_failures = c.safety.max_send_failures;
   l.startup_zero_cycles = c.safety.startup_zero_cycles;
   l.shutdown_zero_cycles = c.safety.shutdown_zero_cycles;

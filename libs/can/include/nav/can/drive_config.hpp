@@ -11,7 +11,7 @@
 
 namespace nav::can {
 
-enum class DriveProtocolKind : int { odrive = 0, cia402 = 1 };
+enum class DriveProtocolKind : int { odrive = 0, cia402 = 1, mapped = 2 };
 const char* to_string(DriveProtocolKind kind);
 
 struct WheelGeometry {
@@ -51,6 +51,38 @@ struct Cia402Config {
   int sdo_retries = 3;
 };
 
+enum class SignalType : int { unsigned_int = 0, signed_int = 1, float32 = 2 };
+
+/// One value inside a frame, for drives described in YAML (`protocol: mapped`).
+/// Little-endian signals start at bit `offset_bits` counted from bit 0 of byte 0 (Intel order);
+/// big-endian ones must be byte-aligned (offset and size multiples of 8).
+struct SignalSpec {
+  bool present = false;
+  std::uint32_t id = 0;
+  bool extended = false;
+  int dlc = 8;  ///< frame length we send (setpoints) or the least we accept (feedback)
+  int offset_bits = 0;
+  int bits = 16;
+  SignalType type = SignalType::signed_int;
+  bool big_endian = false;
+  double scale = 1.0;          ///< physical value (mm/s, mm) = raw × scale
+  double period_s = 0.0;       ///< expected period of a received signal
+  double stale_after_s = 0.0;  ///< 0: stale_periods × period_s
+};
+
+struct MappedWheelConfig {
+  SignalSpec setpoint;   ///< required: wheel speed command, mm/s per unit
+  SignalSpec velocity;   ///< required: measured wheel speed, mm/s per unit
+  SignalSpec position;   ///< optional: wheel travel, mm per unit
+  SignalSpec heartbeat;  ///< optional: any frame with this id is a heartbeat
+  SignalSpec fault;      ///< optional: non-zero raw value = fault (the value is the code)
+};
+
+struct MappedConfig {
+  std::array<MappedWheelConfig, 2> wheels{};  ///< left, right
+  double setpoint_period_s = 0.0;  ///< informational: setpoints go out every control cycle
+};
+
 struct SafetyConfig {
   double stale_periods = 3.0;    ///< feedback older than this many of its periods is stale
   int max_send_failures = 3;     ///< consecutive failed setpoint sends before stopping
@@ -65,12 +97,17 @@ struct DriveConfig {
   std::array<WheelDriveConfig, 2> drives{};  ///< left, right
   OdriveConfig odrive;
   Cia402Config cia402;
+  MappedConfig mapped;
   SafetyConfig safety;
 
   WheelScale scale(Wheel w) const { return make_wheel_scale(wheel, drives[index(w)].sign); }
-  /// Period of odometry / heartbeat frames for the chosen protocol.
+  /// Period of odometry / heartbeat frames for the chosen protocol (the slower wheel).
   double odometry_period_s() const;
   double heartbeat_period_s() const;
+  /// Age beyond which odometry / heartbeat are stale: an explicit stale_after_s (mapped
+  /// drives), else stale_periods × the period.
+  double odometry_stale_s() const;
+  double heartbeat_stale_s() const;
 };
 
 /// Throws nav::Error with FILE:LINE:COL on the first problem.
