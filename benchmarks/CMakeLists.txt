@@ -17,3 +17,5 @@ nav_benchmark(bench_collision SOURCES bench_collision.cpp DEPS nav::collision na
 target_compile_definitions(bench_collision PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nav_benchmark(bench_dwa SOURCES bench_dwa.cpp DEPS nav::dwa nav::map_offline)
 target_compile_definitions(bench_dwa PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+nav_benchmark(bench_planning SOURCES bench_planning.cpp DEPS nav::planning nav::map_offline)
+target_compile_definitions(bench_planning PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,10 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <random>
 
 #include "nav/planning/planning.hpp"
@@ -18,6 +21,21 @@ using geometry::Polygon;
 using geometry::Vec2;
 using planning::PathPlanner;
 using planning::PathStatus;
+
+// Counts heap allocations while armed: the per-cycle paths must not allocate. (g++ 12 reports
+// a false -Wmismatched-new-delete on replaced global operators that use malloc/free.)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+int g_allocations = 0;
+bool g_count_allocations = false;
+}  // namespace
+void* operator new(std::size_t size) {
+  if (g_count_allocations) ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -95,6 +113,32 @@ TEST(TangentGraph, ShortestPathsEqualTheVisibilityGraph) {
   EXPECT_GT(compared, maps);
   RecordProperty("queries", compared);
   RecordProperty("unreachable", unreachable);
+}
+
+TEST(PathPlanner, QueriesAndOpponentInsertionDoNotAllocate) {
+  std::mt19937_64 rng(3);
+  const auto table = test::random_table(rng, 8);
+  const auto graph = planning::build_tangent_graph(table.circumscribed);
+  PathPlanner planner(graph, table.radius_mm);
+  const Polygon box = {{800, 400}, {900, 400}, {900, 500}, {800, 500}};
+  const std::array<planning::MovingObstacle, 2> opponents = {
+      planning::MovingObstacle{{700, 600}, 120.0, {}}, planning::MovingObstacle{{}, 0.0, box}};
+  map::NavGrid grid;
+  grid.width = grid.height = 10;
+  grid.values.assign(100, 1.0f);
+  planner.plan({100, 100}, {1400, 900});  // warm-up: the heap reaches its working size
+  g_allocations = 0;
+  g_count_allocations = true;
+  double sum = 0;
+  for (int k = 0; k < 50; ++k) {
+    planner.set_moving_obstacles(opponents);
+    const auto r = planner.plan(random_point(rng, 1500, 1000), random_point(rng, 1500, 1000));
+    sum += r ? r.length_mm : 0.0;
+    sum += planning::nav_value(grid, {12.5, 37.5});
+  }
+  g_count_allocations = false;
+  EXPECT_EQ(g_allocations, 0);
+  EXPECT_GT(sum, 0.0);
 }
 
 TEST(TangentGraph, RoundTripThroughBundleData) {
@@ -329,6 +373,20 @@ TEST(NavFunction, CorridorLimitsTheComputedCells) {
   EXPECT_TRUE(std::isfinite(grid.at(10, 50)));
   EXPECT_FALSE(std::isfinite(grid.at(10, 80)));
   EXPECT_NEAR(grid.at(10, 49), distance(mask.center(10, 49), {900, 500}), 2.0);
+  // A diagonal corridor: exactly the cells whose centre is within half the width of the path.
+  const std::vector<std::vector<Vec2>> diagonal = {{{100, 150}, {640, 870}, {910, 300}}};
+  o.corridor_paths = diagonal;
+  o.corridor_mm = 130;
+  const auto g2 = planning::compute_nav_function(mask, {910, 300}, o);
+  for (int iy = 0; iy < g2.height; ++iy) {
+    for (int ix = 0; ix < g2.width; ++ix) {
+      const Vec2 c = mask.center(ix, iy);
+      const double d = std::min(geometry::distance_to_segment(c, {100, 150}, {640, 870}),
+                                geometry::distance_to_segment(c, {640, 870}, {910, 300}));
+      if (std::abs(d - 65) < 1e-6) continue;
+      EXPECT_EQ(std::isfinite(g2.at(ix, iy)), d < 65) << ix << ", " << iy;
+    }
+  }
 }
 
 TEST(NavFunction, BilinearReadingAndNpyRoundTrip) {

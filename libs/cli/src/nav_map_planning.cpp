@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -200,7 +201,14 @@ int run_export_ros(const ExportRosOptions& options, std::ostream& out, std::ostr
               ? 0
               : static_cast<std::uint8_t>(254 - std::lround(253.0 * v / std::max(highest, 1.0f)));
     }
-    const std::string stem = "nf-" + options.goal + "-" + options.shape;
+    // Named like the bundle's .npy: characters other than letters, digits, '-', '_' become '_'.
+    const auto token = [](std::string name) {
+      for (char& c : name) {
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+      }
+      return name;
+    };
+    const std::string stem = "nf-" + token(options.goal) + "-" + token(options.shape);
     write_pgm(dir / (stem + ".pgm"), grid->width, grid->height, nf);
     write_map_yaml(dir / (stem + ".yaml"), stem + ".pgm", *grid, "scale", 0.999, 0.001);
     out << "wrote " << (dir / "occupancy.yaml").string() << " and "

@@ -1,6 +1,6 @@
 #include <bit>
+#include <cstdio>
 #include <cstring>
-#include <regex>
 
 #include "nav/map/planning_data.hpp"
 
@@ -44,15 +44,41 @@ std::string decode_npy(const std::string& bytes, NavGrid& grid) {
       (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
   if (10 + header_size > bytes.size()) return "the .npy header is truncated";
   const std::string header = bytes.substr(10, header_size);
-  static const std::regex kHeader(
-      R"(\{'descr': *'([^']*)', *'fortran_order': *(True|False), *'shape': *\((\d+), *(\d+)\),? *\} *\n)");
-  std::smatch m;
-  if (!std::regex_match(header, m, kHeader)) return "unexpected .npy header: " + header;
-  if (m[1] != "<f4") return "dtype '" + m[1].str() + "' where '<f4' (float32) is expected";
-  if (m[2] != "False") return "Fortran order where C order is expected";
-  if (std::stoll(m[3].str()) != grid.height || std::stoll(m[4].str()) != grid.width) {
-    return "shape (" + m[3].str() + ", " + m[4].str() + ") where the manifest says (" +
-           std::to_string(grid.height) + ", " + std::to_string(grid.width) + ")";
+  // The header is a Python dict literal; read the three keys numpy writes.
+  const auto value_of = [&header](const std::string& key) -> std::string {
+    const std::size_t at = header.find("'" + key + "':");
+    if (at == std::string::npos) return "";
+    std::size_t from = at + key.size() + 3;
+    while (from < header.size() && header[from] == ' ') ++from;
+    if (from >= header.size()) return "";
+    std::size_t to = std::string::npos;
+    if (header[from] == '\'') {
+      to = header.find('\'', from + 1);  // a quoted string, quotes kept
+    } else if (header[from] == '(') {
+      to = header.find(')', from);  // a tuple, parentheses kept
+    } else {
+      to = header.find_first_of(",}", from);  // a bare word: True, False
+      return to == std::string::npos ? "" : header.substr(from, to - from);
+    }
+    return to == std::string::npos ? "" : header.substr(from, to - from + 1);
+  };
+  const std::string descr = value_of("descr");
+  const std::string order = value_of("fortran_order");
+  const std::string shape = value_of("shape");
+  if (descr.empty() || order.empty() || shape.empty() || header.back() != '\n') {
+    return "unexpected .npy header: " + header;
+  }
+  if (descr != "'<f4'") return "dtype " + descr + " where '<f4' (float32) is expected";
+  if (order != "False") return "Fortran order where C order is expected";
+  long long rows = -1, cols = -1;
+  char tail = 0;
+  if (std::sscanf(shape.c_str(), "(%lld, %lld%c", &rows, &cols, &tail) != 3 || tail != ')') {
+    return "unexpected .npy shape " + shape;
+  }
+  if (rows != grid.height || cols != grid.width) {
+    return "shape (" + std::to_string(rows) + ", " + std::to_string(cols) +
+           ") where the manifest says (" + std::to_string(grid.height) + ", " +
+           std::to_string(grid.width) + ")";
   }
   const std::size_t cells =
       static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height);

@@ -1,10 +1,14 @@
 #include "nav/planning/nav_function.hpp"
 #include "nav/geometry/box.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 
 namespace nav::planning {
 
@@ -34,11 +38,44 @@ double distance2_to_convex(std::span<const Vec2> poly, Vec2 p) {
   return inside ? 0.0 : best;
 }
 
-double distance2_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 e = b - a, ap = p - a;
-  const double len2 = norm2(e);
-  const double t = len2 > 0 ? std::clamp(dot(ap, e) / len2, 0.0, 1.0) : 0.0;
-  return norm2(ap - e * t);
+// The x interval [x0, x1] of the row y within distance r of the segment ab (a capsule, convex):
+// the union of the rows of its two end discs and of its band.
+bool capsule_row(Vec2 a, Vec2 b, double r, double y, double& x0, double& x1) {
+  x0 = std::numeric_limits<double>::infinity();
+  x1 = -x0;
+  for (const Vec2 c : {a, b}) {
+    const double dy = y - c.y;
+    if (dy * dy <= r * r) {
+      const double half = std::sqrt(r * r - dy * dy);
+      x0 = std::min(x0, c.x - half);
+      x1 = std::max(x1, c.x + half);
+    }
+  }
+  const double len = distance(a, b);
+  if (len > 0) {
+    // Along the segment s = ux X + uy dy in [0, len], across it c = ux dy - uy X in [-r, r],
+    // with X = x - a.x: each a linear constraint on X.
+    const Vec2 u = (b - a) / len;
+    const double dy = y - a.y;
+    double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
+    const auto constrain = [&](double alpha, double beta, double from, double to) {
+      if (std::abs(alpha) < 1e-12) {
+        if (beta < from || beta > to) hi = -std::numeric_limits<double>::infinity();
+        return;
+      }
+      double p = (from - beta) / alpha, q = (to - beta) / alpha;
+      if (p > q) std::swap(p, q);
+      lo = std::max(lo, p);
+      hi = std::min(hi, q);
+    };
+    constrain(u.x, u.y * dy, 0.0, len);
+    constrain(-u.y, u.x * dy, -r, r);
+    if (lo <= hi) {
+      x0 = std::min(x0, a.x + lo);
+      x1 = std::max(x1, a.x + hi);
+    }
+  }
+  return x0 <= x1;
 }
 
 // Cell index range [lo, hi] whose centres may lie in [x0, x1] (clamped to [0, n-1]).
@@ -82,6 +119,35 @@ inline float update(const float* t, std::size_t i, std::size_t pw, float h, floa
   if (disc < 0) return one_axis;
   return (wx * vx + wy * vy + std::sqrt(disc)) / sw;
 }
+
+// A zero-initialised-on-demand array for the march's per-cell state. Grids at 1 mm are tens of
+// megabytes: with 4 KiB pages, faulting them in cost as much as the march itself, so the memory
+// is 2 MiB aligned and the kernel is asked for transparent huge pages.
+template <class T>
+class LargeArray {
+ public:
+  LargeArray(std::size_t n, T value) : n_(n) {
+    if (n == 0) return;
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    const std::size_t bytes = (n * sizeof(T) + kHuge - 1) / kHuge * kHuge;
+    void* p = nullptr;
+    if (::posix_memalign(&p, kHuge, bytes) != 0) throw std::bad_alloc();
+    ::madvise(p, bytes, MADV_HUGEPAGE);  // a hint: fine when refused
+    data_ = static_cast<T*>(p);
+    std::fill_n(data_, n, value);
+  }
+  ~LargeArray() { std::free(data_); }
+  LargeArray(const LargeArray&) = delete;
+  LargeArray& operator=(const LargeArray&) = delete;
+  T& operator[](std::size_t i) { return data_[i]; }
+  const T& operator[](std::size_t i) const { return data_[i]; }
+  T* data() { return data_; }
+  bool empty() const { return n_ == 0; }
+
+ private:
+  T* data_ = nullptr;
+  std::size_t n_ = 0;
+};
 
 }  // namespace
 
@@ -131,17 +197,18 @@ map::NavGrid compute_nav_function(const FreeMask& mask, Vec2 goal,
     seed_queued = 4,
     seed_done = 5
   };
-  std::vector<float> t(cells, kInfF);
-  std::vector<std::uint8_t> state(cells, blocked);
+  LargeArray<float> t(cells, kInfF);
+  LargeArray<std::uint8_t> state(cells, blocked);
   const auto padded = [pw](int ix, int iy) {
     return static_cast<std::size_t>(iy + 2) * static_cast<std::size_t>(pw) +
            static_cast<std::size_t>(ix + 2);
   };
 
-  std::vector<std::uint8_t> corridor;
+  LargeArray<std::uint8_t> corridor(
+      options.corridor_mm > 0.0 ? static_cast<std::size_t>(w) * static_cast<std::size_t>(hgt) : 0,
+      0);
   if (options.corridor_mm > 0.0) {
-    corridor.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(hgt), 0);
-    const double half = options.corridor_mm / 2, half2 = half * half;
+    const double half = options.corridor_mm / 2;
     for (const auto& path : options.corridor_paths) {
       for (std::size_t k = 0; k + 1 < path.size() || (path.size() == 1 && k == 0); ++k) {
         const Vec2 a = path[k], b = path.size() == 1 ? path[k] : path[k + 1];
@@ -150,12 +217,17 @@ map::NavGrid compute_nav_function(const FreeMask& mask, Vec2 goal,
         const auto [iy0, iy1] = cell_range(std::min(a.y, b.y) - half, std::max(a.y, b.y) + half,
                                            mask.origin_mm.y, mask.resolution_mm, hgt);
         for (int iy = iy0; iy <= iy1; ++iy) {
-          for (int ix = ix0; ix <= ix1; ++ix) {
-            if (distance2_to_segment(mask.center(ix, iy), a, b) <= half2) {
-              corridor[static_cast<std::size_t>(iy) * static_cast<std::size_t>(w) +
-                       static_cast<std::size_t>(ix)] = 1;
-            }
-          }
+          double x0 = 0, x1 = 0;
+          if (!capsule_row(a, b, half, mask.center(0, iy).y, x0, x1)) continue;
+          // Cells whose centre lies in [x0, x1].
+          const int c0 = std::max(
+              ix0, static_cast<int>(std::ceil((x0 - mask.origin_mm.x) / mask.resolution_mm - 0.5)));
+          const int c1 = std::min(
+              ix1,
+              static_cast<int>(std::floor((x1 - mask.origin_mm.x) / mask.resolution_mm - 0.5)));
+          if (c1 < c0) continue;
+          std::fill_n(corridor.data() + static_cast<std::ptrdiff_t>(iy) * w + c0, c1 - c0 + 1,
+                      std::uint8_t{1});
         }
       }
     }
