@@ -7,5 +7,6 @@ nav_library(can
     src/candump_log.cpp src/bus_spec.cpp src/wheel_drives.cpp src/drive_config.cpp
     src/odrive.cpp src/odrive_sim.cpp src/cia402.cpp src/supervisor.cpp src/lossy_bus.cpp
     src/mapped.cpp src/drive_session.cpp
+    src/cia402_sim.cpp
   DEPS nav::core
   PRIVATE_DEPS yaml-cpp)

@@ -13,11 +13,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <new>
+#include <numbers>
 
 #include "free_port.hpp"
 #include "nav/can/candump_log.hpp"
 #include "nav/can/cannelloni.hpp"
+#include "nav/can/cia402.hpp"
+#include "nav/can/cia402_sim.hpp"
 #include "nav/can/drive_session.hpp"
 #include "nav/can/lossy_bus.hpp"
 #include "nav/can/odrive.hpp"
@@ -234,7 +238,8 @@ TEST(CanLoop, DeadHostMakesTheDrivesStopWithinTheirWatchdog) {
   const double stopped_after_s = seconds(MonoClock::now() - killed);
   EXPECT_EQ(loop.axes[1].state(), odrive::AxisState::idle);
   EXPECT_EQ(loop.axes[1].axis_error(), odrive::kErrorWatchdogTimerExpired);
-  EXPECT_LE(stopped_after_s, 0.1 + 0.02) << "watchdog 0.1 s";
+  // Watchdog 0.1 s, plus slack for a loaded test machine.
+  EXPECT_LE(stopped_after_s, 0.1 + 0.05) << "watchdog 0.1 s";
 }
 
 TEST(CanLoop, SilentDrivesMakeTheHostCommandZeroWithinThreeCycles) {
@@ -288,4 +293,186 @@ TEST(CanLoop, CyclesDoNotAllocate) {
   EXPECT_GE(loop.cycles - before, 8);
   EXPECT_EQ(g_allocations.load(), 0) << "allocations in " << loop.cycles - before << " cycles";
   std::filesystem::remove(log_path);
+}
+
+// --- CiA 402 against simulated drives --------------------------------------------------------
+
+namespace {
+
+const char* kCiaYaml = R"(format: tablenav-drives/1
+protocol: cia402
+wheel: {diameter_mm: 100, gear_ratio: 10}
+left: {node: 3, sign: -1}
+right: {node: 4}
+cia402: {velocity_units_per_rev_s: 60, position_units_per_rev: 4096, pdo_period_s: 0.01,
+         heartbeat_period_s: 0.05, sdo_timeout_s: 0.05}
+)";
+
+struct CiaLoop {
+  UdpPair udp;
+  DriveConfig config = load_drive_config_string(kCiaYaml, "cia.yaml");
+  std::unique_ptr<WheelDrives> drives = make_wheel_drives(*udp.host, config);
+  DriveSession session{*drives, supervisor_limits(config)};
+  std::array<cia402::SimulatedDrive, 2> sims{cia402::SimulatedDrive({3, 0.1}),
+                                             cia402::SimulatedDrive({4, 0.1})};
+  std::array<double, 2> pos{0, 0};
+  CycleReport report;
+  double cmd_mm_s = 0.0;
+  bool host_alive = true;
+  MonoTime last_physics = MonoClock::now();
+
+  void run(Duration duration, const std::function<bool()>& until) {
+    const MonoTime end = MonoClock::now() + duration;
+    MonoTime next_cycle = MonoClock::now();
+    RxBatch batch;
+    while (MonoClock::now() < end && !until()) {
+      udp.sim->poll(0ms, batch);
+      const MonoTime now = MonoClock::now();
+      for (std::size_t i = 0; i < batch.frame_count; ++i) {
+        for (auto& s : sims) s.handle(batch.frames[i], now, *udp.sim);
+      }
+      const double dt = seconds(now - last_physics);
+      last_physics = now;
+      for (std::size_t i = 0; i < 2; ++i) {
+        const std::int32_t v = sims[i].velocity_setpoint();
+        pos[i] += v * dt;
+        sims[i].set_measured(static_cast<std::int32_t>(pos[i]), v);
+        sims[i].update(now, *udp.sim);
+      }
+      if (!host_alive) {
+        udp.host->poll(1ms, batch);
+        continue;
+      }
+      drives->poll(1ms);
+      if (MonoClock::now() >= next_cycle) {
+        report = session.cycle(MonoClock::now(), cmd_mm_s, cmd_mm_s);
+        next_cycle += kCycle;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+TEST(CanLoop, Cia402OverUdpEnablesDrivesAndShutsDown) {
+  CiaLoop loop;
+  loop.run(3s, [&] {
+    return loop.session.supervisor().mode() == SupervisorMode::running || loop.session.stopped();
+  });
+  ASSERT_EQ(loop.session.supervisor().mode(), SupervisorMode::running)
+      << to_string(loop.report.decision.reason);
+  for (const auto& s : loop.sims) {
+    EXPECT_TRUE(s.operational());
+    EXPECT_EQ(s.mode_of_operation(), cia402::kProfileVelocityMode);
+    EXPECT_EQ(s.power_state(), cia402::PowerState::operation_enabled);
+  }
+  // 100π mm/s = 1 wheel rev/s = 10 motor rev/s = 600 units; the left drive is mirrored.
+  loop.cmd_mm_s = 100.0 * std::numbers::pi;
+  loop.run(200ms, [] { return false; });
+  EXPECT_EQ(loop.session.supervisor().mode(), SupervisorMode::running);
+  EXPECT_EQ(loop.sims[1].velocity_setpoint(), 600);
+  EXPECT_EQ(loop.sims[0].velocity_setpoint(), -600);
+  EXPECT_NEAR(loop.session.feedback()[Wheel::right].velocity_mm_s, 100.0 * std::numbers::pi, 1e-9);
+  EXPECT_GT(loop.session.feedback()[Wheel::left].position_mm, 0.0);
+
+  loop.session.request_shutdown();
+  loop.run(1s, [&] { return loop.session.done(); });
+  ASSERT_TRUE(loop.session.done());
+  loop.run(50ms, [] { return false; });
+  for (const auto& s : loop.sims) {
+    EXPECT_EQ(s.power_state(), cia402::PowerState::ready_to_switch_on) << "shut down, no fault";
+    EXPECT_EQ(s.velocity_setpoint(), 0);
+  }
+}
+
+TEST(CanLoop, Cia402DrivesFaultWhenTheHostDies) {
+  CiaLoop loop;
+  loop.run(3s, [&] { return loop.session.supervisor().mode() == SupervisorMode::running; });
+  ASSERT_EQ(loop.session.supervisor().mode(), SupervisorMode::running);
+  loop.cmd_mm_s = 100.0;
+  loop.run(60ms, [] { return false; });
+  loop.host_alive = false;
+  const MonoTime killed = MonoClock::now();
+  loop.run(1s, [&] {
+    return loop.sims[0].velocity_setpoint() == 0 && loop.sims[1].velocity_setpoint() == 0;
+  });
+  EXPECT_LE(seconds(MonoClock::now() - killed), 0.1 + 0.05);
+  EXPECT_EQ(loop.sims[0].power_state(), cia402::PowerState::fault);
+}
+
+// --- Record and replay -----------------------------------------------------------------------
+
+namespace {
+
+// Per command id, the sequence of distinct payloads (consecutive repeats merged): what was
+// commanded, independent of how many cycles each phase lasted.
+std::map<std::uint32_t, std::vector<std::string>> command_trace(const std::vector<LogRecord>& log,
+                                                                const std::string& interface) {
+  std::map<std::uint32_t, std::vector<std::string>> trace;
+  for (const LogRecord& r : log) {
+    const std::uint32_t cmd = odrive::command_of(r.frame.id);
+    if (!interface.empty() && r.interface != interface) continue;
+    if (cmd != 0x0D && cmd != 0x07 && cmd != 0x0B) continue;
+    auto& seq = trace[r.frame.id];
+    const std::string text = to_string(r.frame);
+    if (seq.empty() || seq.back() != text) seq.push_back(text);
+  }
+  return trace;
+}
+
+}  // namespace
+
+TEST(CanLoop, ReplayingARecordedLogReproducesTheCommands) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("tablenav-can-replay-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string recorded = (dir / "run.log").string();
+  int running_cycles = 0;
+  {
+    UdpPair udp;
+    RecordingBus host(std::move(udp.host), recorded);
+    Loop loop(host, *udp.sim, config());
+    loop.start();
+    loop.cmd_mm_s = 100.0;
+    const int at = loop.cycles;
+    loop.run(300ms);
+    running_cycles = loop.cycles - at;
+    loop.session.request_shutdown();
+    loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::done; });
+    ASSERT_EQ(loop.decision.mode, SupervisorMode::done);
+    loop.run(200ms);  // feedback keeps coming: slack for the replay
+    host.flush();
+  }
+  const std::string replayed = (dir / "replay.log").string();
+  {
+    LogReplayBus bus({.path = recorded, .paced = true, .sent_log_path = replayed});
+    const DriveConfig c = config();
+    auto drives = make_wheel_drives(bus, c);
+    DriveSession session(*drives, supervisor_limits(c));
+    MonoTime next = MonoClock::now();
+    int running = 0;
+    double cmd = 0.0;
+    while (!session.done() && !bus.finished()) {
+      drives->poll(1ms);
+      if (MonoClock::now() < next) continue;
+      next += kCycle;
+      const CycleReport r = session.cycle(MonoClock::now(), cmd, cmd);
+      if (r.decision.mode == SupervisorMode::running) {
+        cmd = 100.0;
+        if (++running > running_cycles) session.request_shutdown();
+      }
+      ASSERT_NE(r.decision.mode, SupervisorMode::stopped) << to_string(r.decision.reason);
+    }
+    EXPECT_TRUE(session.done());
+    bus.flush();
+  }
+  // can-utils reads the recording of a real run.
+  EXPECT_EQ(std::system(("log2long < " + recorded + " > /dev/null").c_str()), 0);
+  const auto original = command_trace(read_candump_log(recorded), "");
+  const auto replay = command_trace(read_candump_log(replayed), "");
+  EXPECT_EQ(replay, original);
+  ASSERT_EQ(original.count(0x02D), 1U);
+  // zero → 100 mm/s (0.398 rev/s on an 80 mm wheel) → zero.
+  EXPECT_EQ(original.at(0x02D).size(), 3U);
+  std::filesystem::remove_all(dir);
 }

@@ -210,7 +210,6 @@ void Cia402Drives::send_write(Node& n, MonoTime now) noexcept {
   const SdoWrite& w = n.writes[n.next_write];
   send(sdo_download(n.id, w.index, w.sub, w.value, w.size));
   n.awaiting = true;
-  n.acked = false;
   n.sent_time = now;
   ++n.attempts;
 }
@@ -230,17 +229,8 @@ EnableStatus Cia402Drives::step(Node& n, WheelFeedback& w, MonoTime now) noexcep
         n.phase = Phase::failed;
         return EnableStatus::failed;
       }
-      if (n.acked) {
-        ++n.next_write;
-        n.attempts = 0;
-        n.awaiting = false;
-        if (n.next_write == kSetupWrites) {
-          n.phase = Phase::starting;
-        } else {
-          send_write(n, now);
-          return EnableStatus::in_progress;
-        }
-      } else {
+      if (n.next_write < kSetupWrites) {
+        // Replies advance the sequence as they arrive (handle_frame); here only timeouts.
         if (now - n.sent_time >= from_seconds(config_.cia402.sdo_timeout_s)) {
           if (n.attempts > config_.cia402.sdo_retries) {
             n.phase = Phase::failed;
@@ -250,6 +240,7 @@ EnableStatus Cia402Drives::step(Node& n, WheelFeedback& w, MonoTime now) noexcep
         }
         return EnableStatus::in_progress;
       }
+      n.phase = Phase::starting;
       [[fallthrough]];
     case Phase::starting:
       send(nmt(NmtCommand::start, n.id));
@@ -325,12 +316,15 @@ void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
       if (!n.awaiting || n.phase != Phase::configuring) return;
       const SdoWrite& want = n.writes[n.next_write];
       if (reply.index != want.index || reply.sub != want.sub) return;
+      n.awaiting = false;
       if (reply.kind == SdoReplyKind::download_ok) {
-        n.acked = true;
+        // Next write at once: set-up takes round trips, not control cycles.
+        ++n.next_write;
+        n.attempts = 0;
+        if (n.next_write < kSetupWrites) send_write(n, f.time);
       } else if (reply.kind == SdoReplyKind::abort) {
         n.abort_code = reply.abort_code == 0 ? 0xFFFFFFFFU : reply.abort_code;
       }
-      n.awaiting = false;
       return;
     }
     if (f.id == kTpdo1Base + id && f.dlc >= 2) {

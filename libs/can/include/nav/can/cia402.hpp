@@ -119,7 +119,6 @@ class Cia402Drives final : public BusWheelDrives {
     std::array<SdoWrite, kSetupWrites> writes{};
     std::size_t next_write = 0;
     bool awaiting = false;
-    bool acked = false;
     int attempts = 0;
     MonoTime sent_time{};
     std::uint32_t abort_code = 0;
