@@ -337,9 +337,8 @@ void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
       } else if (n.power == PowerState::operation_enabled) {
         w.status = AxisStatus::enabled;
       } else {
+        // On the way up while enabling; anything else means the drive dropped out by itself.
         w.status = n.phase == Phase::power ? AxisStatus::enabling : AxisStatus::idle;
-        // A drive that drops out of operation enabled by itself is disarmed, not enabling.
-        if (n.phase == Phase::enabled) w.status = AxisStatus::idle;
       }
       return;
     }
