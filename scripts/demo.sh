@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job end to end on a bundled map: install packages, build, validate the Eurobot table and
-# precompute its artefact bundle. (Grows with the toolchain: drive the simulated robot, render.)
+# precompute its artefact bundle, render it. (Grows with the toolchain: drive the simulated robot.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,3 +13,12 @@ bundle=build/bundles/$(basename "$map" .yaml)
 nav_map=./build/release/apps/nav-map/nav-map
 $nav_map check "$map"
 $nav_map build "$map" -o "$bundle"
+
+# The README's pictures, rendered from the bundles (docs/render.md): the table with the default
+# layers, and the paper's Fig. 1 obstacle zoomed in with its pieces, boxes and exact expansion.
+nav_render=./build/release/apps/nav-render/nav-render
+$nav_render "$bundle" -o "docs/img/$(basename "$bundle").png"
+$nav_map build maps/concave-fig1.yaml -o build/bundles/concave-fig1 >/dev/null
+$nav_render build/bundles/concave-fig1 -o docs/img/concave-fig1.png --view 700,350,2300,1800 \
+  --layers obstacles,pieces,boxes,circumscribed,expanded,robot,goals --robot-at 1500,1530,-90 \
+  --px-per-mm 0.5

@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev
   libyaml-cpp-dev
   libcli11-dev
-  libcairo2-dev
+  libcairo2-dev libpng-dev                           # nav-render (PNG written with libpng)
   nlohmann-json3-dev
   libssl-dev                                         # SHA-256 of bundle files (libcrypto)
   libgtest-dev libgmock-dev googletest

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "nav/cli/nav_map.hpp"
+#include "nav/cli/nav_render.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -20,6 +21,7 @@ using Entry = std::function<int(int, const char* const*, std::ostream&, std::ost
 const std::map<std::string, Entry>& programs() {
   static const std::map<std::string, Entry> table = {
       {"nav-map", nav::cli::nav_map_main},
+      {"nav-render", nav::cli::nav_render_main},
   };
   return table;
 }

@@ -1,0 +1,1 @@
+nav_app(nav-render SOURCES main.cpp DEPS nav::cli)

@@ -1,0 +1,541 @@
+// nav::render: every layer of every bundled map drawn as SVG (shapes counted per layer) and PNG
+// (pixels read back at known obstacle and free points), determinism, atomic writes, and the
+// nav-render command line.
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "nav/cli/nav_render.hpp"
+#include "nav/core/error.hpp"
+#include "nav/geometry/polygon.hpp"
+#include "nav/map/build.hpp"
+#include "nav/map/bundle.hpp"
+#include "nav/map/load.hpp"
+#include "nav/render/render.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace nav;
+using geometry::Vec2;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> map_names() {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(test::source_path("maps"))) {
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Bundles are built once per map and shared by the tests.
+const map::Bundle& bundle_of(const std::string& name) {
+  static std::map<std::string, map::Bundle> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) {
+    const std::string path = test::source_path("maps/" + name + ".yaml");
+    it = cache.emplace(name, map::build_bundle(map::load_map_file(path), path, slurp(path))).first;
+  }
+  return it->second;
+}
+
+// ---- a tiny SVG reader: checks that tags nest and counts elements of the drawing (outside
+// <defs>, where Cairo keeps glyph outlines, and outside clip paths).
+
+struct SvgCounts {
+  std::string error;  // "" when the document is well formed
+  std::map<std::string, int> drawn;
+};
+
+SvgCounts scan_svg(const std::string& svg) {
+  SvgCounts out;
+  std::vector<std::string> open;
+  int hidden = 0;  // depth inside defs/clipPath/symbol
+  std::size_t i = 0;
+  bool saw_root = false;
+  while ((i = svg.find('<', i)) != std::string::npos) {
+    const std::size_t end = svg.find('>', i);
+    if (end == std::string::npos) {
+      out.error = "unterminated tag at " + std::to_string(i);
+      return out;
+    }
+    const std::string tag = svg.substr(i + 1, end - i - 1);
+    i = end + 1;
+    if (tag.empty() || tag[0] == '?' || tag[0] == '!') continue;
+    if (tag[0] == '/') {
+      const std::string name = tag.substr(1);
+      if (open.empty() || open.back() != name) {
+        out.error =
+            "</" + name + "> closes " + (open.empty() ? "nothing" : "<" + open.back() + ">");
+        return out;
+      }
+      if (name == "defs" || name == "clipPath" || name == "symbol") --hidden;
+      open.pop_back();
+      continue;
+    }
+    const std::string name = tag.substr(0, tag.find_first_of(" \t\n/"));
+    if (open.empty()) {
+      if (saw_root || name != "svg") {
+        out.error = "<" + name + "> outside the root <svg>";
+        return out;
+      }
+      saw_root = true;
+    }
+    const bool self_closing = tag.back() == '/';
+    if (hidden == 0) ++out.drawn[name];
+    if (!self_closing) {
+      if (name == "defs" || name == "clipPath" || name == "symbol") ++hidden;
+      open.push_back(name);
+    }
+  }
+  if (!saw_root) out.error = "no <svg> element";
+  if (!open.empty()) out.error = "<" + open.back() + "> never closed";
+  return out;
+}
+
+// ---- PNG read back with Cairo.
+
+struct Image {
+  std::shared_ptr<cairo_surface_t> surface;
+  int width = 0, height = 0;
+  struct Rgb {
+    int r, g, b;
+  };
+  Rgb at(Vec2 device) const {
+    const int x = static_cast<int>(std::floor(device.x)),
+              y = static_cast<int>(std::floor(device.y));
+    const unsigned char* data = cairo_image_surface_get_data(surface.get());
+    const int stride = cairo_image_surface_get_stride(surface.get());
+    std::uint32_t px;
+    std::memcpy(&px, data + y * stride + x * 4, 4);
+    return {static_cast<int>((px >> 16) & 0xff), static_cast<int>((px >> 8) & 0xff),
+            static_cast<int>(px & 0xff)};
+  }
+};
+
+Image decode_png(const std::string& bytes) {
+  struct Reader {
+    const std::string* bytes;
+    std::size_t at = 0;
+  } reader{&bytes};
+  auto read = [](void* closure, unsigned char* data, unsigned int length) {
+    auto* r = static_cast<Reader*>(closure);
+    if (r->at + length > r->bytes->size()) return CAIRO_STATUS_READ_ERROR;
+    std::memcpy(data, r->bytes->data() + r->at, length);
+    r->at += length;
+    return CAIRO_STATUS_SUCCESS;
+  };
+  cairo_surface_t* s = cairo_image_surface_create_from_png_stream(read, &reader);
+  EXPECT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(s);
+  return {std::shared_ptr<cairo_surface_t>(s, cairo_surface_destroy),
+          cairo_image_surface_get_width(s), cairo_image_surface_get_height(s)};
+}
+
+bool near(Image::Rgb c, unsigned hex, int tol = 2) {
+  return std::abs(c.r - static_cast<int>((hex >> 16) & 0xff)) <= tol &&
+         std::abs(c.g - static_cast<int>((hex >> 8) & 0xff)) <= tol &&
+         std::abs(c.b - static_cast<int>(hex & 0xff)) <= tol;
+}
+
+// Colours of docs/render.md that the tests rely on.
+constexpr unsigned kObstacleFill = 0x566070;
+constexpr unsigned kTableColour = 0xf7f5ef;
+constexpr unsigned kExpandedColour = 0xe63946;
+
+render::RenderOptions bare(std::vector<std::string> layers, double px_per_mm = 0.3) {
+  render::RenderOptions o;
+  o.layers = std::move(layers);
+  o.decorations = false;
+  o.px_per_mm = px_per_mm;
+  return o;
+}
+
+int body_paths(const std::string& svg) {
+  const SvgCounts c = scan_svg(svg);
+  EXPECT_EQ(c.error, "");
+  const auto it = c.drawn.find("path");
+  return it == c.drawn.end() ? 0 : it->second;
+}
+
+int glyphs(const std::string& svg) {
+  const SvgCounts c = scan_svg(svg);
+  const auto it = c.drawn.find("use");
+  return it == c.drawn.end() ? 0 : it->second;
+}
+
+bool visible(const render::PictureGeometry& g, const geometry::ExpandedElement& e) {
+  geometry::Box box;
+  if (e.kind == geometry::ExpandedElement::Kind::arc) {
+    for (int i = 0; i <= 64; ++i) {
+      const double a = e.start_angle_rad + e.sweep_rad * i / 64.0;
+      box.add(e.center + Vec2{std::cos(a), std::sin(a)} * e.radius_mm);
+    }
+  } else {
+    box.add(e.a);
+    box.add(e.b);
+  }
+  const Vec2 lo = g.to_device({box.min.x, box.max.y}), hi = g.to_device({box.max.x, box.min.y});
+  return hi.x >= 0 && lo.x <= g.width_px && hi.y >= 0 && lo.y <= g.height_px;
+}
+
+// Where two byte strings first differ (a readable failure instead of two whole pictures).
+std::string difference(const std::string& a, const std::string& b) {
+  if (a == b) return "";
+  std::size_t i = 0;
+  while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+  return "differ at byte " + std::to_string(i) + ": ..." + a.substr(i, 40) + " vs ..." +
+         b.substr(i, 40);
+}
+
+class RenderMap : public ::testing::TestWithParam<std::string> {};
+
+// Each layer alone: one <path> per item (the table background is the one extra path).
+TEST_P(RenderMap, SvgHasOneShapePerItemOfEveryLayer) {
+  const map::Bundle& b = bundle_of(GetParam());
+  for (const map::ShapeGeometry& shape : b.shapes) {
+    int obstacles = 0, pieces = 0, elements = 0;
+    std::size_t name_chars = 0, goal_chars = 0;
+    for (const map::ObstacleGeometry& o : b.obstacles) {
+      if (o.border) continue;
+      ++obstacles;
+      pieces += static_cast<int>(o.pieces.size());
+      name_chars += o.name.size();
+    }
+    // Cairo leaves out what falls outside the picture: the far sides of the table borders.
+    const render::PictureGeometry picture = render::picture_geometry(b, bare({}));
+    for (const map::ExpandedPieceRef& p : shape.pieces) {
+      for (const geometry::ExpandedElement& e : p.expanded.elements) {
+        elements += visible(picture, e) ? 1 : 0;
+      }
+    }
+    for (const map::Goal& g : b.map.goals) goal_chars += g.name.size();
+    const int expanded = static_cast<int>(shape.pieces.size());
+    const int goals = static_cast<int>(b.map.goals.size());
+    const std::map<std::string, int> expected = {
+        {"obstacles", obstacles}, {"pieces", pieces},
+        {"boxes", expanded},      {"circumscribed", expanded},
+        {"expanded", elements},   {"robot", 2 * goals},
+        {"goals", 2 * goals},     {"names", 0}};
+    ASSERT_EQ(expected.size(), render::available_layers().size());
+    for (const auto& [layer, count] : expected) {
+      render::RenderOptions o = bare({layer});
+      o.shape = shape.shape;
+      const std::string svg = render::render_to_bytes(b, o, render::Format::svg);
+      EXPECT_EQ(body_paths(svg), 1 + count) << GetParam() << " " << shape.shape << " " << layer;
+      if (layer == "names") {
+        EXPECT_EQ(glyphs(svg), static_cast<int>(name_chars));
+      }
+      if (layer == "goals") {
+        EXPECT_EQ(glyphs(svg), static_cast<int>(goal_chars));
+      }
+    }
+  }
+}
+
+TEST_P(RenderMap, EveryLayerWithDecorationsIsWellFormedInBothFormats) {
+  const map::Bundle& b = bundle_of(GetParam());
+  for (const render::LayerInfo& layer : render::available_layers()) {
+    render::RenderOptions o;
+    o.layers = {layer.name};
+    const std::string svg = render::render_to_bytes(b, o, render::Format::svg);
+    EXPECT_EQ(scan_svg(svg).error, "") << layer.name;
+    const std::string png = render::render_to_bytes(b, o, render::Format::png);
+    const Image img = decode_png(png);
+    const render::PictureGeometry g = render::picture_geometry(b, o);
+    EXPECT_EQ(img.width, g.width_px);
+    EXPECT_EQ(img.height, g.height_px);
+  }
+  render::RenderOptions all;
+  for (const render::LayerInfo& layer : render::available_layers())
+    all.layers.push_back(layer.name);
+  const SvgCounts c = scan_svg(render::render_to_bytes(b, all, render::Format::svg));
+  EXPECT_EQ(c.error, "");
+  EXPECT_GT(c.drawn.at("path"), 10);
+}
+
+// Obstacles alone: points well inside an obstacle have its fill colour, points well outside
+// every obstacle the table's; every point of a 20 mm grid over the table is checked.
+TEST_P(RenderMap, PngObstacleInteriorsHaveTheObstacleColourAndFreePointsDoNot) {
+  const map::Bundle& b = bundle_of(GetParam());
+  const render::RenderOptions o = bare({"obstacles"});
+  const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+  const render::PictureGeometry g = render::picture_geometry(b, o);
+  const double margin_mm = 3.0 / g.px_per_mm;  // antialiased edges and the outline
+  int inside = 0, outside = 0;
+  for (double y = 10; y < b.map.table.height_mm; y += 20) {
+    for (double x = 10; x < b.map.table.width_mm; x += 20) {
+      const Vec2 p{x, y};
+      bool in = false, near_edge = false;
+      for (const map::ObstacleGeometry& ob : b.obstacles) {
+        if (ob.border) continue;
+        const double d = geometry::distance_to_boundary(ob.polygon, p);
+        near_edge = near_edge || d < margin_mm;
+        in = in || geometry::locate(ob.polygon, p) == geometry::Side::inside;
+      }
+      if (near_edge) continue;
+      const Image::Rgb c = img.at(g.to_device(p));
+      if (in) {
+        EXPECT_TRUE(near(c, kObstacleFill)) << "(" << x << ", " << y << ")";
+        ++inside;
+      } else {
+        EXPECT_TRUE(near(c, kTableColour)) << "(" << x << ", " << y << ")";
+        ++outside;
+      }
+    }
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_GT(outside, 1000);
+}
+
+// The default picture (every default layer but the names, which sit on the pieces): piece
+// centroids are obstacle-coloured; goals and points outside every expanded shape are not.
+TEST_P(RenderMap, PngDefaultViewKeepsInteriorsAndFreePointsApart) {
+  const map::Bundle& b = bundle_of(GetParam());
+  render::RenderOptions o;
+  for (const std::string& l : render::default_layers()) {
+    if (l != "names") o.layers.push_back(l);
+  }
+  const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+  const render::PictureGeometry g = render::picture_geometry(b, o);
+  for (const map::ObstacleGeometry& ob : b.obstacles) {
+    if (ob.border) continue;
+    for (const geometry::Polygon& piece : ob.pieces) {
+      Vec2 c;
+      double a2 = 0;
+      for (std::size_t i = 0; i < piece.size(); ++i) {
+        const double w = geometry::cross(piece[i], piece[(i + 1) % piece.size()]);
+        a2 += w;
+        c += (piece[i] + piece[(i + 1) % piece.size()]) * w;
+      }
+      c = c / (3 * a2);
+      if (geometry::distance_to_boundary(piece, c) < 4.0 / g.px_per_mm) continue;  // slivers
+      EXPECT_TRUE(near(img.at(g.to_device(c)), kObstacleFill)) << ob.name;
+    }
+  }
+  const map::ShapeGeometry& shape = *b.find_shape("default");
+  int free_points = 0;
+  for (double y = 15; y < b.map.table.height_mm; y += 30) {
+    for (double x = 15; x < b.map.table.width_mm; x += 30) {
+      bool blocked = false;
+      for (const auto& p : shape.pieces)
+        blocked = blocked || geometry::inside_expanded(p.expanded, {x, y});
+      if (blocked) continue;
+      EXPECT_FALSE(near(img.at(g.to_device({x, y})), kObstacleFill, 12)) << x << ", " << y;
+      ++free_points;
+    }
+  }
+  for (const map::Goal& goal : b.map.goals) {
+    EXPECT_FALSE(near(img.at(g.to_device(goal.pose.position())), kObstacleFill, 12)) << goal.name;
+  }
+  EXPECT_GT(free_points, 0);
+}
+
+// Exact shapes at 1 px/mm: the middle of every arc and segment lies under the expanded stroke
+// (an arc drawn as a chord would miss its middle by r(1 - cos(sweep/2))).
+TEST_P(RenderMap, PngExpandedStrokesFollowTheExactArcs) {
+  const map::Bundle& b = bundle_of(GetParam());
+  const render::RenderOptions o = bare({"expanded"}, 1.0);
+  const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+  const render::PictureGeometry g = render::picture_geometry(b, o);
+  int checked = 0;
+  for (const map::ExpandedPieceRef& p : b.find_shape("default")->pieces) {
+    for (const geometry::ExpandedElement& e : p.expanded.elements) {
+      Vec2 mid;
+      if (e.kind == geometry::ExpandedElement::Kind::arc) {
+        const double a = e.start_angle_rad + e.sweep_rad / 2;
+        mid = e.center + Vec2{std::cos(a), std::sin(a)} * e.radius_mm;
+        if (e.radius_mm * (1 - std::cos(e.sweep_rad / 2)) < 4.0) continue;  // chord ~ arc
+      } else {
+        if (geometry::distance(e.a, e.b) < 10.0) continue;
+        mid = (e.a + e.b) / 2;
+      }
+      const Vec2 d = g.to_device(mid);
+      if (d.x < 1 || d.y < 1 || d.x >= img.width - 1 || d.y >= img.height - 1) continue;
+      EXPECT_TRUE(near(img.at(d), kExpandedColour, 40)) << p.obstacle << "/" << p.piece;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 4);
+}
+
+TEST_P(RenderMap, SameInputsGiveTheSameBytes) {
+  const map::Bundle& b = bundle_of(GetParam());
+  render::RenderOptions o;
+  o.layers = {"goals", "obstacles", "names", "expanded"};
+  for (const render::Format f : {render::Format::svg, render::Format::png}) {
+    const std::string first = render::render_to_bytes(b, o, f);
+    EXPECT_EQ(difference(render::render_to_bytes(b, o, f), first), "") << render::to_string(f);
+    render::RenderOptions reordered = o;
+    std::reverse(reordered.layers.begin(), reordered.layers.end());
+    EXPECT_EQ(difference(render::render_to_bytes(b, reordered, f), first), "")
+        << "layer order matters";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Maps, RenderMap, ::testing::ValuesIn(map_names()),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           std::string n = p.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+TEST(Render, RobotAtPosesDrawsOneOutlineAndFulcrumEach) {
+  const map::Bundle& b = bundle_of("eurobot");
+  render::RenderOptions o = bare({"robot"});
+  o.robots = {{{500, 500, 0.3}, ""}, {{1500, 600, 1.0}, "arm_open"}, {{2500, 700, -2.0}, ""}};
+  EXPECT_EQ(body_paths(render::render_to_bytes(b, o, render::Format::svg)), 1 + 2 * 3);
+  // The robot's interior is tinted at its pose, beyond the fulcrum dot.
+  const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+  const render::PictureGeometry g = render::picture_geometry(b, o);
+  EXPECT_FALSE(near(img.at(g.to_device({560, 520})), kTableColour));
+  EXPECT_TRUE(near(img.at(g.to_device({1000, 1500})), kTableColour));
+}
+
+TEST(Render, BadOptionsAreErrors) {
+  const map::Bundle& b = bundle_of("eurobot");
+  auto message = [&](const render::RenderOptions& o) -> std::string {
+    try {
+      render::render_to_bytes(b, o, render::Format::png);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  render::RenderOptions o;
+  o.shape = "wings";
+  EXPECT_EQ(message(o), "unknown robot shape 'wings': the bundle has default, arm_open");
+  o = {};
+  o.robots = {{{0, 0, 0}, "wings"}};
+  EXPECT_EQ(message(o), "unknown robot shape 'wings': the bundle has default, arm_open");
+  o = {};
+  o.layers = {"obstacles", "nf"};
+  EXPECT_EQ(message(o),
+            "unknown layer 'nf': expected all or a comma-separated list of obstacles, pieces, "
+            "boxes, circumscribed, expanded, robot, goals, names");
+  o = {};
+  o.px_per_mm = 0.0;
+  EXPECT_EQ(message(o), "the scale must be in (0, 20] px/mm, got 0");
+  o.px_per_mm = 6.0;
+  EXPECT_NE(message(o).find("lower --px-per-mm"), std::string::npos);
+}
+
+TEST(Render, FormatFollowsTheExtension) {
+  EXPECT_EQ(render::format_from_path("a/b.svg"), render::Format::svg);
+  EXPECT_EQ(render::format_from_path("B.PNG"), render::Format::png);
+  EXPECT_EQ(render::format_from_path("b.jpg"), std::nullopt);
+  EXPECT_EQ(render::format_from_path("png"), std::nullopt);
+  EXPECT_EQ(render::format_from_path("dir.svg/out"), std::nullopt);
+}
+
+class RenderFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::path(::testing::TempDir()) /
+            (std::string("tablenav-render-") +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  std::vector<std::string> listing() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(root_)) out.push_back(e.path().filename());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+  fs::path root_;
+};
+
+TEST_F(RenderFiles, WritesTheFileAndReplacesAnOldOne) {
+  const map::Bundle& b = bundle_of("u-trap");
+  const fs::path out = root_ / "u.png";
+  { std::ofstream(out) << "old"; }
+  render::render_to_file(b, {}, out.string());
+  EXPECT_EQ(slurp(out), render::render_to_bytes(b, {}, render::Format::png));
+  EXPECT_EQ(listing(), std::vector<std::string>{"u.png"});
+  EXPECT_EQ(fs::status(out).permissions() & fs::perms::others_read, fs::perms::others_read);
+}
+
+TEST_F(RenderFiles, AFailedWriteLeavesNoFile) {
+  const map::Bundle& b = bundle_of("u-trap");
+  fs::create_directories(root_ / "taken.svg" / "inside");  // rename cannot replace a directory
+  EXPECT_THROW(render::render_to_file(b, {}, (root_ / "taken.svg").string()), Error);
+  EXPECT_EQ(listing(), std::vector<std::string>{"taken.svg"});
+  EXPECT_THROW(render::render_to_file(b, {}, (root_ / "missing" / "a.svg").string()), Error);
+  render::RenderOptions bad;
+  bad.layers = {"nope"};
+  EXPECT_THROW(render::render_to_file(b, bad, (root_ / "a.svg").string()), Error);
+  EXPECT_EQ(listing(), std::vector<std::string>{"taken.svg"});
+}
+
+// ---- the command line
+
+int run(std::vector<std::string> args, std::string* out_text = nullptr,
+        std::string* err_text = nullptr) {
+  args.insert(args.begin(), "nav-render");
+  std::vector<const char*> argv;
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int rc = cli::nav_render_main(static_cast<int>(argv.size()), argv.data(), out, err);
+  if (out_text != nullptr) *out_text = out.str();
+  if (err_text != nullptr) *err_text = err.str();
+  return rc;
+}
+
+TEST_F(RenderFiles, CliRendersABundle) {
+  const fs::path bundle = root_ / "bundle";
+  map::write_bundle(bundle_of("eurobot"), bundle.string());
+  const fs::path png = root_ / "e.png", svg = root_ / "e.svg";
+  std::string out, err;
+  EXPECT_EQ(run({bundle.string(), "-o", png.string(), "--layers", "all", "--robot-at", "500,500,45",
+                 "--robot-at", "2500,1500,-90", "--shape", "arm_open"},
+                &out, &err),
+            0)
+      << err;
+  EXPECT_EQ(out, "wrote " + png.string() + "\n");
+  EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+  EXPECT_EQ(run({bundle.string(), "-o", svg.string(), "--layers", "obstacles,robot", "--bare",
+                 "--robot-at", "500,500,45"}),
+            0);
+  EXPECT_EQ(body_paths(slurp(svg)), 1 + 14 + 2);
+}
+
+TEST_F(RenderFiles, CliReportsACorruptBundleAsReadBundleDoes) {
+  const fs::path bundle = root_ / "bundle";
+  map::write_bundle(bundle_of("eurobot"), bundle.string());
+  std::string geometry = slurp(bundle / "geometry.json");
+  geometry[geometry.size() / 2] = geometry[geometry.size() / 2] == '1' ? '2' : '1';
+  { std::ofstream(bundle / "geometry.json", std::ios::binary | std::ios::trunc) << geometry; }
+  std::string expected;
+  try {
+    map::read_bundle(bundle.string());
+  } catch (const Error& e) {
+    expected = e.what();
+  }
+  ASSERT_NE(expected, "");
+  std::string err;
+  EXPECT_EQ(run({bundle.string(), "-o", (root_ / "x.png").string()}, nullptr, &err), 2);
+  EXPECT_EQ(err, expected + "\n");
+  EXPECT_FALSE(fs::exists(root_ / "x.png"));
+}
+
+}  // namespace
