@@ -45,8 +45,8 @@ cases:
         start: (400, 500) 0 deg
         target: (2600, 500) 180 deg
         stage_front: (1500, 1250) 90 deg
-        far_left: (450, 1850) 0 deg
-        far_right: (2550, 1800) 0 deg
+        far_left: (450, 1750) 0 deg
+        far_right: (2550, 1750) 0 deg
   - name: paper-fig5
     args: [check, maps/paper-fig5.yaml]
     exit: 0

@@ -1,0 +1,1 @@
+nav_app(nav-run SOURCES main.cpp DEPS nav::cli_run)

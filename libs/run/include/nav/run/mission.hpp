@@ -1,0 +1,48 @@
+#pragma once
+// Missions (a sequence of goals with a robot shape and options per leg) and scripted opponents.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nav/dwa/controller.hpp"
+#include "nav/geometry/vec2.hpp"
+#include "nav/map/map.hpp"
+
+namespace nav::run {
+
+struct Leg {
+  std::string goal_name;  ///< the map's goal name, or "" for a pose given by coordinates
+  geometry::Pose goal;
+  bool final_heading = true;  ///< turn to goal.theta_rad at the end
+  std::string shape = "default";
+  bool no_reverse = false;
+  std::optional<dwa::Ranking> ranking;  ///< overrides the run's ranking for this leg
+};
+
+struct Mission {
+  std::vector<Leg> legs;
+};
+
+/// A goal argument: a goal name of the map, or "X,Y" / "X,Y,DEG" in mm and degrees.
+/// Throws nav::Error for an unknown name or malformed numbers.
+Leg parse_goal_argument(const std::string& text, const map::Map& map);
+
+/// mission: [{goal: NAME | [x_mm, y_mm, theta_deg] | [x_mm, y_mm], shape: S, no_reverse: B,
+///            ranking: dwa | gdwa-rhc}, ...]
+Mission load_mission_file(const std::string& path, const map::Map& map);
+
+/// An opponent driving through waypoints at constant speed (a disc).
+struct OpponentScript {
+  std::vector<geometry::Vec2> waypoints;
+  double speed_mm_s = 300.0;
+  double radius_mm = 150.0;
+  double start_s = 0.0;  ///< it waits at the first waypoint until then
+  bool loop = false;
+  geometry::Vec2 position_at(double t_s) const;
+};
+
+/// opponent: {radius_mm: R, speed_mm_s: V, start_s: T, loop: B, waypoints: [[x, y], ...]}
+OpponentScript load_opponent_file(const std::string& path);
+
+}  // namespace nav::run

@@ -1,0 +1,37 @@
+#pragma once
+// Everything tunable in a run, with the defaults docs/tuning.md documents; loadable from a
+// parameters YAML file (every key optional; unknown keys are errors).
+
+#include <string>
+
+#include "nav/dwa/controller.hpp"
+#include "nav/sim/robot_model.hpp"
+
+namespace nav::run {
+
+struct RunParams {
+  dwa::ControllerParams controller;
+  double goal_tolerance_mm = 20.0;
+  double heading_tolerance_rad = 3.0 * 3.14159265358979323846 / 180.0;
+  /// The controller checks motions with the robot outline grown by this much (mm): the margin
+  /// for what the arc model leaves out (acceleration within a cycle, latency, slip).
+  double safety_margin_mm = 10.0;
+  double waypoint_switch_mm = 150.0;  ///< dwa: aim at the next waypoint this close to the current
+  double replan_period_s = 0.5;
+  /// gdwa-rhc: within this distance of the goal the DWA ranking takes over (mm).
+  double final_approach_mm = 300.0;
+  double time_limit_s = 60.0;  ///< per leg of a mission
+  /// false: no tangent-graph path; dwa aims straight at the goal (shows the local-minimum
+  /// failure of a purely local planner; gdwa-rhc still follows its NF).
+  bool global_planning = true;
+  /// The simulated robot (--bus sim): its true limits come from the map; these are its flaws.
+  double sim_latency_s = 0.0;
+  double sim_ticks_per_mm = 0.0;
+  double sim_slip_stddev = 0.0;
+  std::uint64_t seed = 1;
+};
+
+/// Reads a parameters file over `defaults`. Throws nav::Error (FILE:LINE:COL) on bad input.
+RunParams load_params_file(const std::string& path, const RunParams& defaults = {});
+
+}  // namespace nav::run
