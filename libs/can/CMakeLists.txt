@@ -9,4 +9,4 @@ nav_library(can
     src/mapped.cpp src/drive_session.cpp
     src/cia402_sim.cpp
   DEPS nav::core
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS nav::yamlio yaml-cpp)

@@ -106,6 +106,7 @@ TEST(DriveConfig, ErrorsPointAtTheNode) {
             "drives.yaml:1:1: error: missing key 'left': expected {node, sign}");
   EXPECT_EQ(load_error("format: tablenav-drives/1\nformat: x\n").substr(0, 14), "drives.yaml:2:");
   EXPECT_EQ(load_error("format: [\n").substr(0, 12), "drives.yaml:");
+  EXPECT_THROW(load_drive_config_file("/nonexistent/drives.yaml"), nav::Error);
 }
 
 // OdriveDrives against frames scripted on the other end of a loopback bus.

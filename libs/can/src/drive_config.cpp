@@ -5,13 +5,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <initializer_list>
 #include <numbers>
-#include <sstream>
 #include <vector>
 
 #include "nav/core/error.hpp"
+#include "nav/yamlio/reader.hpp"
 
 namespace nav::can {
 
@@ -91,108 +89,7 @@ namespace {
 
 constexpr const char* kFormat = "tablenav-drives/1";
 
-// Location-aware checks over one YAML document; every failure throws nav::Error at the node.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  SourceLocation at(const YAML::Node& node) const {
-    const YAML::Mark m = node.Mark();
-    if (m.line < 0) return {file_, 1, 1};
-    return {file_, m.line + 1, m.column + 1};
-  }
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
-    throw Error(at(node), message);
-  }
-
-  struct Entry {
-    YAML::Node key;
-    YAML::Node value;
-  };
-
-  std::vector<Entry> mapping(const YAML::Node& node, const std::string& what,
-                             std::initializer_list<const char*> allowed) const {
-    std::string keys;
-    for (const char* a : allowed) keys += std::string(keys.empty() ? "" : ", ") + a;
-    if (!node.IsMap()) fail(node, what + " must be a mapping with keys " + keys);
-    std::vector<Entry> out;
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node key = it->first;
-      if (!key.IsScalar()) fail(key, what + " has a key that is not a plain name");
-      bool known = false;
-      for (const char* a : allowed) known = known || key.Scalar() == a;
-      if (!known) {
-        fail(key, "unknown key '" + key.Scalar() + "' in " + what + ": expected one of " + keys);
-      }
-      for (const Entry& e : out) {
-        if (e.key.Scalar() == key.Scalar()) {
-          fail(key, "duplicate key '" + key.Scalar() + "' in " + what);
-        }
-      }
-      out.push_back({key, it->second});
-    }
-    return out;
-  }
-
-  static const Entry* find(const std::vector<Entry>& entries, const char* key) {
-    for (const Entry& e : entries) {
-      if (e.key.Scalar() == key) return &e;
-    }
-    return nullptr;
-  }
-
-  double number(const YAML::Node& node, const std::string& what) const {
-    if (!node.IsScalar() || node.Tag() == "!") fail(node, what + " must be a number");
-    const std::string& text = node.Scalar();
-    const char* first = text.data();
-    const char* last = text.data() + text.size();
-    if (first != last && *first == '+') ++first;
-    double v = 0.0;
-    const auto [ptr, ec] = std::from_chars(first, last, v);
-    if (ec != std::errc() || ptr != last || first == last || !std::isfinite(v)) {
-      fail(node, what + " must be a finite number, got '" + text + "'");
-    }
-    return v;
-  }
-
-  double positive(const YAML::Node& node, const std::string& what) const {
-    const double v = number(node, what);
-    if (!(v > 0.0)) fail(node, what + " must be positive, got " + node.Scalar());
-    return v;
-  }
-
-  int integer(const YAML::Node& node, const std::string& what, int min, int max) const {
-    if (!node.IsScalar() || node.Tag() == "!") fail(node, what + " must be a whole number");
-    const std::string& text = node.Scalar();
-    int v = 0;
-    const char* first = text.data();
-    const char* last = text.data() + text.size();
-    if (first != last && *first == '+') ++first;
-    const auto [ptr, ec] = std::from_chars(first, last, v);
-    if (ec != std::errc() || ptr != last || first == last) {
-      fail(node, what + " must be a whole number, got '" + text + "'");
-    }
-    if (v < min || v > max) {
-      fail(node, what + " must be between " + std::to_string(min) + " and " + std::to_string(max) +
-                     ", got " + text);
-    }
-    return v;
-  }
-
-  std::string word(const YAML::Node& node, const std::string& what,
-                   std::initializer_list<const char*> allowed) const {
-    std::string words;
-    for (const char* a : allowed) words += std::string(words.empty() ? "" : ", ") + a;
-    if (!node.IsScalar()) fail(node, what + " must be one of " + words);
-    for (const char* a : allowed) {
-      if (node.Scalar() == a) return node.Scalar();
-    }
-    fail(node, what + " must be one of " + words + ", got '" + node.Scalar() + "'");
-  }
-
- private:
-  std::string file_;
-};
+using yamlio::Reader;
 
 void read_wheel(const Reader& r, const YAML::Node& node, WheelGeometry& g) {
   const auto entries = r.mapping(node, "wheel", {"diameter_mm", "circumference_mm", "gear_ratio"});
@@ -468,13 +365,7 @@ DriveConfig read_config(const Reader& r, const YAML::Node& root) {
 }  // namespace
 
 DriveConfig load_drive_config_string(const std::string& yaml_text, const std::string& file_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw Error(SourceLocation{file_name, e.mark.line + 1, e.mark.column + 1},
-                "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = yamlio::parse(yaml_text, file_name);
   if (!root.IsDefined() || root.IsNull()) {
     throw Error(SourceLocation{file_name, 1, 1},
                 std::string("empty drive configuration: expected format: ") + kFormat);
@@ -483,11 +374,7 @@ DriveConfig load_drive_config_string(const std::string& yaml_text, const std::st
 }
 
 DriveConfig load_drive_config_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(SourceLocation{path, 0, 0}, "cannot open the drive configuration");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_drive_config_string(text.str(), path);
+  return load_drive_config_string(yamlio::read_file(path), path);
 }
 
 }  // namespace nav::can
