@@ -34,5 +34,5 @@ goals:
   start: [400, 500, 0]
   target: [2600, 500, 180]
   stage_front: [1500, 1250, 90]
-  far_left: [450, 1750, 0]
+  far_left: [450, 1775, 0]
   far_right: [2550, 1750, 0]

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job end to end on a bundled map: install packages, build, validate the Eurobot table and
-# precompute its artefact bundle, render it. (Grows with the toolchain: drive the simulated robot.)
+# The main job end to end on a bundled map: install packages, build, validate the Eurobot table,
+# precompute its artefact bundle, drive the simulated robot (latency, encoder ticks and slip on)
+# from the start to the target, and render the pictures.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,6 +14,10 @@ bundle=build/bundles/$(basename "$map" .yaml)
 nav_map=./build/release/apps/nav-map/nav-map
 $nav_map check "$map"
 $nav_map build "$map" -o "$bundle"
+
+# The simulated robot drives from start to target; the trajectory goes to build/run.csv.
+./build/release/apps/nav-run/nav-run "$bundle" --start 400,500,0 --goal target --bus sim \
+  --params tests/scenarios/params/noisy.yaml --log build/run.csv
 
 # The README's pictures, rendered from the bundles (docs/render.md): the table with the default
 # layers, and the paper's Fig. 1 obstacle zoomed in with its pieces, boxes and exact expansion.

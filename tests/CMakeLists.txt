@@ -55,3 +55,6 @@ nav_test(test_render SOURCES unit/test_render.cpp
 add_test(NAME nav_render_binary_is_deterministic
   COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/render-determinism; rm -rf $d; mkdir -p $d; $<TARGET_FILE:nav-map> build maps/eurobot.yaml -o $d/bundle >/dev/null; for f in svg png; do $<TARGET_FILE:nav-render> $d/bundle -o $d/a.$f --layers all >/dev/null; $<TARGET_FILE:nav-render> $d/bundle -o $d/b.$f --layers all >/dev/null; cmp $d/a.$f $d/b.$f; done; rc=0; $<TARGET_FILE:nav-render> $d/bundle -o $d/c.jpg 2>/dev/null || rc=$?; test $rc -eq 2"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The closed-loop scenario suite (nav-run --bus sim on the bundled maps, independent contact check).
+nav_test(test_scenarios SOURCES scenarios/scenario_test.cpp
+  DEPS nav::cli nav::cli_run nav::map_offline nav::geometry_exact yaml-cpp)

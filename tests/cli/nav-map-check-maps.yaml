@@ -45,7 +45,7 @@ cases:
         start: (400, 500) 0 deg
         target: (2600, 500) 180 deg
         stage_front: (1500, 1250) 90 deg
-        far_left: (450, 1750) 0 deg
+        far_left: (450, 1775) 0 deg
         far_right: (2550, 1750) 0 deg
   - name: paper-fig5
     args: [check, maps/paper-fig5.yaml]
@@ -55,16 +55,16 @@ cases:
       map 'paper-fig5' (maps/paper-fig5.yaml): ok
       table: 3000 x 2000 mm (4 border obstacles are added by nav-map build)
       obstacles: 4, 16 vertices, 0 reflex
-        block_a: polygon, 4 vertices, 0 reflex, area 240000 mm^2
-        block_b: polygon, 4 vertices, 0 reflex, area 210000 mm^2
-        block_c: polygon, 4 vertices, 0 reflex, area 200000 mm^2
-        block_d: polygon, 4 vertices, 0 reflex, area 180000 mm^2
+        block_a: polygon, 4 vertices, 0 reflex, area 180000 mm^2
+        block_b: polygon, 4 vertices, 0 reflex, area 150000 mm^2
+        block_c: polygon, 4 vertices, 0 reflex, area 180000 mm^2
+        block_d: polygon, 4 vertices, 0 reflex, area 150000 mm^2
       robot: wheel base 280 mm, wheel speed <= 400 mm/s, wheel accel <= 1000 mm/s^2, cycle 0.05 s
         shape default: 4 vertices, circumcircle radius 212.13 mm about the fulcrum
       goals: 3
         start: (250, 250) 0 deg
         target: (2700, 1700) 90 deg
-        middle: (1200, 1100) 0 deg
+        middle: (1150, 1100) 0 deg
   - name: u-trap
     args: [check, maps/u-trap.yaml]
     exit: 0

@@ -118,7 +118,9 @@ CycleResult Controller::cycle(const CycleInput& input) {
     result.heading_error_rad =
         wrap_angle(std::atan2(desired->y, desired->x) - input.pose.theta_rad);
     if (std::abs(result.heading_error_rad) > params_.turn_first_threshold_rad) {
-      return turn_first(input, context, result.heading_error_rad, result);
+      const CycleResult turned = turn_first(input, context, result.heading_error_rad, result);
+      // No turn on the spot is admissible here (a corner would touch): rank the whole window.
+      if (turned.chosen >= 0 || turned.stats.checks == 0) return turned;
     }
   }
 
@@ -178,7 +180,9 @@ void Controller::rank_dwa(const CycleInput& input) {
     t.heading = 1.0 - std::abs(wrap_angle(to_target - p.theta_rad)) / std::numbers::pi;
     const double look =
         m.kind == collision::Motion::Kind::turn_in_place ? lookahead_rad : lookahead_mm;
-    t.clearance = look > 0 ? std::min(x.free_progress, look) / look : 1.0;
+    // Standing still goes nowhere: no clearance credit, or it would outrank every slow motion.
+    const bool stopped = m.kind == collision::Motion::Kind::stationary;
+    t.clearance = stopped ? 0.0 : look > 0 ? std::min(x.free_progress, look) / look : 1.0;
     t.velocity = std::max(0.0, linear_speed_mm_s(x.speeds)) / vmax;
     lo = {std::min(lo.heading, t.heading), std::min(lo.clearance, t.clearance),
           std::min(lo.velocity, t.velocity)};
@@ -254,27 +258,33 @@ CycleResult Controller::turn_first(const CycleInput& input, const SamplingContex
   // The fastest turn that can still stop at the desired heading: omega T + omega^2 / (2 alpha)
   // <= |error|, with alpha the angular deceleration when both wheels brake at the limit.
   const double alpha = limits_.wheels.max_accel_mm_s2 / half_base;
-  const double e = std::abs(heading_error_rad);
   const double t = limits_.cycle_s;
-  const double stoppable = alpha * (-t + std::sqrt(t * t + 2.0 * e / alpha));
-  const double sign = heading_error_rad >= 0 ? 1.0 : -1.0;
-  const double want = std::clamp(sign * stoppable, lo, hi);
   const int tries = std::max(2, params_.sampler.resolution);
   SamplerConfig config = params_.sampler;
   config.lookahead_mm = 0.0;
   const double slowest = std::clamp(0.0, lo, hi);  // standing still when the window allows it
-  for (int k = 0; k < tries && !samples_.full(); ++k) {
-    // From the wanted rate towards the slowest reachable one.
-    const double omega = want + (slowest - want) * static_cast<double>(k) / (tries - 1);
-    const Sample& s =
-        samples_.push(check_sample(context, {-omega * half_base, omega * half_base}, config));
-    ++result.stats.checks;
-    ++result.stats.examined;
-    if (s.admissible) {
-      ++result.stats.admissible;
-      result.chosen = static_cast<int>(samples_.size() - 1);
-      result.command = s.speeds;
-      return result;
+  // The short way round first; when a corner would touch that way, the long way.
+  for (const double way : {1.0, -1.0}) {
+    const double e = way > 0 ? std::abs(heading_error_rad)
+                             : 2.0 * std::numbers::pi - std::abs(heading_error_rad);
+    const double sign = (heading_error_rad >= 0 ? 1.0 : -1.0) * way;
+    const double stoppable = alpha * (-t + std::sqrt(t * t + 2.0 * e / alpha));
+    const double want = std::clamp(sign * stoppable, lo, hi);
+    for (int k = 0; k < tries && !samples_.full(); ++k) {
+      // From the wanted rate towards the slowest reachable one (not standing still: that
+      // would not turn).
+      const double omega = want + (slowest - want) * static_cast<double>(k) / tries;
+      if (omega * sign <= 0.0) break;
+      const Sample& s =
+          samples_.push(check_sample(context, {-omega * half_base, omega * half_base}, config));
+      ++result.stats.checks;
+      ++result.stats.examined;
+      if (s.admissible) {
+        ++result.stats.admissible;
+        result.chosen = static_cast<int>(samples_.size() - 1);
+        result.command = s.speeds;
+        return result;
+      }
     }
   }
   result.command = braking_command(input.measured, limits_.wheels.max_accel_mm_s2, limits_.cycle_s);

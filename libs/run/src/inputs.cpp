@@ -30,9 +30,12 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
   if (const YAML::Node* c = value(top, "controller")) {
     const auto e = r.mapping(
         *c, "controller",
-        {"ranking", "sampling", "resolution", "weights", "clearance_lookahead_mm", "horizon_s",
-         "turn_first_threshold_deg", "max_checks", "time_budget_s", "no_reverse"});
+        {"ranking", "sampling", "resolution", "weights", "latency_s", "clearance_lookahead_mm",
+         "horizon_s", "turn_first_threshold_deg", "max_checks", "time_budget_s", "no_reverse"});
     dwa::ControllerParams& cp = p.controller;
+    if (const YAML::Node* v = value(e, "latency_s")) {
+      p.latency_compensation_s = r.non_negative(*v, "controller.latency_s");
+    }
     if (const YAML::Node* v = value(e, "ranking")) {
       cp.ranking = *dwa::parse_ranking(r.word(*v, "controller.ranking", {"dwa", "gdwa-rhc"}));
     }
@@ -98,7 +101,12 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
       p.global_planning = r.boolean(*v, "path.global_planning");
   }
   if (const YAML::Node* g = value(top, "sim")) {
-    const auto e = r.mapping(*g, "sim", {"latency_s", "ticks_per_mm", "slip_stddev", "seed"});
+    const auto e =
+        r.mapping(*g, "sim", {"latency_s", "ticks_per_mm", "slip_stddev", "seed", "start_error"});
+    if (const YAML::Node* v = value(e, "start_error")) {
+      const auto d = r.numbers(*v, 3, "sim.start_error", "[dx_mm, dy_mm, dtheta_deg]");
+      p.sim_start_error = {d[0], d[1], d[2] * kDeg};
+    }
     if (const YAML::Node* v = value(e, "latency_s"))
       p.sim_latency_s = r.non_negative(*v, "sim.latency_s");
     if (const YAML::Node* v = value(e, "ticks_per_mm"))

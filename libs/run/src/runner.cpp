@@ -124,6 +124,30 @@ void disc_polygon(Vec2 c, double radius_mm, std::array<Vec2, kOpponentSides>& ou
   }
 }
 
+double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// Dead reckoning forward over the commands in flight: each holds for one cycle, the wheels
+// follow it no faster than the acceleration limit.
+void predict(Pose& pose, dwa::WheelSpeeds& speeds, const std::array<dwa::WheelSpeeds, 16>& queue,
+             std::size_t count, const dwa::RobotLimits& limits, double cycle_s) {
+  constexpr int kSteps = 4;
+  const double h = cycle_s / kSteps;
+  const double dv = limits.wheels.max_accel_mm_s2 * h;
+  for (std::size_t i = 0; i < count; ++i) {
+    for (int k = 0; k < kSteps; ++k) {
+      const double l0 = speeds.left_mm_s, r0 = speeds.right_mm_s;
+      speeds.left_mm_s = std::clamp(queue[i].left_mm_s, l0 - dv, l0 + dv);
+      speeds.right_mm_s = std::clamp(queue[i].right_mm_s, r0 - dv, r0 + dv);
+      const double dl = 0.5 * (l0 + speeds.left_mm_s) * h, dr = 0.5 * (r0 + speeds.right_mm_s) * h;
+      const double ds = 0.5 * (dl + dr), dth = (dr - dl) / limits.wheel_base_mm;
+      const double mid = pose.theta_rad + 0.5 * dth;
+      pose.x_mm += ds * std::cos(mid);
+      pose.y_mm += ds * std::sin(mid);
+      pose.theta_rad = wrap(pose.theta_rad + dth);
+    }
+  }
+}
+
 // CPU time of this thread: what one cycle costs, whatever else the machine runs.
 double thread_cpu_ms() {
   timespec t{};
@@ -164,8 +188,6 @@ collision::CollisionWorld margin_world(const map::Bundle& bundle, const std::str
   }
   return collision::make_collision_world(robot, pieces, shape);
 }
-
-double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 }  // namespace
 
@@ -239,6 +261,11 @@ RunReport run_mission(const RunSetup& setup) {
   planning::MovingObstacle opponent_disc;
 
   if (setup.log != nullptr) *setup.log << log_header() << "\n";
+  // Commands in flight during the latency the controller compensates.
+  std::array<dwa::WheelSpeeds, 16> pending{};
+  const std::size_t pending_count = std::min<std::size_t>(
+      pending.size(), static_cast<std::size_t>(
+                          std::lround(std::max(0.0, params.latency_compensation_s) / cycle_s)));
 
   // ---- the loop (no allocation from here on)
   enum class Phase { drive, final_turn, done } phase = Phase::drive;
@@ -252,6 +279,8 @@ RunReport run_mission(const RunSetup& setup) {
   Vec2 last_position =
       setup.truth != nullptr ? setup.truth->true_pose().position() : setup.start.position();
   bool finished = false, stop_requested = false;
+  double stall_check_s = 0.0, stall_until_s = -1.0;
+  Vec2 stall_anchor = setup.start.position();
   int stopped_cycles = 0;
 
   const auto finish = [&](RunOutcome outcome, const std::string& message) {
@@ -275,8 +304,12 @@ RunReport run_mission(const RunSetup& setup) {
     } else {
       odometry.hold(left_mm, right_mm);
     }
-    const Pose est = odometry.pose();
-    const dwa::WheelSpeeds measured{fb.wheels[0].velocity_mm_s, fb.wheels[1].velocity_mm_s};
+    // The command sent now acts latency_s later: plan from where the robot will be then,
+    // driving the commands already on their way (wheels tracking them at the accel limit).
+    Pose est = odometry.pose();
+    dwa::WheelSpeeds measured{fb.wheels[0].velocity_mm_s, fb.wheels[1].velocity_mm_s};
+    const Pose odometry_pose = est;
+    if (pending_count > 0) predict(est, measured, pending, pending_count, limits, cycle_s);
 
     // Opponent this cycle.
     const bool has_opponent = setup.opponent != nullptr;
@@ -377,7 +410,10 @@ RunReport run_mission(const RunSetup& setup) {
             } else {
               waypoints.assign(path.waypoints.begin(), path.waypoints.end());
               target = 1;
-              recovering = path.start_moved;
+              // Recovery only when the robot outline itself overlaps an obstacle (dead
+              // reckoning drifted): near one, the fulcrum inside an expanded polygon is normal
+              // for a polygonal robot, and the path's first leg already leads out.
+              recovering = path.start_moved && collision::footprint_touches(shape.exact, est);
               if (!shortest_recorded) {
                 report.shortest_mm += path.length_mm;
                 shortest_recorded = true;
@@ -388,8 +424,20 @@ RunReport run_mission(const RunSetup& setup) {
           waypoints.assign({est.position(), goal});
           recovering = false;
         }
+        // Stall watch: a robot that has not moved 30 mm in 2 s while driving (the NF can hold
+        // a polygonal robot in a pocket its circumcircle model does not see) follows the path
+        // with the DWA ranking for 3 s.
+        if (t - stall_check_s >= 2.0) {
+          if (geometry::distance(est.position(), stall_anchor) < 30.0) stall_until_s = t + 3.0;
+          stall_anchor = est.position();
+          stall_check_s = t;
+        }
         if (!finished && waypoints.size() >= 2) {
-          while (target + 1 < waypoints.size() &&
+          if (recovering &&
+              geometry::distance(est.position(), waypoints[1]) <= params.goal_tolerance_mm) {
+            recovering = false;  // out: follow the path from here
+          }
+          while (!recovering && target + 1 < waypoints.size() &&
                  geometry::distance(est.position(), waypoints[target]) <
                      params.waypoint_switch_mm) {
             ++target;
@@ -401,15 +449,19 @@ RunReport run_mission(const RunSetup& setup) {
           in.target = waypoints[target];
           in.stop_at_target = target + 1 == waypoints.size();
           if (recovering && target == 1) {
-            cp.ranking = dwa::Ranking::dwa;  // out of the obstacle first, towards its escape point
-            in.stop_at_target = false;
-          } else if (cp.ranking == dwa::Ranking::gdwa_rhc && to_goal <= params.final_approach_mm) {
-            // The last stretch by DWA ranking towards the goal itself: NF cells near a goal
-            // close to an obstacle are blocked at the circumcircle clearance, and a flat NF
-            // gives no heading.
+            // Out of the obstacle first, towards its escape point, by whatever motion does not
+            // deepen the overlap (turning on the spot usually does).
             cp.ranking = dwa::Ranking::dwa;
-            in.target = goal;
-            in.stop_at_target = true;
+            cp.turn_first_threshold_rad = kInf;
+            in.stop_at_target = false;
+          } else if (cp.ranking == dwa::Ranking::gdwa_rhc &&
+                     (to_goal <= params.final_approach_mm || leg_grid[leg_index] == nullptr ||
+                      t < stall_until_s ||
+                      !std::isfinite(planning::nav_value(*leg_grid[leg_index], est.position())))) {
+            // DWA ranking along the path where the NF cannot lead: its cells are blocked closer
+            // to obstacles than the circumcircle clearance (the polygonal robot may go nearer,
+            // and the goal itself may lie there), and near the goal the NF is flat.
+            cp.ranking = dwa::Ranking::dwa;
           } else if (cp.ranking == dwa::Ranking::gdwa_rhc) {
             field.grid = leg_grid[leg_index];
             in.field = field.grid != nullptr ? &field : nullptr;
@@ -446,6 +498,10 @@ RunReport run_mission(const RunSetup& setup) {
         command = {0.0, 0.0};
         break;
     }
+    if (pending_count > 0) {  // the queue of commands still in flight, oldest first
+      for (std::size_t i = 0; i + 1 < pending_count; ++i) pending[i] = pending[i + 1];
+      pending[pending_count - 1] = command;
+    }
     const double compute_ms = thread_cpu_ms() - compute_start_ms;
     report.worst_cycle_ms = std::max(report.worst_cycle_ms, compute_ms);
     ++report.cycles;
@@ -475,8 +531,8 @@ RunReport run_mission(const RunSetup& setup) {
           row, sizeof row,
           "%.3f,%.3f,%.3f,%.6f,%.2f,%.2f,%.2f,%.2f,%s,%.3f,%.3f,%.6f,%s,%zu,%.1f,%.1f,%.3f\n", t,
           shown.x_mm, shown.y_mm, shown.theta_rad, vl, vr, command.left_mm_s, command.right_mm_s,
-          shape_name.c_str(), est.x_mm, est.y_mm, est.theta_rad, status, leg_index, opponent_at.x,
-          opponent_at.y, compute_ms);
+          shape_name.c_str(), odometry_pose.x_mm, odometry_pose.y_mm, odometry_pose.theta_rad,
+          status, leg_index, opponent_at.x, opponent_at.y, compute_ms);
       *setup.log << row;
     }
 

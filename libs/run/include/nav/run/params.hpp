@@ -18,6 +18,9 @@ struct RunParams {
   double safety_margin_mm = 10.0;
   double waypoint_switch_mm = 150.0;  ///< dwa: aim at the next waypoint this close to the current
   double replan_period_s = 0.5;
+  /// The drives act on a setpoint this long after it is sent (s): the controller plans from the
+  /// pose predicted over the commands in flight. Set it to the measured latency of the robot.
+  double latency_compensation_s = 0.0;
   /// gdwa-rhc: within this distance of the goal the DWA ranking takes over (mm).
   double final_approach_mm = 300.0;
   double time_limit_s = 60.0;  ///< per leg of a mission
@@ -28,6 +31,8 @@ struct RunParams {
   double sim_latency_s = 0.0;
   double sim_ticks_per_mm = 0.0;
   double sim_slip_stddev = 0.0;
+  /// Where the simulated robot truly starts relative to the --start pose it is told (mm, rad).
+  geometry::Pose sim_start_error{0.0, 0.0, 0.0};
   std::uint64_t seed = 1;
 };
 

@@ -1,0 +1,186 @@
+// The closed-loop scenario suite: every run of tests/scenarios/scenarios.yaml through nav-run's
+// own entry point (--bus sim), then an independent contact check of the logged true poses:
+// exact polygon intersection (exact orientation predicates) of the true robot outline against
+// every obstacle polygon of the map and the table's edges — not the controller's collision code.
+// Prints a table: scenario, outcome, time to goal, path length / shortest, minimum clearance.
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "nav/cli/nav_map.hpp"
+#include "nav/cli/nav_run.hpp"
+#include "nav/geometry/exact.hpp"
+#include "nav/geometry/polygon.hpp"
+#include "nav/map/load.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using nav::geometry::Polygon;
+using nav::geometry::Vec2;
+namespace exact = nav::geometry::exact;
+
+namespace {
+
+// Closed point-in-polygon by the winding number with exact orientation tests.
+bool inside_or_on(const Polygon& poly, Vec2 p) {
+  int winding = 0;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = poly[i], b = poly[(i + 1) % n];
+    if (exact::orientation(a, b, p) == 0 && std::min(a.x, b.x) <= p.x &&
+        p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y)) {
+      return true;  // on the boundary
+    }
+    if (a.y <= p.y) {
+      if (b.y > p.y && exact::orientation(a, b, p) > 0) ++winding;
+    } else if (b.y <= p.y && exact::orientation(a, b, p) < 0) {
+      --winding;
+    }
+  }
+  return winding != 0;
+}
+
+// Closed polygons meet (touching counts).
+bool meet(const Polygon& r, const Polygon& o) {
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    for (std::size_t j = 0; j < o.size(); ++j) {
+      if (exact::segments_intersect(r[i], r[(i + 1) % r.size()], o[j], o[(j + 1) % o.size()])) {
+        return true;
+      }
+    }
+  }
+  return inside_or_on(o, r[0]) || inside_or_on(r, o[0]);
+}
+
+struct Row {
+  std::string name, outcome;
+  bool ok = false;
+  double time_s = NAN, path_mm = NAN, ratio = NAN, clearance_mm = NAN;
+  int contacts = 0, poses = 0;
+};
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+// Contacts of the true robot along a log: logged pose -> robot outline (shape column) ->
+// exact test against each obstacle and the table edges.
+int count_contacts(const nav::map::Map& m, const std::string& log_path, int& poses) {
+  std::ifstream in(log_path);
+  std::string line;
+  std::getline(in, line);
+  int contacts = 0;
+  poses = 0;
+  while (std::getline(in, line)) {
+    const auto c = split_csv(line);
+    if (c.size() < 9) continue;
+    const nav::geometry::Pose pose{std::stod(c[1]), std::stod(c[2]), std::stod(c[3])};
+    const nav::map::RobotShape* shape = m.robot.find_shape(c[8]);
+    if (shape == nullptr) continue;
+    Polygon robot;
+    for (Vec2 v : shape->polygon) robot.push_back(nav::geometry::to_world(pose, v));
+    ++poses;
+    bool touching = false;
+    for (Vec2 v : robot) {
+      touching =
+          touching || !(v.x > 0 && v.x < m.table.width_mm && v.y > 0 && v.y < m.table.height_mm);
+    }
+    for (const nav::map::Obstacle& o : m.obstacles) touching = touching || meet(robot, o.polygon);
+    if (c.size() >= 16 && c[14] != "nan") {  // the opponent, a disc (its 16-gon outline)
+      const Vec2 centre{std::stod(c[14]), std::stod(c[15])};
+      touching = touching || nav::geometry::distance_to_boundary(robot, centre) <= 150.0 ||
+                 nav::geometry::locate(robot, centre) != nav::geometry::Side::outside;
+    }
+    contacts += touching;
+  }
+  return contacts;
+}
+
+}  // namespace
+
+TEST(Scenarios, EveryRunEndsAsExpectedWithoutContact) {
+  fs::current_path(NAV_SOURCE_DIR);
+  const YAML::Node suite = YAML::LoadFile("tests/scenarios/scenarios.yaml");
+  const fs::path work = fs::path(::testing::TempDir()) / "tablenav-scenarios";
+  fs::remove_all(work);
+  fs::create_directories(work);
+
+  std::map<std::string, std::string> bundles;  // map -> bundle dir
+  std::map<std::string, nav::map::Map> maps;
+  std::vector<Row> rows;
+  const auto noisy = suite["defaults"]["noisy"];
+  for (const YAML::Node& s : suite["scenarios"]) {
+    Row row;
+    row.name = s["name"].as<std::string>();
+    SCOPED_TRACE(row.name);
+    std::string map_name = s["map"].as<std::string>();
+    const std::string map_file =
+        map_name.find('/') == std::string::npos ? "maps/" + map_name + ".yaml" : map_name + ".yaml";
+    if (bundles.count(map_file) == 0) {
+      const std::string dir = (work / fs::path(map_file).stem()).string();
+      std::ostringstream out, err;
+      const char* argv[] = {"nav-map", "build", map_file.c_str(), "-o", dir.c_str()};
+      ASSERT_EQ(nav::cli::nav_map_main(5, argv, out, err), 0) << err.str();
+      bundles[map_file] = dir;
+      maps[map_file] = nav::map::load_map_file(map_file);
+    }
+    const std::string log = (work / (row.name + ".csv")).string();
+    std::vector<std::string> args{"nav-run", bundles[map_file], "--bus", "sim", "--log", log};
+    for (const YAML::Node& a : s["args"]) args.push_back(a.as<std::string>());
+    if (s["noisy"] && s["noisy"].as<bool>()) {
+      for (const YAML::Node& a : noisy) args.push_back(a.as<std::string>());
+    }
+    std::vector<const char*> argv;
+    for (const std::string& a : args) argv.push_back(a.c_str());
+    std::ostringstream out, err;
+    const int rc = nav::cli::nav_run_main(static_cast<int>(argv.size()), argv.data(), out, err);
+    const std::string said = out.str() + err.str();
+    const bool expect_reached = !s["expect"] || s["expect"].as<std::string>() == "reached";
+    if (expect_reached) {
+      EXPECT_EQ(rc, 0) << said;
+    } else {
+      EXPECT_EQ(rc, 1) << said;
+      EXPECT_NE(said.find(s["message"].as<std::string>()), std::string::npos) << said;
+    }
+    row.outcome = said.substr(0, said.find(':'));
+    // "…| time T s | path P mm (R x shortest S mm) | min clearance C mm |…"
+    const auto number_after = [&](const char* key) {
+      const std::size_t at = said.find(key);
+      return at == std::string::npos ? NAN : std::atof(said.c_str() + at + std::strlen(key));
+    };
+    row.time_s = number_after("time ");
+    row.path_mm = number_after("path ");
+    row.ratio = number_after("mm (");
+    row.clearance_mm = number_after("min clearance ");
+    ASSERT_TRUE(fs::exists(log)) << "no log written: " << said;
+    row.contacts = count_contacts(maps[map_file], log, row.poses);
+    EXPECT_EQ(row.contacts, 0) << row.contacts << " logged poses touch an obstacle";
+    EXPECT_GT(row.poses, 0);
+    row.ok = (expect_reached ? rc == 0 : rc == 1) && row.contacts == 0;
+    rows.push_back(row);
+  }
+
+  std::printf("\n%-32s %-10s %9s %10s %8s %12s %9s\n", "scenario", "outcome", "time_s", "path_mm",
+              "/short", "clearance_mm", "contacts");
+  int passed = 0;
+  for (const Row& r : rows) {
+    std::printf("%-32s %-10s %9.2f %10.0f %8.2f %12.1f %9d%s\n", r.name.c_str(), r.outcome.c_str(),
+                r.time_s, r.path_mm, r.ratio, r.clearance_mm, r.contacts,
+                r.ok ? "" : "  <-- FAILED");
+    passed += r.ok;
+  }
+  std::printf("%d of %zu scenarios as expected\n", passed, rows.size());
+  EXPECT_GE(rows.size(), 24u);
+}

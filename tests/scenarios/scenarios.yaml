@@ -1,0 +1,47 @@
+# The closed-loop scenario suite (tests/scenarios/scenario_test.cpp runs it in-process):
+# nav-run --bus sim on the bundled maps. `expect: reached` runs must reach their goal;
+# `expect: failed` runs must exit 1 with `message` in their output. Every run's logged true poses
+# are checked for contact independently of the controller (exact polygon intersection).
+# Noise and latency (params/noisy.yaml): 40 ms command latency, 0.05 mm encoder ticks, 0.5 %
+# wheel slip.
+defaults:
+  noisy: [--params, tests/scenarios/params/noisy.yaml]
+scenarios:
+  # Both rankings x the four samplers, noise and latency on, across the Eurobot table.
+  - {name: eurobot-dwa-grid, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, target, --ranking, dwa, --sampling, grid]}
+  - {name: eurobot-dwa-radial, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, target, --ranking, dwa, --sampling, radial]}
+  - {name: eurobot-dwa-stochastic-grid, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, far_left, --ranking, dwa, --sampling, stochastic-grid, --seed, "3"]}
+  - {name: eurobot-dwa-stochastic-radial, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, far_right, --ranking, dwa, --sampling, stochastic-radial, --seed, "4"]}
+  - {name: eurobot-gdwa-grid, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, target, --ranking, gdwa-rhc, --sampling, grid]}
+  - {name: eurobot-gdwa-radial, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, stage_front, --ranking, gdwa-rhc, --sampling, radial]}
+  - {name: eurobot-gdwa-stochastic-grid, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, far_left, --ranking, gdwa-rhc, --sampling, stochastic-grid, --seed, "5"]}
+  - {name: eurobot-gdwa-stochastic-radial, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, far_right, --ranking, gdwa-rhc, --sampling, stochastic-radial, --seed, "6"]}
+  - {name: eurobot-reverse-trip-dwa, map: eurobot, noisy: true, args: [--start, "2600,500,180", --goal, "400,500,0", --ranking, dwa, --sampling, radial]}
+  - {name: eurobot-reverse-trip-gdwa, map: eurobot, noisy: true, args: [--start, "2550,1750,180", --goal, start, --ranking, gdwa-rhc, --sampling, radial]}
+  # The paper's simulated scene (Fig. 5).
+  - {name: fig5-dwa-radial, map: paper-fig5, noisy: true, args: [--start, "250,250,0", --goal, target, --ranking, dwa, --sampling, radial]}
+  - {name: fig5-gdwa-radial, map: paper-fig5, noisy: true, args: [--start, "250,250,0", --goal, target, --ranking, gdwa-rhc, --sampling, radial]}
+  - {name: fig5-dwa-stochastic-grid, map: paper-fig5, noisy: true, args: [--start, "250,250,0", --goal, middle, --ranking, dwa, --sampling, stochastic-grid]}
+  - {name: fig5-gdwa-grid, map: paper-fig5, noisy: true, args: [--start, "2700,1700,-90", --goal, start, --ranking, gdwa-rhc, --sampling, grid]}
+  # The concave obstacle of Fig. 1.
+  - {name: fig1-dwa-radial, map: concave-fig1, noisy: true, args: [--start, "400,1000,0", --goal, target, --ranking, dwa]}
+  - {name: fig1-gdwa-radial, map: concave-fig1, noisy: true, args: [--start, "400,1000,0", --goal, notch, --ranking, gdwa-rhc]}
+  # The U-shaped trap: global information gets both rankings around it.
+  - {name: utrap-dwa-global, map: u-trap, noisy: true, args: [--start, "500,1000,0", --goal, target, --ranking, dwa]}
+  - {name: utrap-gdwa, map: u-trap, noisy: true, args: [--start, "500,1000,0", --goal, target, --ranking, gdwa-rhc]}
+  # ... and without it, DWA aiming straight at the goal drives into the pocket and stalls
+  # there: the local minimum of the paper (documented failure, expected).
+  - {name: utrap-dwa-local-minimum, map: u-trap, expect: failed, message: "goal not reached within 25 s", args: [--start, "500,1000,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/no-global.yaml]}
+  # A narrow passage: 10 mm between the robot's side and the middle wall, the totem above.
+  - {name: narrow-passage-dwa, map: eurobot, noisy: true, args: [--start, "1000,450,0", --goal, "2000,450,0", --ranking, dwa]}
+  - {name: narrow-passage-gdwa, map: eurobot, noisy: true, args: [--start, "1000,450,0", --goal, "2000,450,0", --ranking, gdwa-rhc]}
+  # A shape change mid-mission (the arm opens for one leg).
+  - {name: mission-shape-change, map: eurobot, noisy: true, args: [--start, "400,500,0", --mission, tests/scenarios/missions/shape-change.yaml]}
+  # A no-reverse leg.
+  - {name: mission-no-reverse-leg, map: eurobot, noisy: true, args: [--start, "400,500,0", --mission, tests/scenarios/missions/no-reverse.yaml]}
+  # An opponent crossing the path.
+  - {name: opponent-crossing, map: eurobot, noisy: true, args: [--start, "400,500,0", --goal, target, --opponent, tests/scenarios/opponent-crossing.yaml]}
+  # Dead reckoning says the robot starts 5 mm inside the middle wall; it backs out and goes.
+  - {name: start-5mm-inside-obstacle, map: eurobot, args: [--start, "1315,200,0", --goal, target, --params, tests/scenarios/params/start-inside.yaml]}
+  # No path: the goal is walled in. Exit 1, a clear message, the robot does not move.
+  - {name: no-path-enclosed-goal, map: tests/scenarios/maps/enclosed, expect: failed, message: "no path from (500, 1000) to the goal at (2200, 1000)", args: [--start, "500,1000,0", --goal, inside]}
