@@ -42,6 +42,7 @@ add_subdirectory(libs/run)
 add_subdirectory(libs/cli)
 add_subdirectory(apps/nav-map)
 add_subdirectory(apps/nav-run)
+add_subdirectory(apps/nav-sim)
 add_subdirectory(apps/nav-render)
 
 if(BUILD_TESTING)

@@ -58,3 +58,13 @@ add_test(NAME nav_render_binary_is_deterministic
 # The closed-loop scenario suite (nav-run --bus sim on the bundled maps, independent contact check).
 nav_test(test_scenarios SOURCES scenarios/scenario_test.cpp
   DEPS nav::cli nav::cli_run nav::map_offline nav::geometry_exact yaml-cpp)
+# nav-run against nav-sim as processes (UDP on 127.0.0.1, SLCAN over a pty): real time, so run
+# alone (RUN_SERIAL) to keep a busy machine from starving the two processes.
+nav_test(test_can_e2e SOURCES unit/test_can_e2e.cpp DEPS nav::can nav::map_offline CGAL::CGAL)
+target_compile_definitions(test_can_e2e PRIVATE NAV_RUN_BIN="$<TARGET_FILE:nav-run>"
+  NAV_SIM_BIN="$<TARGET_FILE:nav-sim>" NAV_MAP_BIN="$<TARGET_FILE:nav-map>")
+add_dependencies(test_can_e2e nav-run nav-sim nav-map)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/test_can_e2e_properties.cmake)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_can_e2e_properties.cmake
+  "foreach(t \${test_can_e2e_TESTS})\n  set_tests_properties(\${t} PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)\nendforeach()\n")

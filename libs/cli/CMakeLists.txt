@@ -10,3 +10,22 @@ nav_library(cli_run
   SOURCES src/nav_run.cpp
   DEPS nav::core
   PRIVATE_DEPS nav::run nav::map nav::sim CLI11::CLI11)
+
+# The default drive configuration (config/drives-odrive.yaml), built into nav-run and nav-sim.
+file(READ ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml NAV_DEFAULT_DRIVES_YAML)
+configure_file(src/default_drives.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_drives.hpp
+               @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml)
+target_include_directories(nav_cli_run PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(nav_cli_run PRIVATE nav::can)
+
+# nav::cli_sim: nav-sim's command line (simulated drives on a real bus, the robot model behind).
+nav_library(cli_sim
+  SOURCES src/nav_sim.cpp
+  DEPS nav::core
+  PRIVATE_DEPS nav::run nav::sim nav::can nav::map nav::map_offline CLI11::CLI11)
+target_include_directories(nav_cli_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+install(FILES ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml
+              ${PROJECT_SOURCE_DIR}/config/drives-cia402.yaml
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/tablenav/config)

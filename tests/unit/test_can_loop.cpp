@@ -133,7 +133,7 @@ struct Loop {
   }
 
   void start() {
-    run(2s, [&] {
+    run(5s, [&] {
       return decision.mode == SupervisorMode::running || decision.mode == SupervisorMode::stopped;
     });
     ASSERT_EQ(decision.mode, SupervisorMode::running) << to_string(decision.reason);
@@ -142,21 +142,40 @@ struct Loop {
 
 DriveConfig config() { return load_drive_config_string(kYaml, "drives.yaml"); }
 
+// Start, drive, shut down: every wait is on a condition with a generous bound, so a loaded
+// machine only makes it slower (staleness is not under test here: the limits are relaxed so a
+// descheduled test thread does not trip them; the Silent/Dead tests below cover staleness).
+DriveConfig relaxed_config() {
+  DriveConfig c = config();
+  c.safety.stale_periods = 50;  // 0.5 s odometry, 2.5 s heartbeat
+  return c;
+}
+
 void drive_and_shut_down(Loop& loop) {
   loop.start();
   loop.cmd_mm_s = 100.0;
   const double start_mm = loop.drives.feedback()[Wheel::right].position_mm;
-  loop.run(400ms);
+  const MonoTime t0 = MonoClock::now();
+  const auto travelled = [&] {
+    return loop.drives.feedback()[Wheel::right].position_mm - start_mm;
+  };
+  loop.run(10s,
+           [&] { return travelled() >= 40.0 || loop.decision.mode != SupervisorMode::running; });
   EXPECT_EQ(loop.decision.mode, SupervisorMode::running) << to_string(loop.decision.reason);
-  const double travelled = loop.drives.feedback()[Wheel::right].position_mm - start_mm;
-  EXPECT_NEAR(travelled, 40.0, 12.0);  // 100 mm/s for 0.4 s
+  EXPECT_GE(travelled(), 40.0);
+  // 40 mm at 100 mm/s cannot take less than 0.4 s (less the feedback's head start of one
+  // encoder period and a cycle): the host's odometry follows the motor, not the clock.
+  EXPECT_GE(seconds(MonoClock::now() - t0), 0.4 - 0.05);
   // The left motor turns the other way for "forward" but reports forward travel.
   EXPECT_NEAR(loop.drives.feedback()[Wheel::left].velocity_mm_s, 100.0, 1e-3);
   EXPECT_LT(loop.pos_rev[0], 0.0);
   loop.session.request_shutdown();
-  loop.run(1s, [&] { return loop.decision.mode == SupervisorMode::done; });
+  loop.run(10s, [&] { return loop.decision.mode == SupervisorMode::done; });
   ASSERT_EQ(loop.decision.mode, SupervisorMode::done);
-  loop.run(50ms);
+  loop.run(5s, [&] {
+    return loop.axes[0].state() == odrive::AxisState::idle &&
+           loop.axes[1].state() == odrive::AxisState::idle;
+  });
   for (const auto& a : loop.axes) EXPECT_EQ(a.state(), odrive::AxisState::idle);
   for (const auto& a : loop.axes) EXPECT_EQ(a.axis_error(), 0U) << "idled, not watchdogged";
 }
@@ -179,7 +198,7 @@ struct UdpPair {
 
 TEST(CanLoop, UdpStartDriveAndShutDown) {
   UdpPair udp;
-  Loop loop(*udp.host, *udp.sim, config());
+  Loop loop(*udp.host, *udp.sim, relaxed_config());
   drive_and_shut_down(loop);
 }
 
@@ -196,7 +215,7 @@ TEST(CanLoop, SlcanOverAPtyStartDriveAndShutDown) {
   SlcanOptions sim_options;
   sim_options.configure_adapter = false;
   auto sim = make_slcan_on_fd(master, sim_options);
-  Loop loop(*host, *sim, config());
+  Loop loop(*host, *sim, relaxed_config());
   drive_and_shut_down(loop);
 }
 

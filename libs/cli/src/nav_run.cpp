@@ -1,20 +1,28 @@
 #include "nav/cli/nav_run.hpp"
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <ostream>
 #include <sstream>
 
+#include "default_drives.hpp"
+#include "nav/can/bus_spec.hpp"
+#include "nav/can/candump_log.hpp"
+#include "nav/can/drive_config.hpp"
+#include "nav/can/drive_session.hpp"
+#include "nav/can/supervisor.hpp"
 #include "nav/core/error.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
+#include "nav/run/realtime_clock.hpp"
 #include "nav/run/runner.hpp"
 #include "nav/sim/robot_model.hpp"
 #include "nav/sim/sim_drives.hpp"
@@ -24,58 +32,58 @@ namespace {
 
 // Simulated time: each cycle advances the robot model by one period.
 class SimClock final : public run::CycleClock {
-public:
-  explicit SimClock(sim::RobotModel &model) : model_(model) {}
+ public:
+  explicit SimClock(sim::RobotModel& model) : model_(model) {}
   can::MonoTime now() override { return sim::model_time(model_); }
   void next_cycle(double cycle_s) override { model_.advance(cycle_s); }
 
-private:
-  sim::RobotModel &model_;
+ private:
+  sim::RobotModel& model_;
 };
 
-geometry::Pose parse_pose(const std::string &text, const char *what) {
+geometry::Pose parse_pose(const std::string& text, const char* what) {
   double x = 0, y = 0, deg = 0;
   char extra = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &deg, &extra) != 3 ||
-      !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(deg)) {
-    throw Error(std::string(what) + " '" + text +
-                "' must be X,Y,DEG (mm, mm, degrees)");
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &deg, &extra) != 3 || !std::isfinite(x) ||
+      !std::isfinite(y) || !std::isfinite(deg)) {
+    throw Error(std::string(what) + " '" + text + "' must be X,Y,DEG (mm, mm, degrees)");
   }
   return {x, y, deg * std::numbers::pi / 180.0};
 }
 
 struct Options {
-  std::string bundle, start, goal, bus = "sim", ranking, sampling, log, params,
-                                   mission, opponent;
+  std::string bundle, start, goal, bus = "sim", ranking, sampling, log, params, mission, opponent;
+  std::string drives, can_log;
   std::string shape = "default";
   long long seed = -1;
   bool no_reverse = false, no_global = false;
   double time_limit_s = 0.0;
 };
 
-int run(const Options &o, std::ostream &out, std::ostream &err,
-        const volatile std::sig_atomic_t *interrupt) {
-  if (o.bus != "sim") {
-    throw Error("--bus '" + o.bus +
-                "' is not available in this build: only 'sim' is");
+int run(const Options& o, std::ostream& out, std::ostream& err,
+        const volatile std::sig_atomic_t* interrupt) {
+  // Everything that can be wrong with the input is checked before the robot is touched.
+  const can::BusSpec spec = can::parse_bus_spec(o.bus);
+  const bool simulated = spec.kind == can::BusKind::sim;
+  if (simulated && !o.can_log.empty()) {
+    throw Error("--can-log needs a CAN bus (--bus socketcan:|slcan:|udp:|log:), not sim");
   }
+  if (simulated && !o.drives.empty()) {
+    throw Error("--drives needs a CAN bus (--bus socketcan:|slcan:|udp:|log:), not sim");
+  }
+  const can::DriveConfig drive_config =
+      o.drives.empty() ? can::load_drive_config_string(kDefaultDrivesYaml, kDefaultDrivesName)
+                       : can::load_drive_config_file(o.drives);
   const map::Bundle bundle = map::read_bundle(o.bundle);
   run::RunParams params;
-  if (!o.params.empty())
-    params = run::load_params_file(o.params, params);
-  if (!o.ranking.empty())
-    params.controller.ranking = *dwa::parse_ranking(o.ranking);
-  if (!o.sampling.empty())
-    params.controller.sampler.kind = *dwa::parse_sampler_kind(o.sampling);
-  if (o.seed >= 0)
-    params.seed = static_cast<std::uint64_t>(o.seed);
+  if (!o.params.empty()) params = run::load_params_file(o.params, params);
+  if (!o.ranking.empty()) params.controller.ranking = *dwa::parse_ranking(o.ranking);
+  if (!o.sampling.empty()) params.controller.sampler.kind = *dwa::parse_sampler_kind(o.sampling);
+  if (o.seed >= 0) params.seed = static_cast<std::uint64_t>(o.seed);
   params.controller.sampler.seed = params.seed;
-  if (o.no_reverse)
-    params.controller.no_reverse = true;
-  if (o.no_global)
-    params.global_planning = false;
-  if (o.time_limit_s > 0)
-    params.time_limit_s = o.time_limit_s;
+  if (o.no_reverse) params.controller.no_reverse = true;
+  if (o.no_global) params.global_planning = false;
+  if (o.time_limit_s > 0) params.time_limit_s = o.time_limit_s;
 
   run::RunSetup setup;
   setup.bundle = &bundle;
@@ -83,13 +91,12 @@ int run(const Options &o, std::ostream &out, std::ostream &err,
   if (!o.mission.empty()) {
     setup.mission = run::load_mission_file(o.mission, bundle.map);
   } else {
-    if (o.goal.empty())
-      throw Error("give --goal NAME|X,Y[,DEG] or --mission FILE");
+    if (o.goal.empty()) throw Error("give --goal NAME|X,Y[,DEG] or --mission FILE");
     run::Leg leg = run::parse_goal_argument(o.goal, bundle.map);
     leg.shape = o.shape;
     setup.mission.legs.push_back(leg);
   }
-  for (const run::Leg &leg : setup.mission.legs) {
+  for (const run::Leg& leg : setup.mission.legs) {
     if (bundle.find_shape(leg.shape) == nullptr) {
       throw Error("the bundle has no robot shape '" + leg.shape + "'");
     }
@@ -101,134 +108,149 @@ int run(const Options &o, std::ostream &out, std::ostream &err,
   }
   setup.params = params;
 
-  sim::RobotModelParams model_params;
-  model_params.wheel_base_mm = bundle.map.robot.wheel_base_mm;
-  model_params.max_wheel_speed_mm_s = bundle.map.robot.max_wheel_speed_mm_s;
-  model_params.max_wheel_accel_mm_s2 = bundle.map.robot.max_wheel_accel_mm_s2;
-  model_params.latency_s = params.sim_latency_s;
-  model_params.ticks_per_mm = params.sim_ticks_per_mm;
-  model_params.slip_stddev = params.sim_slip_stddev;
-  model_params.seed = params.seed;
-  // The simulated robot may truly stand elsewhere than it believes
-  // (dead-reckoning error at start, sim.start_error in the parameters).
-  const geometry::Pose true_start{
-      setup.start.x_mm + params.sim_start_error.x_mm,
-      setup.start.y_mm + params.sim_start_error.y_mm,
-      setup.start.theta_rad + params.sim_start_error.theta_rad};
-  sim::RobotModel model(model_params, true_start);
-  sim::SimDrives drives(model);
-  SimClock clock(model);
-  setup.drives = &drives;
-  setup.clock = &clock;
-  setup.truth = &model;
+  // The robot: the built-in simulation in simulated time, or drives on a CAN bus in real time
+  // (then the log's pose is the estimate: there is no truth to show).
+  std::unique_ptr<sim::RobotModel> model;
+  std::unique_ptr<sim::SimDrives> sim_drives;
+  std::unique_ptr<SimClock> sim_clock;
+  std::unique_ptr<can::Bus> bus;
+  can::RecordingBus* recording = nullptr;
+  std::unique_ptr<can::WheelDrives> can_drives;
+  std::unique_ptr<run::RealtimeClock> real_clock;
+  if (simulated) {
+    sim::RobotModelParams model_params;
+    model_params.wheel_base_mm = bundle.map.robot.wheel_base_mm;
+    model_params.max_wheel_speed_mm_s = bundle.map.robot.max_wheel_speed_mm_s;
+    model_params.max_wheel_accel_mm_s2 = bundle.map.robot.max_wheel_accel_mm_s2;
+    model_params.latency_s = params.sim_latency_s;
+    model_params.ticks_per_mm = params.sim_ticks_per_mm;
+    model_params.slip_stddev = params.sim_slip_stddev;
+    model_params.seed = params.seed;
+    // The simulated robot may truly stand elsewhere than it believes (dead-reckoning error at
+    // start, sim.start_error in the parameters).
+    const geometry::Pose true_start{setup.start.x_mm + params.sim_start_error.x_mm,
+                                    setup.start.y_mm + params.sim_start_error.y_mm,
+                                    setup.start.theta_rad + params.sim_start_error.theta_rad};
+    model = std::make_unique<sim::RobotModel>(model_params, true_start);
+    sim_drives = std::make_unique<sim::SimDrives>(*model);
+    sim_clock = std::make_unique<SimClock>(*model);
+    setup.drives = sim_drives.get();
+    setup.clock = sim_clock.get();
+    setup.truth = model.get();
+    // Simulated feedback is fresh every cycle; stale limits in cycles of the map's period.
+    setup.supervisor.odometry_stale_s = 3.0 * bundle.map.robot.cycle_s;
+    setup.supervisor.heartbeat_stale_s = 10.0 * bundle.map.robot.cycle_s;
+  } else {
+    bus = can::open_bus(spec);
+    if (!o.can_log.empty()) {
+      auto rec = std::make_unique<can::RecordingBus>(std::move(bus), o.can_log);
+      recording = rec.get();
+      bus = std::move(rec);
+    }
+    can_drives = can::make_wheel_drives(*bus, drive_config);
+    real_clock = std::make_unique<run::RealtimeClock>();
+    setup.drives = can_drives.get();
+    setup.clock = real_clock.get();
+    setup.supervisor = can::supervisor_limits(drive_config);
+  }
   setup.interrupt = interrupt;
-  // Simulated feedback is fresh every cycle; stale limits in cycles of the
-  // map's period.
-  setup.supervisor.odometry_stale_s = 3.0 * bundle.map.robot.cycle_s;
-  setup.supervisor.heartbeat_stale_s = 10.0 * bundle.map.robot.cycle_s;
 
-  // The log is written to a temporary file beside it and renamed at the end,
-  // complete.
+  // The log is written to a temporary file beside it and renamed at the end, complete.
   std::ofstream log;
   std::string log_tmp;
   if (!o.log.empty()) {
     log_tmp = o.log + ".tmp-" + std::to_string(::getpid());
     log.open(log_tmp, std::ios::trunc);
-    if (!log)
-      throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
+    if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
     setup.log = &log;
   }
   const run::RunReport r = run::run_mission(setup);
+  if (recording != nullptr) recording->flush();
   if (log.is_open()) {
     log.close();
-    if (!log)
-      throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
+    if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
     std::filesystem::rename(log_tmp, o.log);
   }
 
   char line[400];
-  const double ratio =
-      r.shortest_mm > 0 ? r.path_length_mm / r.shortest_mm : NAN;
+  const double ratio = r.shortest_mm > 0 ? r.path_length_mm / r.shortest_mm : NAN;
   std::snprintf(line, sizeof line,
-                "%s: %s | time %.2f s | path %.0f mm (%.2f x shortest %.0f mm) "
-                "| min clearance "
+                "%s: %s | time %.2f s | path %.0f mm (%.2f x shortest %.0f mm) | min clearance "
                 "%.1f mm | %d cycles | worst cycle %.2f ms\n",
-                run::to_string(r.outcome), r.message.c_str(), r.time_s,
-                r.path_length_mm, ratio, r.shortest_mm, r.min_clearance_mm,
-                r.cycles, r.worst_cycle_ms);
-  (r.exit_code() == 0 ? out : err) << line;
+                run::to_string(r.outcome), r.message.c_str(), r.time_s, r.path_length_mm, ratio,
+                r.shortest_mm, r.min_clearance_mm, r.cycles, r.worst_cycle_ms);
+  std::string text = line;
+  if (real_clock) {
+    // The real-time schedule: how late cycles started (the machine was busy).
+    std::snprintf(line, sizeof line, "%s: %d cycles started a period late, worst %.1f ms late\n",
+                  bus->name().c_str(), real_clock->overruns(),
+                  1e3 * real_clock->worst_lateness_s());
+    text += line;
+  }
+  (r.exit_code() == 0 ? out : err) << text;
   return r.exit_code();
 }
 
-} // namespace
+}  // namespace
 
-int nav_run_main(int argc, const char *const *argv, std::ostream &out,
-                 std::ostream &err,
-                 const volatile std::sig_atomic_t *interrupt) {
-  CLI::App app{"nav-run: load a bundle built by nav-map build and drive the "
-               "robot to a goal.\n"
-               "Plans with the tangent graph, follows it with DWA ranking or "
-               "descends the navigation "
-               "function with GDWA/RHC, at the map's control period.\n"
-               "Units: mm, degrees on the command line. Exit codes: 0 goal "
-               "reached, 1 the run failed "
-               "(not reached in time, no path, collision, drive fault), 2 bad "
-               "input or usage.",
-               "nav-run"};
+int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
+                 const volatile std::sig_atomic_t* interrupt) {
+  CLI::App app{
+      "nav-run: load a bundle built by nav-map build and drive the robot to a goal.\n"
+      "Plans with the tangent graph, follows it with DWA ranking or descends the navigation "
+      "function with GDWA/RHC, at the map's control period.\n"
+      "Units: mm, degrees on the command line. Exit codes: 0 goal reached, 1 the run failed "
+      "(not reached in time, no path, collision, drive fault), 2 bad input or usage.",
+      "nav-run"};
   Options o;
-  app.add_option("BUNDLE", o.bundle,
-                 "bundle directory (nav-map build MAP -o BUNDLE)")
-      ->required();
-  app.add_option("--start", o.start,
-                 "start pose X,Y,DEG: fulcrum in mm, heading in degrees")
+  app.add_option("BUNDLE", o.bundle, "bundle directory (nav-map build MAP -o BUNDLE)")->required();
+  app.add_option("--start", o.start, "start pose X,Y,DEG: fulcrum in mm, heading in degrees")
       ->required();
   app.add_option("--goal", o.goal,
-                 "a goal name of the map, or X,Y (mm) or X,Y,DEG (then the "
-                 "robot turns to DEG "
+                 "a goal name of the map, or X,Y (mm) or X,Y,DEG (then the robot turns to DEG "
                  "at the end)");
-  app.add_option("--mission", o.mission,
-                 "mission YAML: a list of legs {goal, shape, no_reverse, "
-                 "ranking} (docs/tuning.md)");
-  app.add_option("--bus", o.bus, "robot link: sim (built-in simulated robot)")
+  app.add_option(
+      "--mission", o.mission,
+      "mission YAML: a list of legs {goal, shape, no_reverse, ranking} (docs/tuning.md)");
+  app.add_option("--bus", o.bus,
+                 "robot link: sim (built-in simulated robot), socketcan:IFACE, "
+                 "slcan:TTY[@BAUD][,bitrate=N], udp:HOST:PORT[:LOCALPORT] (cannelloni), "
+                 "log:FILE (replay a candump -L log); docs/can.md")
       ->capture_default_str();
+  app.add_option("--drives", o.drives,
+                 "drive configuration YAML tablenav-drives/1 (default: the built-in "
+                 "config/drives-odrive.yaml)");
+  app.add_option("--can-log", o.can_log,
+                 "record every CAN frame sent and received, candump -L format");
   app.add_option("--ranking", o.ranking,
                  "dwa (follow the tangent-graph path) or gdwa-rhc (NF descent)")
       ->check(CLI::IsMember({"dwa", "gdwa-rhc"}));
-  app.add_option("--sampling", o.sampling,
-                 "grid, radial, stochastic-grid or stochastic-radial")
-      ->check(CLI::IsMember(
-          {"grid", "radial", "stochastic-grid", "stochastic-radial"}));
-  app.add_option("--shape", o.shape, "robot shape for a single --goal")
-      ->capture_default_str();
-  app.add_option("--log", o.log,
-                 "trajectory CSV (t_s,x_mm,y_mm,theta_rad,...: DESIGN.md)");
-  app.add_option("--params", o.params,
-                 "parameters YAML (every tunable: docs/tuning.md)");
+  app.add_option("--sampling", o.sampling, "grid, radial, stochastic-grid or stochastic-radial")
+      ->check(CLI::IsMember({"grid", "radial", "stochastic-grid", "stochastic-radial"}));
+  app.add_option("--shape", o.shape, "robot shape for a single --goal")->capture_default_str();
+  app.add_option("--log", o.log, "trajectory CSV (t_s,x_mm,y_mm,theta_rad,...: DESIGN.md)");
+  app.add_option("--params", o.params, "parameters YAML (every tunable: docs/tuning.md)");
   app.add_option("--opponent", o.opponent,
                  "scripted opponent YAML {radius_mm, speed_mm_s, waypoints}");
-  app.add_option("--seed", o.seed,
-                 "seed of the stochastic samplers and the simulated slip");
+  app.add_option("--seed", o.seed, "seed of the stochastic samplers and the simulated slip");
   app.add_flag("--no-reverse", o.no_reverse, "never drive backwards");
   app.add_flag("--no-global", o.no_global,
-               "no tangent-graph path: DWA aims straight at the goal (shows "
-               "local minima)");
-  app.add_option("--time-limit-s", o.time_limit_s,
-                 "time limit per goal in s (default 60)");
+               "no tangent-graph path: DWA aims straight at the goal (shows local minima)");
+  app.add_option("--time-limit-s", o.time_limit_s, "time limit per goal in s (default 60)");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError &e) {
+  } catch (const CLI::ParseError& e) {
     return app.exit(e, out, err) == 0 ? 0 : 2;
   }
   try {
     return run(o, out, err, interrupt);
-  } catch (const Error &e) {
-    if (e.where().file.empty())
-      err << "nav-run: error: ";
+  } catch (const Error& e) {
+    if (e.where().file.empty()) err << "nav-run: error: ";
     err << e.what() << "\n";
-  } catch (const std::exception &e) {
+  } catch (const std::exception& e) {
     err << "nav-run: error: " << e.what() << "\n";
   }
   return 2;
 }
 
-} // namespace nav::cli
+}  // namespace nav::cli

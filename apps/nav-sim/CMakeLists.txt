@@ -1,0 +1,1 @@
+nav_app(nav-sim SOURCES main.cpp DEPS nav::cli_sim)

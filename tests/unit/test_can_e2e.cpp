@@ -1,0 +1,574 @@
+// nav-run against nav-sim, two processes, over UDP (cannelloni) on 127.0.0.1 and over a pty
+// (SLCAN), on the Eurobot table: the goal is reached and the true robot (nav-sim's log) never
+// touches an obstacle or a table edge (exact predicates, independent of the controller's
+// collision code); 10 % frame loss; SIGKILL of nav-run (the drives' watchdog stops them);
+// nav-sim stopping (nav-run commands zero and exits 1); SIGINT (zero twice, then idle); the
+// recorded candump -L log read by can-utils' log2long and replayed with --bus log:.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "free_port.hpp"
+#include "nav/can/candump_log.hpp"
+#include "nav/geometry/vec2.hpp"
+#include "nav/map/load.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+extern char** environ;
+
+namespace {
+
+constexpr double kCycleS = 0.02;    // maps/eurobot.yaml
+constexpr double kWatchdogS = 0.1;  // nav-sim's default
+const char* kStart = "400,500,0";   // the map's goals: start → target (2600, 500, 180)
+const double kGoalX = 2600, kGoalY = 500;
+
+// ---- processes
+
+struct Process {
+  pid_t pid = -1;
+  std::string output;  // stdout + stderr file
+};
+
+Process spawn(const std::vector<std::string>& args, const std::string& output) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  Process p;
+  p.output = output;
+  const int rc = posix_spawn(&p.pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) p.pid = -1;
+  return p;
+}
+
+// Exit code, or -1 after `timeout` (the process is then killed).
+int wait_exit(Process& p, std::chrono::duration<double> timeout) {
+  const auto end = Clock::now() + timeout;
+  while (p.pid > 0) {
+    int status = 0;
+    const pid_t r = ::waitpid(p.pid, &status, WNOHANG);
+    if (r == p.pid) {
+      p.pid = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    if (Clock::now() >= end) {
+      ::kill(p.pid, SIGKILL);
+      ::waitpid(p.pid, &status, 0);
+      p.pid = -1;
+      return -1;
+    }
+    std::this_thread::sleep_for(2ms);
+  }
+  return -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool wait_for_text(const Process& p, const std::string& text, std::chrono::duration<double> t,
+                   int count = 1) {
+  const auto end = Clock::now() + t;
+  while (Clock::now() < end) {
+    const std::string s = slurp(p.output);
+    int n = 0;
+    for (std::size_t at = s.find(text); at != std::string::npos; at = s.find(text, at + 1)) ++n;
+    if (n >= count) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return false;
+}
+
+struct Guard {  // never leave a process behind
+  std::vector<Process*> procs;
+  ~Guard() {
+    for (Process* p : procs) {
+      if (p->pid > 0) {
+        ::kill(p->pid, SIGKILL);
+        ::waitpid(p->pid, nullptr, 0);
+      }
+    }
+  }
+};
+
+// ---- the table, and the exact contact check
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P2 = K::Point_2;
+
+struct Table {
+  double width = 0, height = 0;
+  std::vector<std::vector<P2>> obstacles;  // the map's polygons (circles: circumscribed)
+  std::vector<nav::geometry::Vec2> robot;  // default shape, robot frame
+};
+
+const Table& table() {
+  static const Table t = [] {
+    const nav::map::Map m =
+        nav::map::load_map_file(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
+    Table r;
+    r.width = m.table.width_mm;
+    r.height = m.table.height_mm;
+    for (const auto& o : m.obstacles) {
+      std::vector<P2> poly;
+      for (const auto& v : o.polygon) poly.emplace_back(v.x, v.y);
+      r.obstacles.push_back(poly);
+    }
+    r.robot = m.robot.find_shape("default")->polygon;
+    return r;
+  }();
+  return t;
+}
+
+// True when the closed polygons a and b share a point (touching counts): some pair of edges
+// intersects, or one polygon lies inside the other. All predicates exact (CGAL Epick).
+bool polygons_touch(const std::vector<P2>& a, const std::vector<P2>& b) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const K::Segment_2 ea(a[i], a[(i + 1) % a.size()]);
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      if (CGAL::do_intersect(ea, K::Segment_2(b[j], b[(j + 1) % b.size()]))) return true;
+    }
+  }
+  return CGAL::bounded_side_2(b.begin(), b.end(), a[0], K()) != CGAL::ON_UNBOUNDED_SIDE ||
+         CGAL::bounded_side_2(a.begin(), a.end(), b[0], K()) != CGAL::ON_UNBOUNDED_SIDE;
+}
+
+struct Row {
+  double t, x, y, theta, v_left, v_right, cmd_left, cmd_right;
+  std::string status;
+};
+
+std::vector<Row> read_log(const std::string& path) {
+  std::vector<Row> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) f.push_back(c);
+    if (f.size() < 13) continue;
+    rows.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[3]),
+                    std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7]), f[12]});
+  }
+  return rows;
+}
+
+// Logged poses at which the true robot polygon touches an obstacle or leaves the open table.
+int contacts(const std::vector<Row>& rows) {
+  const Table& tb = table();
+  int n = 0;
+  for (const Row& r : rows) {
+    std::vector<P2> robot;
+    bool inside = true;
+    const double c = std::cos(r.theta), s = std::sin(r.theta);
+    for (const auto& v : tb.robot) {
+      const double x = r.x + c * v.x - s * v.y, y = r.y + s * v.x + c * v.y;
+      robot.emplace_back(x, y);
+      inside = inside && x > 0 && x < tb.width && y > 0 && y < tb.height;
+    }
+    bool touch = !inside;
+    for (const auto& o : tb.obstacles) touch = touch || polygons_touch(robot, o);
+    n += touch ? 1 : 0;
+  }
+  return n;
+}
+
+// ---- CAN log analysis (ODrive nodes 0 and 1, config/drives-odrive.yaml)
+
+struct Frame {
+  double t;
+  std::uint32_t id;
+  std::string data;  // hex
+};
+
+std::vector<Frame> read_can_log(const std::string& path) {
+  std::vector<Frame> out;
+  for (const nav::can::LogRecord& r : nav::can::read_candump_log(path)) {
+    char hex[17] = {};
+    for (int i = 0; i < r.frame.dlc; ++i) std::snprintf(hex + 2 * i, 3, "%02X", r.frame.data[i]);
+    out.push_back({1e-6 * static_cast<double>(r.wall_us), r.frame.id, r.frame.rtr ? "R" : hex});
+  }
+  return out;
+}
+
+bool from_drive(const Frame& f) { return (f.id & 0x1F) == 0x01 || (f.id & 0x1F) == 0x09; }
+bool is_setpoint(const Frame& f, int node) {
+  return f.id == (static_cast<std::uint32_t>(node) << 5 | 0x0D);
+}
+bool is_zero_setpoint(const Frame& f) {
+  return f.data.substr(0, 8) == "00000000" || f.data.substr(0, 8) == "00000080";
+}
+
+// ---- fixture: the bundle, a directory, the two programs
+
+class CanEndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    bundle_ = (fs::temp_directory_path() / ("tablenav-e2e-bundle-" + std::to_string(::getpid())))
+                  .string();
+    Process p = spawn(
+        {NAV_MAP_BIN, "build", std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml", "-o", bundle_},
+        bundle_ + ".out");
+    ASSERT_EQ(wait_exit(p, 120s), 0) << slurp(bundle_ + ".out");
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(bundle_);
+    fs::remove(bundle_ + ".out");
+  }
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = (fs::temp_directory_path() /
+            ("tablenav-e2e-" + std::string(info->name()) + "-" + std::to_string(::getpid())))
+               .string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+
+  // nav-sim on udp:…, its nav-run peer spec in `run_bus`.
+  Process start_sim_udp(std::string& run_bus, std::vector<std::string> extra = {}) {
+    const unsigned run_port = nav::test::free_udp_port(), sim_port = nav::test::free_udp_port();
+    run_bus = "udp:127.0.0.1:" + std::to_string(sim_port) + ":" + std::to_string(run_port);
+    std::vector<std::string> args{
+        NAV_SIM_BIN,
+        bundle_,
+        "--bus",
+        "udp:127.0.0.1:" + std::to_string(run_port) + ":" + std::to_string(sim_port),
+        "--start",
+        kStart,
+        "--log",
+        path("true.csv"),
+        "--duration-s",
+        "40"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Process p = spawn(args, path("sim.out"));
+    EXPECT_TRUE(wait_for_text(p, "nav-sim: ready", 20s)) << slurp(p.output);
+    return p;
+  }
+  Process start_run(const std::string& bus, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{NAV_RUN_BIN, bundle_,         "--start",   kStart,
+                                  "--goal",    "target",        "--bus",     bus,
+                                  "--log",     path("run.csv"), "--can-log", path("can.log")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return spawn(args, path("run.out"));
+  }
+  // SIGTERM, exit 0, the true log complete.
+  void stop_sim(Process& sim) {
+    ::kill(sim.pid, SIGTERM);
+    EXPECT_EQ(wait_exit(sim, 10s), 0) << slurp(sim.output);
+  }
+  void expect_reached_without_contact() {
+    const std::vector<Row> rows = read_log(path("true.csv"));
+    ASSERT_GT(rows.size(), 200U);
+    EXPECT_EQ(contacts(rows), 0);
+    const Row& last = rows.back();
+    const double miss = std::hypot(last.x - kGoalX, last.y - kGoalY);
+    std::printf("true final pose (%.1f, %.1f, %.1f deg), %.1f mm from the target, %zu poses\n",
+                last.x, last.y, last.theta * 180 / M_PI, miss, rows.size());
+    EXPECT_LT(miss, 100.0);
+  }
+
+  static inline std::string bundle_;
+  std::string dir_;
+};
+
+}  // namespace
+
+TEST_F(CanEndToEnd, UdpReachesTheGoalWithoutContact) {
+  std::string bus;
+  Process sim = start_sim_udp(bus);
+  Process run = start_run(bus);
+  Guard g{{&sim, &run}};
+  const auto t0 = Clock::now();
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
+  std::printf("nav-run over UDP: %.2f s\n%s",
+              std::chrono::duration<double>(Clock::now() - t0).count(), slurp(run.output).c_str());
+  stop_sim(sim);
+  expect_reached_without_contact();
+  // Zero went out before the first enable request, on both wheels.
+  const std::vector<Frame> frames = read_can_log(path("can.log"));
+  bool zero[2] = {false, false};
+  for (const Frame& f : frames) {
+    if (f.id == 0x07 || f.id == 0x27) {  // Set_Axis_State
+      EXPECT_TRUE(zero[0] && zero[1]) << "enable before zero";
+      break;
+    }
+    for (int n = 0; n < 2; ++n) {
+      if (is_setpoint(f, n)) zero[n] = zero[n] || is_zero_setpoint(f);
+    }
+  }
+}
+
+TEST_F(CanEndToEnd, RecordedLogIsReadByLog2longAndReplays) {
+  std::string bus;
+  Process sim = start_sim_udp(bus);
+  Process run = start_run(bus);
+  Guard g{{&sim, &run}};
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output);
+  stop_sim(sim);
+  // can-utils reads it: log2long prints one line per frame.
+  Process l2l = spawn({"/bin/sh", "-c", "log2long < '" + path("can.log") + "'"}, path("long.txt"));
+  ASSERT_EQ(wait_exit(l2l, 20s), 0) << slurp(path("long.txt"));
+  const std::vector<Frame> recorded = read_can_log(path("can.log"));
+  std::size_t long_lines = 0;
+  {
+    std::ifstream in(path("long.txt"));
+    for (std::string line; std::getline(in, line);)
+      long_lines += line.find("udp0") != std::string::npos;
+  }
+  EXPECT_EQ(long_lines, recorded.size());
+  // Replayed with --bus log:, nav-run drives the same way: the replayed odometry brings its
+  // estimate to the same place with the same commands, cycle for cycle within the replay's
+  // timing jitter.
+  fs::rename(path("can.log"), path("recorded.log"));
+  fs::rename(path("run.csv"), path("recorded.csv"));
+  Process replay = start_run("log:" + path("recorded.log"));
+  g.procs.push_back(&replay);
+  ASSERT_EQ(wait_exit(replay, 40s), 0) << slurp(replay.output);
+  const std::vector<Row> a = read_log(path("recorded.csv")), b = read_log(path("run.csv"));
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_NEAR(a.back().x, b.back().x, 5.0);
+  EXPECT_NEAR(a.back().y, b.back().y, 5.0);
+  // The commands, cycle by cycle (the trajectory logs' cmd columns): the replayed feedback
+  // arrives at its recorded spacing, so the controller sees the same odometry and commands the
+  // same, except where a frame lands on the other side of a cycle boundary than it did live.
+  const std::size_t n = std::min(a.size(), b.size());
+  EXPECT_LE(std::max(a.size(), b.size()) - n, 3U);
+  std::size_t same = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = std::max(std::abs(a[i].cmd_left - b[i].cmd_left),
+                              std::abs(a[i].cmd_right - b[i].cmd_right));
+    same += d < 0.01 ? 1 : 0;
+    worst = std::max(worst, d);
+  }
+  std::printf("replay: %zu of %zu cycles command the same (within 0.01 mm/s), worst %.2f mm/s\n",
+              same, n, worst);
+  EXPECT_GE(static_cast<double>(same), 0.9 * static_cast<double>(n));
+}
+
+TEST_F(CanEndToEnd, SlcanOverAPtyReachesTheGoalWithoutContact) {
+  const std::string link = path("slcan.tty");
+  Process sim = spawn({NAV_SIM_BIN, bundle_, "--bus", "slcan:pty", "--pty-link", link, "--start",
+                       kStart, "--log", path("true.csv"), "--duration-s", "40"},
+                      path("sim.out"));
+  Guard g{{&sim}};
+  ASSERT_TRUE(wait_for_text(sim, "nav-sim: ready", 20s)) << slurp(sim.output);
+  Process run = start_run("slcan:" + link);
+  g.procs.push_back(&run);
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
+  std::printf("%s", slurp(run.output).c_str());
+  stop_sim(sim);
+  expect_reached_without_contact();
+  EXPECT_FALSE(fs::exists(link)) << "nav-sim removes its link";
+}
+
+TEST_F(CanEndToEnd, TenPercentFrameLossStillCompletesSafely) {
+  // A lossy link: staleness after 6 periods instead of 3, or three encoder frames lost in a row
+  // (p = 0.001 per frame at 10 % loss) would stop the run.
+  std::string cfg = slurp(std::string(NAV_SOURCE_DIR) + "/config/drives-odrive.yaml");
+  const std::size_t at = cfg.find("stale_periods: 3");
+  ASSERT_NE(at, std::string::npos);
+  cfg.replace(at, 16, "stale_periods: 6");
+  std::ofstream(path("lossy.yaml")) << cfg;
+  std::string bus;
+  Process sim =
+      start_sim_udp(bus, {"--drives", path("lossy.yaml"), "--drop-rate", "0.1", "--seed", "5"});
+  Process run = start_run(bus, {"--drives", path("lossy.yaml")});
+  Guard g{{&sim, &run}};
+  const int rc = wait_exit(run, 40s);
+  std::printf("%s", slurp(run.output).c_str());
+  stop_sim(sim);
+  std::printf("%s", slurp(sim.output).c_str());
+  const std::vector<Row> rows = read_log(path("true.csv"));
+  EXPECT_EQ(contacts(rows), 0);
+  if (rc != 0) {  // a safe stop is acceptable, anything else is not
+    EXPECT_EQ(rc, 1);
+    EXPECT_NE(slurp(run.output).find("drives stopped"), std::string::npos);
+  }
+  EXPECT_EQ(rc, 0) << "expected to complete";
+  const std::string so = slurp(sim.output);
+  const std::size_t fd = so.find(" frames dropped");
+  ASSERT_NE(fd, std::string::npos) << so;
+  const std::size_t num = so.rfind(' ', fd - 1) + 1;
+  EXPECT_GT(std::stoul(so.substr(num, fd - num)), 100U) << "frames were lost";
+}
+
+TEST_F(CanEndToEnd, SigkillOfNavRunStopsTheDrivesWithinTheirWatchdog) {
+  std::string bus;
+  Process sim = start_sim_udp(bus);
+  Process run = start_run(bus);
+  Guard g{{&sim, &run}};
+  ASSERT_TRUE(wait_for_text(sim, "closed-loop", 20s, 2)) << slurp(sim.output);
+  std::this_thread::sleep_for(1s);  // driving at speed
+  ::kill(run.pid, SIGKILL);
+  const double killed = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  EXPECT_EQ(wait_exit(run, 5s), 128 + SIGKILL);
+  ASSERT_TRUE(wait_for_text(sim, "watchdog: disarmed", 5s, 2)) << slurp(sim.output);
+  std::this_thread::sleep_for(1s);  // the wheels brake at their acceleration limit (< 0.6 s)
+  stop_sim(sim);
+  const std::string out = slurp(sim.output);
+  int found = 0;
+  for (std::size_t p = out.find("watchdog: disarmed"); p != std::string::npos;
+       p = out.find("watchdog: disarmed", p + 1)) {
+    const std::size_t line_start = out.rfind('\n', p) + 1;
+    double t = 0, mono = 0, after = 0;
+    ASSERT_EQ(std::sscanf(out.c_str() + line_start, "nav-sim: t %lf s (monotonic %lf)", &t, &mono),
+              2);
+    ASSERT_EQ(std::sscanf(out.c_str() + p, "watchdog: disarmed %lf", &after), 1);
+    std::printf("drive disarmed %.3f s after its last setpoint, %.3f s after the SIGKILL\n", after,
+                mono - killed);
+    EXPECT_LE(after, kWatchdogS + 0.02);  // + one nav-sim step and its poll
+    EXPECT_LE(mono - killed, kWatchdogS + 0.03);
+    ++found;
+  }
+  EXPECT_EQ(found, 2);
+  // The robot was moving and its wheels then stopped.
+  const std::vector<Row> rows = read_log(path("true.csv"));
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.back().v_left, 0.0);
+  EXPECT_EQ(rows.back().v_right, 0.0);
+  EXPECT_EQ(contacts(rows), 0);
+}
+
+TEST_F(CanEndToEnd, StoppingNavSimMakesNavRunCommandZeroAndExit1) {
+  std::string bus;
+  Process sim = start_sim_udp(bus);
+  Process run = start_run(bus);
+  Guard g{{&sim, &run}};
+  ASSERT_TRUE(wait_for_text(sim, "closed-loop", 20s, 2)) << slurp(sim.output);
+  std::this_thread::sleep_for(1s);
+  ::kill(sim.pid, SIGKILL);
+  const auto killed = Clock::now();
+  EXPECT_EQ(wait_exit(sim, 5s), 128 + SIGKILL);
+  const int rc = wait_exit(run, 10s);
+  const double exit_after = std::chrono::duration<double>(Clock::now() - killed).count();
+  const std::string out = slurp(run.output);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("drives stopped: stale"), std::string::npos) << out;
+  // In nav-run's CAN log: after the last frame from the drives, at most 3 cycles of setpoints
+  // until zero on both wheels, then only zero, then idle.
+  const std::vector<Frame> frames = read_can_log(path("can.log"));
+  std::size_t last_rx = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (from_drive(frames[i])) last_rx = i;
+  }
+  int cycles = 0, first_zero = -1;
+  bool nonzero_after_zero = false, idle[2] = {false, false};
+  for (std::size_t i = last_rx + 1; i < frames.size(); ++i) {
+    const Frame& f = frames[i];
+    if (is_setpoint(f, 1)) {
+      ++cycles;
+      if (is_zero_setpoint(f) && first_zero < 0) first_zero = cycles;
+      if (!is_zero_setpoint(f) && first_zero >= 0) nonzero_after_zero = true;
+    }
+    if (is_setpoint(f, 0) && first_zero >= 0 && !is_zero_setpoint(f)) nonzero_after_zero = true;
+    if ((f.id == 0x07 || f.id == 0x27) && f.data == "01000000") idle[f.id == 0x27] = true;
+  }
+  std::printf(
+      "zero on the %d. cycle after the last drive frame; nav-run exited %.3f s after "
+      "nav-sim was killed (%d setpoint cycles after the last drive frame)\n",
+      first_zero, exit_after, cycles);
+  EXPECT_GE(first_zero, 1);
+  EXPECT_LE(first_zero, 3);
+  EXPECT_FALSE(nonzero_after_zero);
+  EXPECT_TRUE(idle[0] && idle[1]);
+  // Stale after 3 encoder periods, then the stop and the shutdown (zero twice, idle): a few
+  // cycles; generous for a loaded machine.
+  EXPECT_LE(exit_after, 0.5);
+}
+
+TEST_F(CanEndToEnd, SigintMakesNavRunSendZeroTwiceThenIdle) {
+  std::string bus;
+  Process sim = start_sim_udp(bus);
+  Process run = start_run(bus);
+  Guard g{{&sim, &run}};
+  ASSERT_TRUE(wait_for_text(sim, "closed-loop", 20s, 2)) << slurp(sim.output);
+  std::this_thread::sleep_for(1s);
+  ::kill(run.pid, SIGINT);
+  EXPECT_EQ(wait_exit(run, 10s), 1);
+  const std::string out = slurp(run.output);
+  EXPECT_NE(out.find("interrupted"), std::string::npos) << out;
+  ASSERT_TRUE(wait_for_text(sim, ": idle", 5s, 2)) << slurp(sim.output);
+  stop_sim(sim);
+  EXPECT_EQ(slurp(sim.output).find("watchdog: disarmed"), std::string::npos)
+      << "idled by nav-run, not by the watchdog";
+  // The log: the last setpoints before idle are zero, at least twice per wheel, and both axes
+  // are idled after them.
+  const std::vector<Frame> frames = read_can_log(path("can.log"));
+  std::size_t idle_at = frames.size();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if ((frames[i].id == 0x07 || frames[i].id == 0x27) && frames[i].data == "01000000") {
+      idle_at = i;
+      break;
+    }
+  }
+  ASSERT_LT(idle_at, frames.size());
+  for (int n = 0; n < 2; ++n) {
+    int zeros = 0;
+    for (std::size_t i = idle_at; i-- > 0;) {
+      if (!is_setpoint(frames[i], n)) continue;
+      if (!is_zero_setpoint(frames[i])) break;
+      ++zeros;
+    }
+    EXPECT_GE(zeros, 2) << "node " << n;
+  }
+  for (std::size_t i = idle_at; i < frames.size(); ++i) {
+    if (is_setpoint(frames[i], 0) || is_setpoint(frames[i], 1)) {
+      ADD_FAILURE() << "setpoint after idle";
+      break;
+    }
+  }
+  EXPECT_TRUE(fs::exists(path("run.csv"))) << "the trajectory log is complete";
+  EXPECT_EQ(contacts(read_log(path("true.csv"))), 0);
+}
+
+TEST_F(CanEndToEnd, BadBusAndMissingSocketcanExit2) {
+  Process bad = start_run("bogus:x");
+  EXPECT_EQ(wait_exit(bad, 20s), 2);
+  EXPECT_NE(slurp(bad.output).find("bad bus 'bogus:x'"), std::string::npos) << slurp(bad.output);
+  Process sc = start_run("socketcan:tablenav0");
+  EXPECT_EQ(wait_exit(sc, 20s), 2);
+  const std::string msg = slurp(sc.output);
+  EXPECT_NE(msg.find("socketcan:tablenav0"), std::string::npos) << msg;
+  std::printf("%s", msg.c_str());
+  Process sim =
+      spawn({NAV_SIM_BIN, bundle_, "--bus", "log:x.log", "--start", kStart}, path("sim.out"));
+  EXPECT_EQ(wait_exit(sim, 20s), 2);
+}
