@@ -9,6 +9,7 @@
 
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
+#include "nav/planning/artefacts.hpp"
 #include "nav/render/render.hpp"
 
 namespace {
@@ -19,7 +20,9 @@ const nav::map::Bundle& eurobot() {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream bytes;
     bytes << in.rdbuf();
-    return nav::map::build_bundle(nav::map::load_map_file(path), path, bytes.str());
+    nav::map::Bundle b = nav::map::build_bundle(nav::map::load_map_file(path), path, bytes.str());
+    nav::planning::add_planning_artefacts(b);  // tangent graphs and NF grids (nf, graph, path)
+    return b;
   }();
   return bundle;
 }
@@ -29,6 +32,9 @@ void BM_RenderEurobotAllLayers(benchmark::State& state) {
   nav::render::RenderOptions options;
   for (const auto& layer : nav::render::available_layers()) options.layers.push_back(layer.name);
   options.px_per_mm = static_cast<double>(state.range(1)) / 10.0;
+  options.goal = "target";                       // nf
+  options.from = nav::geometry::Vec2{400, 500};  // path
+  options.to = nav::geometry::Vec2{2600, 500};
   std::size_t bytes = 0;
   for (auto _ : state) {
     const std::string out = nav::render::render_to_bytes(eurobot(), options, format);

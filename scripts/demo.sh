@@ -27,3 +27,15 @@ $nav_map build maps/concave-fig1.yaml -o build/bundles/concave-fig1 >/dev/null
 $nav_render build/bundles/concave-fig1 -o docs/img/concave-fig1.png --view 700,350,2300,1800 \
   --layers obstacles,pieces,boxes,circumscribed,expanded,robot,goals --robot-at 1500,1530,-90 \
   --px-per-mm 0.5
+
+# The README's computed views (docs/render.md): the tangent-graph path over the goal's NF, the
+# trajectory of that run, the collision check of one arc (Fig. 1) and one cycle's samples for
+# each sampler (Figs. 2-3).
+$nav_render "$bundle" -o docs/img/eurobot-path-nf.png \
+  --layers nf,obstacles,pieces,expanded,graph,path,goals,names --goal target \
+  --from 400,500 --to target
+$nav_render "$bundle" -o docs/img/eurobot-run.png --trajectory build/run.csv --every 15
+$nav_render "$bundle" -o docs/img/eurobot-collision.png --view-kind collision \
+  --pose 450,1775,0 --wheels 250,350 --px-per-mm 0.7
+$nav_render "$bundle" -o docs/img/eurobot-samples.png --view-kind samples \
+  --pose 850,1000,5 --wheels 380,380 --goal target --px-per-mm 0.22

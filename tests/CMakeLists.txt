@@ -50,7 +50,8 @@ nav_test(test_can_backends SOURCES unit/test_can_backends.cpp DEPS nav::can)
 nav_test(test_can_drives SOURCES unit/test_can_drives.cpp DEPS nav::can)
 nav_test(test_can_loop SOURCES unit/test_can_loop.cpp DEPS nav::can)
 nav_test(test_render SOURCES unit/test_render.cpp
-  DEPS nav::render nav::cli nav::map_offline PkgConfig::CAIRO)
+  DEPS nav::render nav::cli nav::map_offline nav::planning nav::collision nav::dwa
+       PkgConfig::CAIRO)
 # Same picture, same bytes across processes too; and the real binary's exit code for bad usage.
 add_test(NAME nav_render_binary_is_deterministic
   COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/render-determinism; rm -rf $d; mkdir -p $d; $<TARGET_FILE:nav-map> build maps/eurobot.yaml -o $d/bundle >/dev/null; for f in svg png; do $<TARGET_FILE:nav-render> $d/bundle -o $d/a.$f --layers all >/dev/null; $<TARGET_FILE:nav-render> $d/bundle -o $d/b.$f --layers all >/dev/null; cmp $d/a.$f $d/b.$f; done; rc=0; $<TARGET_FILE:nav-render> $d/bundle -o $d/c.jpg 2>/dev/null || rc=$?; test $rc -eq 2"

@@ -28,10 +28,10 @@ cases:
     stderr: |
       nav-render: error: -o 'out': the output must end in .svg or .png
   - name: unknown_layer
-    args: [build/bundles/eurobot, -o, out.svg, --layers, "obstacles,graph"]
+    args: [build/bundles/eurobot, -o, out.svg, --layers, "obstacles,graphs"]
     exit: 2
     stderr: |
-      nav-render: error: unknown layer 'graph': expected all or a comma-separated list of obstacles, pieces, boxes, circumscribed, expanded, robot, goals, names
+      nav-render: error: unknown layer 'graphs': expected all or a comma-separated list of nf, obstacles, pieces, boxes, circumscribed, expanded, graph, trajectory, path, robot, goals, names, arc
   - name: empty_layer_name
     args: [build/bundles/eurobot, -o, out.svg, --layers, "obstacles,"]
     exit: 2
@@ -75,3 +75,37 @@ cases:
     exit: 2
     stderr: |
       nav-render: error: --view '1000,500,900,800': expected X0,Y0,X1,Y1 in mm with X0 < X1 and Y0 < Y1
+  - name: path_layer_without_from_to
+    args: [build/bundles/eurobot, -o, out.svg, --layers, "obstacles,path", --from, "400,500"]
+    exit: 2
+    stderr: |
+      nav-render: error: the path layer needs --from X,Y and --to X,Y (mm, or goal names)
+  - name: nf_layer_without_goal
+    args: [build/bundles/eurobot, -o, out.svg, --layers, nf]
+    exit: 2
+    stderr: |
+      nav-render: error: the nf layer needs --goal NAME
+  - name: unknown_view_kind
+    args: [build/bundles/eurobot, -o, out.svg, --view-kind, fig1]
+    exit: 2
+    stderr: |
+      nav-render: error: --view-kind 'fig1': expected map, collision or samples
+  - name: collision_view_without_wheels
+    args: [build/bundles/eurobot, -o, out.svg, --view-kind, collision, --pose, "700,1000,0"]
+    exit: 2
+    stderr: |
+      nav-render: error: --view-kind collision needs --pose X,Y,DEG and --wheels VL,VR (mm/s)
+  - name: bad_wheels
+    args: [build/bundles/eurobot, -o, out.svg, --view-kind, collision, --pose, "700,1000,0", --wheels, "300"]
+    exit: 2
+    stderr: |
+      nav-render: error: --wheels '300': expected VL,VR (mm/s)
+  - name: missing_trajectory_file
+    args: [build/bundles/eurobot, -o, out.svg, --trajectory, tests/fixtures/no-such-run.csv]
+    exit: 2
+    stderr_contains: "tests/fixtures/no-such-run.csv: error: cannot read the trajectory log"
+  - name: every_zero
+    args: [build/bundles/eurobot, -o, out.svg, --every, "0"]
+    exit: 2
+    stderr: |
+      nav-render: error: --every 0: expected >= 1

@@ -7,20 +7,29 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 #include "nav/cli/nav_render.hpp"
+#include "nav/collision/free_distance.hpp"
+#include "nav/collision/world.hpp"
 #include "nav/core/error.hpp"
+#include "nav/dwa/controller.hpp"
 #include "nav/geometry/polygon.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/map/load.hpp"
+#include "nav/planning/artefacts.hpp"
+#include "nav/planning/nav_function.hpp"
+#include "nav/planning/path_planner.hpp"
 #include "nav/render/render.hpp"
 #include "test_support.hpp"
 
@@ -52,7 +61,9 @@ const map::Bundle& bundle_of(const std::string& name) {
   auto it = cache.find(name);
   if (it == cache.end()) {
     const std::string path = test::source_path("maps/" + name + ".yaml");
-    it = cache.emplace(name, map::build_bundle(map::load_map_file(path), path, slurp(path))).first;
+    map::Bundle b = map::build_bundle(map::load_map_file(path), path, slurp(path));
+    planning::add_planning_artefacts(b);  // graphs and NF grids, as nav-map build writes them
+    it = cache.emplace(name, std::move(b)).first;
   }
   return it->second;
 }
@@ -230,11 +241,36 @@ TEST_P(RenderMap, SvgHasOneShapePerItemOfEveryLayer) {
     for (const map::Goal& g : b.map.goals) goal_chars += g.name.size();
     const int expanded = static_cast<int>(shape.pieces.size());
     const int goals = static_cast<int>(b.map.goals.size());
-    const std::map<std::string, int> expected = {
-        {"obstacles", obstacles}, {"pieces", pieces},
-        {"boxes", expanded},      {"circumscribed", expanded},
-        {"expanded", elements},   {"robot", 2 * goals},
-        {"goals", 2 * goals},     {"names", 0}};
+    // Tangent graph: an edge when it meets the picture, a node when it lies in it.
+    const planning::TangentGraph graph = planning::load_tangent_graph(b, shape.shape);
+    const geometry::Box shown{{-picture.world_origin_px.x / picture.px_per_mm,
+                               (picture.world_origin_px.y - picture.height_px) / picture.px_per_mm},
+                              {(picture.width_px - picture.world_origin_px.x) / picture.px_per_mm,
+                               picture.world_origin_px.y / picture.px_per_mm}};
+    int graph_items = 0;
+    for (const auto& [i, j] : graph.edges) {
+      const Vec2 p = graph.nodes[static_cast<std::size_t>(i)].position;
+      const Vec2 q = graph.nodes[static_cast<std::size_t>(j)].position;
+      bool meets = shown.contains(p) || shown.contains(q);
+      for (int k = 1; k < 400 && !meets; ++k) meets = shown.contains(p + (q - p) * (k / 400.0));
+      graph_items += meets ? 1 : 0;
+    }
+    for (const planning::GraphNode& n : graph.nodes) graph_items += shown.contains(n.position);
+    // Layers whose inputs are absent (no --goal, --from/--to, --trajectory, collision view)
+    // draw nothing.
+    const std::map<std::string, int> expected = {{"nf", 0},
+                                                 {"obstacles", obstacles},
+                                                 {"pieces", pieces},
+                                                 {"boxes", expanded},
+                                                 {"circumscribed", expanded},
+                                                 {"expanded", elements},
+                                                 {"graph", graph_items},
+                                                 {"trajectory", 0},
+                                                 {"path", 0},
+                                                 {"robot", 2 * goals},
+                                                 {"goals", 2 * goals},
+                                                 {"names", 0},
+                                                 {"arc", 0}};
     ASSERT_EQ(expected.size(), render::available_layers().size());
     for (const auto& [layer, count] : expected) {
       render::RenderOptions o = bare({layer});
@@ -427,10 +463,21 @@ TEST(Render, BadOptionsAreErrors) {
   o.robots = {{{0, 0, 0}, "wings"}};
   EXPECT_EQ(message(o), "unknown robot shape 'wings': the bundle has default, arm_open");
   o = {};
-  o.layers = {"obstacles", "nf"};
+  o.layers = {"obstacles", "nope"};
   EXPECT_EQ(message(o),
-            "unknown layer 'nf': expected all or a comma-separated list of obstacles, pieces, "
-            "boxes, circumscribed, expanded, robot, goals, names");
+            "unknown layer 'nope': expected all or a comma-separated list of nf, obstacles, "
+            "pieces, boxes, circumscribed, expanded, graph, trajectory, path, robot, goals, names, "
+            "arc");
+  o = {};
+  o.layers = {"nf"};
+  o.goal = "nowhere";
+  EXPECT_EQ(message(o).substr(0, 34), "unknown goal 'nowhere': the map ha");
+  o = {};
+  o.view_kind = render::ViewKind::samples;
+  EXPECT_EQ(message(o).substr(0, 36), "the samples view needs --goal NAME (");
+  o.goal = "target";
+  o.sampling = "spiral";
+  EXPECT_NE(message(o).find("--sampling 'spiral'"), std::string::npos);
   o = {};
   o.px_per_mm = 0.0;
   EXPECT_EQ(message(o), "the scale must be in (0, 20] px/mm, got 0");
@@ -536,6 +583,377 @@ TEST_F(RenderFiles, CliReportsACorruptBundleAsReadBundleDoes) {
   EXPECT_EQ(run({bundle.string(), "-o", (root_ / "x.png").string()}, nullptr, &err), 2);
   EXPECT_EQ(err, expected + "\n");
   EXPECT_FALSE(fs::exists(root_ / "x.png"));
+}
+
+// ---- planning, run and view layers
+
+constexpr unsigned kPathColour = 0xff006e;
+constexpr unsigned kUnreachable = 0xd3cfc6;
+constexpr unsigned kContactColour = 0xff1a1a;
+constexpr unsigned kChosenColour = 0xffbe0b;
+
+int count_of(const render::RenderInfo& info, const std::string& layer) {
+  for (const auto& l : info.layers) {
+    if (l.layer == layer) return l.count;
+  }
+  return -1;
+}
+
+// The NF of every goal: one contour path per level that some pair of neighbouring finite cells
+// straddles, over one colour map; +inf cells have their own colour, reachable ones the ramp.
+TEST_P(RenderMap, NfLayerDrawsTheGridWithContoursAndUnreachableCells) {
+  const map::Bundle& b = bundle_of(GetParam());
+  const map::Goal& goal = b.map.goals.front();
+  const map::NavGrid& grid = *b.find_nav_grid(goal.name, "default");
+  double top = 0.0;
+  for (float v : grid.values) {
+    if (std::isfinite(v)) top = std::max(top, static_cast<double>(v));
+  }
+  // The documented step: the smallest 1, 2, 2.5, 5 x 10^k at least top / 12.
+  double step = std::pow(10.0, std::floor(std::log10(top / 12.0)));
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    if (m * step >= top / 12.0 * (1 - 1e-12)) {
+      step *= m;
+      break;
+    }
+  }
+  int levels = 0;
+  for (int k = 1; k * step <= top; ++k) {
+    const double level = k * step;
+    bool found = false;
+    for (int iy = 0; iy + 1 < grid.height && !found; ++iy) {
+      for (int ix = 0; ix + 1 < grid.width && !found; ++ix) {
+        const double v[4] = {grid.at(ix, iy), grid.at(ix + 1, iy), grid.at(ix + 1, iy + 1),
+                             grid.at(ix, iy + 1)};
+        if (!std::all_of(v, v + 4, [](double x) { return std::isfinite(x); })) continue;
+        for (int e = 0; e < 4; ++e) found = found || ((v[e] < level) != (v[(e + 1) % 4] < level));
+      }
+    }
+    levels += found ? 1 : 0;
+  }
+  render::RenderOptions o = bare({"nf"});
+  o.goal = goal.name;
+  render::RenderInfo info;
+  const std::string svg = render::render_to_bytes(b, o, render::Format::svg, &info);
+  EXPECT_EQ(scan_svg(svg).error, "");
+  EXPECT_GT(levels, 3);
+  EXPECT_EQ(count_of(info, "nf"), levels);
+  EXPECT_EQ(body_paths(svg), 1 + 1 + levels) << "background, colour map, one path per level";
+
+  o.layers = {"nf", "obstacles"};
+  const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+  const render::PictureGeometry g = render::picture_geometry(b, o);
+  int unreachable = 0, reachable = 0;
+  for (int iy = 2; iy + 2 < grid.height; iy += 3) {
+    for (int ix = 2; ix + 2 < grid.width; ix += 3) {
+      bool all_inf = true, all_finite = true;
+      for (int dy = -2; dy <= 2; ++dy) {
+        for (int dx = -2; dx <= 2; ++dx) {
+          const bool f = std::isfinite(grid.at(ix + dx, iy + dy));
+          all_inf = all_inf && !f;
+          all_finite = all_finite && f;
+        }
+      }
+      const Vec2 c =
+          grid.origin_mm + Vec2{(ix + 0.5) * grid.resolution_mm, (iy + 0.5) * grid.resolution_mm};
+      if (c.x > b.map.table.width_mm - 5 || c.y > b.map.table.height_mm - 5) continue;
+      bool near_obstacle = false, in_obstacle = false;
+      for (const map::ObstacleGeometry& ob : b.obstacles) {
+        if (ob.border) continue;
+        near_obstacle = near_obstacle || geometry::distance_to_boundary(ob.polygon, c) < 12.0;
+        in_obstacle = in_obstacle || geometry::locate(ob.polygon, c) == geometry::Side::inside;
+      }
+      if (near_obstacle) continue;
+      const Image::Rgb px = img.at(g.to_device(c));
+      if (in_obstacle) {
+        EXPECT_TRUE(near(px, kObstacleFill)) << c.x << ", " << c.y;
+      } else if (all_inf) {
+        EXPECT_TRUE(near(px, kUnreachable, 3)) << c.x << ", " << c.y;
+        ++unreachable;
+      } else if (all_finite) {
+        EXPECT_FALSE(near(px, kUnreachable, 6)) << c.x << ", " << c.y;
+        EXPECT_FALSE(near(px, kTableColour, 6)) << c.x << ", " << c.y;
+        EXPECT_FALSE(near(px, kObstacleFill, 12)) << c.x << ", " << c.y;
+        ++reachable;
+      }
+    }
+  }
+  EXPECT_GT(unreachable, 5);
+  EXPECT_GT(reachable, 50);
+}
+
+// The path between the first two goals: one polyline and a dot per waypoint, PathPlanner's.
+TEST_P(RenderMap, PathLayerDrawsThePlannersPath) {
+  const map::Bundle& b = bundle_of(GetParam());
+  ASSERT_GE(b.map.goals.size(), 2u);
+  const Vec2 from = b.map.goals[0].pose.position(), to = b.map.goals[1].pose.position();
+  const planning::TangentGraph graph = planning::load_tangent_graph(b, "default");
+  planning::PathPlanner planner(graph, b.find_shape("default")->radius_mm);
+  const planning::PathResult path = planner.plan(from, to);
+  ASSERT_TRUE(path) << GetParam();
+  const std::vector<Vec2> waypoints(path.waypoints.begin(), path.waypoints.end());
+  render::RenderOptions o = bare({"path"});
+  o.from = from;
+  o.to = to;
+  EXPECT_EQ(body_paths(render::render_to_bytes(b, o, render::Format::svg)),
+            1 + 1 + static_cast<int>(waypoints.size()));
+  o.px_per_mm = 1.0;
+  const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+  const render::PictureGeometry g = render::picture_geometry(b, o);
+  int checked = 0;
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    if (geometry::distance(waypoints[i], waypoints[i + 1]) < 40.0) continue;
+    EXPECT_TRUE(near(img.at(g.to_device((waypoints[i] + waypoints[i + 1]) / 2)), kPathColour, 30));
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+// The collision view: its contact is free_distance_along's, and the picture shows it there.
+TEST_P(RenderMap, CollisionViewShowsTheCheckersContact) {
+  const map::Bundle& b = bundle_of(GetParam());
+  const collision::CollisionWorld world = collision::make_collision_world(b, "default");
+  int contacts = 0;
+  for (const map::Goal& goal : b.map.goals) {
+    for (const auto& [vl, vr] : {std::pair{300.0, 300.0}, std::pair{250.0, 350.0}}) {
+      render::RenderOptions o;
+      o.view_kind = render::ViewKind::collision;
+      o.probe_pose = goal.pose;
+      o.wheel_left_mm_s = vl;
+      o.wheel_right_mm_s = vr;
+      o.fit_px = 700;
+      o.decorations = false;  // the table frame would cross contacts on the walls
+      const collision::Motion m =
+          collision::motion_from_wheel_speeds(goal.pose, vl, vr, b.map.robot.wheel_base_mm);
+      render::RenderInfo info;
+      const std::string svg = render::render_to_bytes(b, o, render::Format::svg, &info);
+      EXPECT_EQ(scan_svg(svg).error, "");
+      ASSERT_TRUE(info.collision.has_value());
+      const render::CollisionViewInfo& c = *info.collision;
+      const collision::CollisionResult ref =
+          collision::free_distance_along(world, m, c.max_progress);
+      EXPECT_EQ(c.status, collision::to_string(ref.status));
+      EXPECT_EQ(c.progress, ref.progress);
+      EXPECT_EQ(c.contact, ref.status == collision::CollisionStatus::contact);
+      if (!c.contact) continue;
+      ++contacts;
+      EXPECT_EQ(c.contact_point_mm.x, ref.contact.point_mm.x);
+      EXPECT_EQ(c.contact_point_mm.y, ref.contact.point_mm.y);
+      EXPECT_EQ(c.obstacle, ref.contact.obstacle);
+      EXPECT_GT(c.boxes_kept, 0);
+      EXPECT_GT(c.elements_crossed, 0);
+      EXPECT_EQ(count_of(info, "arc"), c.boxes_kept + 4 + (c.progress > 0 ? 1 : 0) +
+                                           (c.progress < c.max_progress ? 1 : 0) +
+                                           2 * c.elements_crossed + 1 + 1);
+      const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+      const render::PictureGeometry g = render::picture_geometry(b, o);
+      EXPECT_TRUE(near(img.at(g.to_device(c.contact_point_mm)), kContactColour, 12))
+          << goal.name << " " << vl << "," << vr;
+    }
+  }
+  EXPECT_GT(contacts, 0) << GetParam();
+}
+
+// The samples view: each panel is the controller's cycle, one shape per sample.
+TEST_P(RenderMap, SamplesViewDrawsEveryExaminedSample) {
+  const map::Bundle& b = bundle_of(GetParam());
+  const map::Goal& goal = b.map.goals.back();
+  const geometry::Pose pose = b.map.goals.front().pose;
+  const map::Robot& robot = b.map.robot;
+  render::RenderOptions o;
+  o.view_kind = render::ViewKind::samples;
+  o.probe_pose = pose;
+  o.wheel_left_mm_s = 120;
+  o.wheel_right_mm_s = 160;
+  o.goal = goal.name;
+  o.decorations = false;
+  render::RenderInfo info;
+  const std::string svg = render::render_to_bytes(b, o, render::Format::svg, &info);
+  EXPECT_EQ(scan_svg(svg).error, "");
+  ASSERT_EQ(info.panels.size(), 4u);
+
+  // The same cycle, independently: world, limits, the next waypoint towards the goal.
+  const collision::CollisionWorld world = collision::make_collision_world(b, "default");
+  const planning::TangentGraph graph = planning::load_tangent_graph(b, "default");
+  planning::PathPlanner planner(graph, b.find_shape("default")->radius_mm);
+  const planning::PathResult path = planner.plan(pose.position(), goal.pose.position());
+  int expected_paths = 0;  // (the white background is a <rect>)
+  for (const render::SamplesPanelInfo& panel : info.panels) {
+    dwa::ControllerParams params;
+    params.sampler.kind = *dwa::parse_sampler_kind(panel.sampler);
+    params.turn_first_threshold_rad = std::numeric_limits<double>::infinity();
+    dwa::Controller controller(world,
+                               {robot.wheel_base_mm,
+                                {robot.max_wheel_speed_mm_s, robot.max_wheel_accel_mm_s2},
+                                robot.cycle_s},
+                               params);
+    dwa::CycleInput in;
+    in.pose = pose;
+    in.measured = {120, 160};
+    in.target = path && path.waypoints.size() > 1 ? path.waypoints[1] : goal.pose.position();
+    in.stop_at_target = !path || path.waypoints.size() <= 2;
+    const dwa::CycleResult res = controller.cycle(in);
+    EXPECT_EQ(panel.examined, static_cast<int>(controller.samples().size())) << panel.sampler;
+    EXPECT_EQ(panel.admissible, res.stats.admissible);
+    EXPECT_GT(panel.examined, 100);
+    std::set<int> rays;
+    for (const dwa::Sample& smp : controller.samples()) {
+      if (smp.ray >= 0) rays.insert(smp.ray);
+    }
+    ASSERT_EQ(panel.has_chosen, res.chosen >= 0);
+    // search space, window, current speeds; the axes and diagonals that cross the zoom; the
+    // chosen sample, the rays and every sample
+    const geometry::Box& z = panel.zoom_mm_s;
+    const int lines = (z.min.x <= 0 && z.max.x >= 0) + (z.min.y <= 0 && z.max.y >= 0) +
+                      (std::max(z.min.x, z.min.y) <= std::min(z.max.x, z.max.y)) +
+                      (std::max(z.min.x, -z.max.y) <= std::min(z.max.x, -z.min.y));
+    expected_paths +=
+        3 + lines + (panel.has_chosen ? 1 : 0) + static_cast<int>(rays.size()) + panel.examined;
+    if (panel.has_chosen) {
+      const dwa::WheelSpeeds chosen =
+          controller.samples()[static_cast<std::size_t>(res.chosen)].speeds;
+      EXPECT_EQ(panel.chosen_left_mm_s, chosen.left_mm_s);
+      EXPECT_EQ(panel.chosen_right_mm_s, chosen.right_mm_s);
+    }
+  }
+  EXPECT_EQ(body_paths(svg), expected_paths);
+  const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+  for (const render::SamplesPanelInfo& panel : info.panels) {
+    if (!panel.has_chosen) continue;
+    const Vec2 d = panel.to_device(panel.chosen_left_mm_s, panel.chosen_right_mm_s);
+    EXPECT_TRUE(near(img.at(d + Vec2{0.5, -3.0}), kChosenColour, 20)) << panel.sampler;
+  }
+}
+
+TEST_P(RenderMap, ViewsAreDeterministic) {
+  const map::Bundle& b = bundle_of(GetParam());
+  for (const render::ViewKind kind : {render::ViewKind::collision, render::ViewKind::samples}) {
+    render::RenderOptions o;
+    o.view_kind = kind;
+    o.probe_pose = b.map.goals.front().pose;
+    o.wheel_left_mm_s = 200;
+    o.wheel_right_mm_s = 260;
+    o.goal = b.map.goals.back().name;
+    o.sampling = "stochastic-radial";
+    for (const render::Format f : {render::Format::svg, render::Format::png}) {
+      const std::string first = render::render_to_bytes(b, o, f);
+      EXPECT_EQ(difference(render::render_to_bytes(b, o, f), first), "");
+    }
+  }
+}
+
+// ---- trajectories
+
+std::string synthetic_log(int rows, bool opponent) {
+  std::string csv =
+      "t_s,x_mm,y_mm,theta_rad,v_left_mm_s,v_right_mm_s,cmd_left_mm_s,cmd_right_mm_s,shape,"
+      "est_x_mm,est_y_mm,est_theta_rad,status,leg,opp_x_mm,opp_y_mm,cycle_ms\n";
+  for (int i = 0; i < rows; ++i) {
+    const double v = 10.0 * i;
+    char row[256];
+    std::snprintf(row, sizeof row,
+                  "%.3f,%.1f,%.1f,0.1,%.1f,%.1f,0,0,%s,%.1f,%.1f,0.1,ok,0,%s,%s,0.1\n", 0.02 * i,
+                  400.0 + 8.0 * i, 500.0 + 2.0 * i, v, v, i > 30 ? "arm_open" : "default",
+                  400.0 + 8.0 * i, 510.0 + 2.0 * i, opponent ? "2000.0" : "nan",
+                  opponent ? std::to_string(1500 - 3 * i).c_str() : "nan");
+    csv += row;
+  }
+  return csv;
+}
+
+TEST(RenderTrajectory, TrueDeadReckonedOutlinesAndOpponent) {
+  const map::Bundle& b = bundle_of("eurobot");
+  for (const bool opponent : {false, true}) {
+    render::RenderOptions o = bare({"trajectory"});
+    o.trajectory = render::parse_trajectory_csv(synthetic_log(50, opponent), "run.csv");
+    o.every = 10;
+    ASSERT_EQ(o.trajectory->rows.size(), 50u);
+    EXPECT_EQ(o.trajectory->rows[40].shape, "arm_open");
+    EXPECT_EQ(o.trajectory->rows[3].opponent.has_value(), opponent);
+    // Runs of rows in one speed bin (floor(16 |v| / vmax)).
+    int runs = 0, last = -1;
+    for (int i = 1; i < 50; ++i) {
+      const int bin = std::min(
+          15, static_cast<int>(std::floor(16.0 * 10.0 * i / b.map.robot.max_wheel_speed_mm_s)));
+      runs += bin != last ? 1 : 0;
+      last = bin;
+    }
+    const int outlines = 5 + 1;  // rows 0, 10, ..., 40 and the last
+    render::RenderInfo info;
+    const std::string svg = render::render_to_bytes(b, o, render::Format::svg, &info);
+    EXPECT_EQ(body_paths(svg), 1 + outlines + 1 + runs + (opponent ? 1 : 0));
+    const Image img = decode_png(render::render_to_bytes(b, o, render::Format::png));
+    const render::PictureGeometry g = render::picture_geometry(b, o);
+    EXPECT_FALSE(near(img.at(g.to_device({400.0 + 8 * 25, 500.0 + 2 * 25})), kTableColour, 10));
+    EXPECT_TRUE(near(img.at(g.to_device({1500, 1800})), kTableColour));
+  }
+}
+
+TEST(RenderTrajectory, BadLogsAreClearErrors) {
+  auto message = [](const std::string& text) -> std::string {
+    try {
+      render::parse_trajectory_csv(text, "run.csv");
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message(""), "run.csv: error: empty trajectory log: expected a CSV header line");
+  EXPECT_EQ(message("t_s,x_mm,y_mm\n1,2,3\n").substr(0, 54),
+            "run.csv:1:1: error: the header has no column 'theta_ra");
+  const std::string header = "t_s,x_mm,y_mm,theta_rad,v_left_mm_s,v_right_mm_s\n";
+  EXPECT_EQ(message(header), "run.csv:1: error: the trajectory log has a header but no rows");
+  EXPECT_EQ(message(header + "0,1,2,3,4,5\n0,1,2,3,4\n"),
+            "run.csv:3:1: error: expected 6 fields as in the header, got 5");
+  EXPECT_EQ(message(header + "0,1,2x,3,4,5\n"),
+            "run.csv:2:5: error: column 'y_mm': '2x' is not a finite number");
+  EXPECT_EQ(message(header + "0,1,nan,3,4,5\n"),
+            "run.csv:2:5: error: column 'y_mm': 'nan' is not a finite number");
+  EXPECT_EQ(message(header + "0,1,2,3,4,5\r\n\n0.1,1,2,3,4,5\n"), "");
+  // Columns by name, in any order, extra ones ignored.
+  const render::Trajectory t = render::parse_trajectory_csv(
+      "extra,v_right_mm_s,v_left_mm_s,theta_rad,y_mm,x_mm,t_s\nz,1,2,3,4,5,6\n", "r.csv");
+  EXPECT_EQ(t.rows[0].pose.x_mm, 5);
+  EXPECT_EQ(t.rows[0].v_left_mm_s, 2);
+  EXPECT_FALSE(t.rows[0].est.has_value());
+}
+
+TEST_F(RenderFiles, CliRendersEveryView) {
+  const fs::path bundle = root_ / "bundle";
+  map::write_bundle(bundle_of("eurobot"), bundle.string());
+  const fs::path log = root_ / "run.csv";
+  { std::ofstream(log) << synthetic_log(40, true); }
+  std::string err;
+  EXPECT_EQ(run({bundle.string(), "-o", (root_ / "a.png").string(), "--layers",
+                 "nf,obstacles,graph,path,goals", "--goal", "target", "--from", "start", "--to",
+                 "2600,500"},
+                nullptr, &err),
+            0)
+      << err;
+  EXPECT_EQ(run({bundle.string(), "-o", (root_ / "t.svg").string(), "--trajectory", log.string()},
+                nullptr, &err),
+            0)
+      << err;
+  EXPECT_EQ(run({bundle.string(), "-o", (root_ / "c.png").string(), "--view-kind", "collision",
+                 "--pose", "700,1000,0", "--wheels", "300,340"},
+                nullptr, &err),
+            0)
+      << err;
+  EXPECT_EQ(
+      run({bundle.string(), "-o", (root_ / "s.png").string(), "--view-kind", "samples", "--pose",
+           "850,1000,5", "--wheels", "380,380", "--goal", "target", "--sampling", "radial"},
+          nullptr, &err),
+      0)
+      << err;
+  { std::ofstream(log) << "t_s,x_mm\n"; }
+  EXPECT_EQ(run({bundle.string(), "-o", (root_ / "bad.png").string(), "--trajectory", log.string()},
+                nullptr, &err),
+            2);
+  EXPECT_EQ(err, log.string() +
+                     ":1:1: error: the header has no column 'y_mm' (a nav-run --log "
+                     "file starts with t_s,x_mm,y_mm,theta_rad,v_left_mm_s,"
+                     "v_right_mm_s,...)\n");
+  EXPECT_FALSE(fs::exists(root_ / "bad.png"));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -71,6 +72,18 @@ geometry::Box parse_view(const std::string& text) {
   return {{(*v)[0], (*v)[1]}, {(*v)[2], (*v)[3]}};
 }
 
+// "X,Y" in mm, or the position of a named goal.
+geometry::Vec2 parse_point(const std::string& option, const std::string& text,
+                           const map::Bundle& bundle) {
+  if (const auto v = parse_numbers(text, 2)) return {(*v)[0], (*v)[1]};
+  for (const map::Goal& g : bundle.map.goals) {
+    if (g.name == text) return g.pose.position();
+  }
+  std::string names;
+  for (const map::Goal& g : bundle.map.goals) names += (names.empty() ? "" : ", ") + g.name;
+  throw Error(option + " '" + text + "': expected X,Y in mm or a goal name (" + names + ")");
+}
+
 std::string layer_help() {
   std::string s =
       "layers to draw, comma-separated, or 'all'; they are drawn bottom to top in this order "
@@ -92,13 +105,61 @@ int run_render(const RenderCliOptions& options, std::ostream& out, std::ostream&
     }
     render::RenderOptions ro;
     ro.layers = parse_layers(options.layers);
+    const auto kind = render::parse_view_kind(options.view_kind);
+    if (!kind) {
+      throw Error("--view-kind '" + options.view_kind + "': expected map, collision or samples");
+    }
+    ro.view_kind = *kind;
+    const bool explicit_layers = !options.layers.empty() && options.layers != "all";
+    auto named = [&](const char* layer) {
+      return explicit_layers &&
+             std::find(ro.layers.begin(), ro.layers.end(), layer) != ro.layers.end();
+    };
+    if (named("path") && (options.from.empty() || options.to.empty())) {
+      throw Error("the path layer needs --from X,Y and --to X,Y (mm, or goal names)");
+    }
+    if (named("nf") && options.goal.empty()) throw Error("the nf layer needs --goal NAME");
+    if (named("trajectory") && options.trajectory.empty()) {
+      throw Error("the trajectory layer needs --trajectory LOG.csv (from nav-run --log)");
+    }
+    if (named("arc") && ro.view_kind != render::ViewKind::collision) {
+      throw Error("the arc layer belongs to --view-kind collision");
+    }
+    if (ro.view_kind != render::ViewKind::map) {
+      if (options.pose.empty() || options.wheels.empty()) {
+        throw Error("--view-kind " + options.view_kind +
+                    " needs --pose X,Y,DEG and --wheels VL,VR (mm/s)");
+      }
+      const auto p = parse_numbers(options.pose, 3);
+      if (!p) throw Error("--pose '" + options.pose + "': expected X,Y,DEG (mm, mm, degrees)");
+      ro.probe_pose = {(*p)[0], (*p)[1], (*p)[2] * std::numbers::pi / 180.0};
+      const auto w = parse_numbers(options.wheels, 2);
+      if (!w) throw Error("--wheels '" + options.wheels + "': expected VL,VR (mm/s)");
+      ro.wheel_left_mm_s = (*w)[0];
+      ro.wheel_right_mm_s = (*w)[1];
+    }
+    if (ro.view_kind == render::ViewKind::collision && !options.px_per_mm_given &&
+        options.view.empty()) {
+      ro.fit_px = 1000.0;
+    }
+    if (options.every < 1)
+      throw Error("--every " + std::to_string(options.every) + ": expected >= 1");
+    ro.every = options.every;
+    ro.goal = options.goal;
+    ro.sampling = options.sampling;
+    ro.ranking = options.ranking;
+    ro.resolution = options.resolution;
     ro.shape = options.shape;
     for (const std::string& r : options.robot_at) ro.robots.push_back(parse_robot_at(r));
     if (!options.view.empty()) ro.view_mm = parse_view(options.view);
     ro.px_per_mm = options.px_per_mm;
     ro.decorations = !options.bare;
     render::validate_options(ro);  // usage errors before the (slower) bundle read
+    if (!options.trajectory.empty())
+      ro.trajectory = render::read_trajectory_csv(options.trajectory);
     const map::Bundle bundle = map::read_bundle(options.bundle_dir);
+    if (!options.from.empty()) ro.from = parse_point("--from", options.from, bundle);
+    if (!options.to.empty()) ro.to = parse_point("--to", options.to, bundle);
     render::render_to_file(bundle, ro, options.output_path);
     out << "wrote " << options.output_path << "\n";
     return code(ExitCode::ok);
@@ -140,6 +201,36 @@ int nav_render_main(int argc, const char* const* argv, std::ostream& out, std::o
                  "scale in pixels per mm, in (0, 20]: PNG pixels, or SVG CSS px (the SVG has "
                  "the PNG's layout). Line widths and text grow with the picture")
       ->capture_default_str();
+  app.add_option("--from", o.from,
+                 "X,Y (mm) or a goal name: start of the path layer's tangent-graph query");
+  app.add_option("--to", o.to, "X,Y (mm) or a goal name: end of the path layer's query");
+  app.add_option("--goal", o.goal,
+                 "goal name: the nf layer's navigation function, and the samples view's goal");
+  app.add_option("--trajectory", o.trajectory,
+                 "LOG.csv written by nav-run --log: drawn by the trajectory layer (added to the "
+                 "layers when --layers is not given)");
+  app.add_option("--every", o.every,
+                 "trajectory layer: the robot outline every N log rows (and at the last)")
+      ->capture_default_str();
+  app.add_option("--view-kind", o.view_kind,
+                 "map: the table with the layers; collision: the three-step collision check of "
+                 "the arc of --wheels at --pose (paper Fig. 1), zoomed on it unless --view is "
+                 "given; samples: one controller cycle's samples in wheel-speed space (paper "
+                 "Figs. 2-3) for --sampling, towards --goal")
+      ->capture_default_str();
+  app.add_option("--pose", o.pose, "X,Y,DEG: the robot's pose for the collision and samples views");
+  app.add_option("--wheels", o.wheels,
+                 "VL,VR: wheel speeds in mm/s (collision: the arc they drive; samples: the "
+                 "current speeds the dynamic window is centred on)");
+  app.add_option("--sampling", o.sampling,
+                 "samples view: grid, radial, stochastic-grid, stochastic-radial, or all (a 2 x 2 "
+                 "panel)")
+      ->capture_default_str();
+  app.add_option("--ranking", o.ranking, "samples view: dwa or gdwa-rhc (needs the goal's NF)")
+      ->capture_default_str();
+  app.add_option("--resolution", o.resolution,
+                 "samples view: window resolution N (grid N x N; rays spaced alike), 2 ... 200")
+      ->capture_default_str();
   app.add_flag("--bare", o.bare,
                "only the table and the layers: no frame, coordinate ticks, scale bar, title or "
                "legend");
@@ -148,6 +239,14 @@ int nav_render_main(int argc, const char* const* argv, std::ostream& out, std::o
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e, out, err);
     return rc == 0 ? code(ExitCode::ok) : code(ExitCode::bad_input);
+  }
+  o.px_per_mm_given = app.count("--px-per-mm") > 0;
+  if (!o.trajectory.empty() && o.layers.empty()) {
+    std::string layers;
+    for (const std::string& l : render::default_layers()) {
+      if (l != "robot") layers += l + ",";  // the trajectory draws the robot along the way
+    }
+    o.layers = layers + "trajectory";
   }
   return run_render(o, out, err);
 }

@@ -8,6 +8,15 @@ namespace nav::render {
 
 const std::vector<Layer>& layer_registry() {
   static const std::vector<Layer> table = {
+      {.name = "nf",
+       .legend = "navigation function",
+       .description = "the bundle's NF grid of --goal NAME for --shape as a colour map (near: "
+                      "yellow, far: purple; +inf cells grey) with contour lines",
+       .style = {rgb(0x1b263b, 0.45), 0.7, rgb(0xd3cfc6), {}},
+       .swatch = Swatch::ramp,
+       .in_default = false,
+       .draw = draw_nf,
+       .ramp = nf_colour},
       {.name = "obstacles",
        .legend = "obstacles",
        .description = "the map's obstacles, filled (a circle as its circumscribed polygon)",
@@ -45,6 +54,30 @@ const std::vector<Layer>& layer_registry() {
        .in_default = true,
        .draw = draw_expanded,
        .legend_fn = expanded_legend},
+      {.name = "graph",
+       .legend = "tangent graph",
+       .description = "edges and nodes of the tangent graph of --shape (circumscribed polygons)",
+       .style = {rgb(0x4cc9f0, 0.8), 0.7, {}, {}},
+       .swatch = Swatch::line,
+       .in_default = false,
+       .draw = draw_graph},
+      {.name = "trajectory",
+       .legend = "trajectory",
+       .description = "a nav-run --log file (--trajectory): true path coloured by speed, "
+                      "dead-reckoned path dashed, robot outline every --every cycles, opponent "
+                      "track (orange, dotted)",
+       .style = {rgb(0x2c7bb6), 2.2, {}, {}},
+       .swatch = Swatch::ramp,
+       .in_default = false,
+       .draw = draw_trajectory,
+       .ramp = speed_colour},
+      {.name = "path",
+       .legend = "path",
+       .description = "the tangent-graph shortest path from --from to --to (PathPlanner::plan)",
+       .style = {rgb(0xff006e), 2.4, {}, {}},
+       .swatch = Swatch::line,
+       .in_default = false,
+       .draw = draw_path},
       {.name = "robot",
        .legend = "robot shape",
        .description = "outline and fulcrum of the robot at every --robot-at pose, else at every "
@@ -68,6 +101,15 @@ const std::vector<Layer>& layer_registry() {
        .swatch = Swatch::text,
        .in_default = true,
        .draw = draw_names},
+      {.name = "arc",
+       .legend = "arc check",
+       .description = "(--view-kind collision) the three-step check of the arc of --wheels at "
+                      "--pose: boxes kept (step 1), crossed elements and their source edges "
+                      "(step 2), the robot at first contact and the contact point (step 3)",
+       .style = {rgb(0x023047), 1.6, {}, {}},
+       .swatch = Swatch::line,
+       .in_default = false,
+       .draw = draw_arc_check},
   };
   return table;
 }

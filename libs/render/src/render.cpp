@@ -22,7 +22,9 @@
 #include "canvas.hpp"
 #include "layers.hpp"
 #include "nav/core/error.hpp"
+#include "nav/dwa/controller.hpp"
 #include "png_writer.hpp"
+#include "views.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 // Fontconfig (through Cairo's text) keeps its caches until the process ends, by design;
@@ -57,6 +59,25 @@ std::optional<Format> format_from_path(std::string_view path) {
   return std::nullopt;
 }
 
+const char* to_string(ViewKind kind) {
+  switch (kind) {
+    case ViewKind::map:
+      return "map";
+    case ViewKind::collision:
+      return "collision";
+    case ViewKind::samples:
+      return "samples";
+  }
+  return "?";
+}
+
+std::optional<ViewKind> parse_view_kind(std::string_view name) {
+  if (name == "map") return ViewKind::map;
+  if (name == "collision") return ViewKind::collision;
+  if (name == "samples") return ViewKind::samples;
+  return std::nullopt;
+}
+
 std::vector<LayerInfo> available_layers() {
   std::vector<LayerInfo> out;
   for (const Layer& l : layer_registry()) out.push_back({l.name, l.description, l.in_default});
@@ -82,7 +103,7 @@ constexpr Rgba kFaint = rgb(0x777777);
 // Device sizes at ui scale 1, for a table about 900 px wide.
 constexpr double kReferenceWidthPx = 900.0;
 constexpr double kViewPadPx = 8.0;
-constexpr double kLeftPx = 46.0, kBottomPx = 52.0, kTopPx = 30.0, kLegendPx = 210.0;
+constexpr double kLeftPx = 46.0, kBottomPx = 52.0, kTopPx = 30.0, kLegendPx = 260.0;
 
 std::string number(double v) {
   char buf[32];
@@ -111,12 +132,26 @@ struct Layout {
   int width_px = 0, height_px = 0;
 };
 
+// The collision view without --view: the robot's sweep up to the contact, with room around it.
+Box collision_view(const map::Bundle& bundle, const RenderOptions& o) {
+  const CollisionProbe p = probe_collision(bundle, o);
+  Box b = p.swept;
+  b.add(p.result.contact.point_mm);
+  b = b.inflated(250.0);
+  const double w = std::max(b.width(), 900.0), h = std::max(b.height(), 600.0);
+  const Vec2 c = (b.min + b.max) / 2;
+  return {{c.x - w / 2, c.y - h / 2}, {c.x + w / 2, c.y + h / 2}};
+}
+
 Layout make_layout(const map::Bundle& bundle, const RenderOptions& o) {
   Layout l;
   l.scale = o.px_per_mm;
   const map::Table& t = bundle.map.table;
   l.table = {{0.0, 0.0}, {t.width_mm, t.height_mm}};
-  l.shown = o.view_mm ? *o.view_mm : l.table;
+  l.shown = o.view_mm                            ? *o.view_mm
+            : o.view_kind == ViewKind::collision ? collision_view(bundle, o)
+                                                 : l.table;
+  if (o.fit_px > 0.0) l.scale = o.fit_px / std::max(l.shown.width(), l.shown.height());
   l.ui = std::clamp(std::max(l.shown.width(), l.shown.height()) * l.scale / kReferenceWidthPx, 0.5,
                     6.0);
   const double pad_mm = kViewPadPx * l.ui / l.scale;
@@ -129,7 +164,7 @@ Layout make_layout(const map::Bundle& bundle, const RenderOptions& o) {
   const double w = left + l.view.width() * l.scale + right;
   // Tall enough for a legend of every layer, however flat the view.
   const double legend_px =
-      o.decorations ? (34.0 + 17.0 * static_cast<double>(layer_registry().size())) * l.ui : 0.0;
+      o.decorations ? (34.0 + 17.0 * static_cast<double>(layer_registry().size() + 6)) * l.ui : 0.0;
   const double h = std::max(top + l.view.height() * l.scale + bottom, top + legend_px + 8.0 * l.ui);
   if (!(w <= max_picture_side_px && h <= max_picture_side_px)) {
     throw Error("the picture would be " + number(std::ceil(w)) + " x " + number(std::ceil(h)) +
@@ -213,15 +248,18 @@ struct Drawn {
   const Layer* layer;
   int count;
   std::string label;
+  std::vector<SceneOut::Row> rows;
 };
 
-void draw_swatch(Canvas& c, const Layer& layer, Vec2 at, double u) {
+void draw_swatch(Canvas& c, const Layer& layer, Vec2 at, double u,
+                 const SceneOut::Row* row = nullptr) {
   cairo_t* cr = c.cairo();
-  const Style& s = layer.style;
+  const Style& s = row != nullptr ? row->style : layer.style;
+  const Swatch swatch = row != nullptr ? row->swatch : layer.swatch;
   cairo_identity_matrix(cr);
   cairo_new_path(cr);
   const double w = 22.0 * u, h = 10.0 * u;
-  switch (layer.swatch) {
+  switch (swatch) {
     case Swatch::area:
       cairo_rectangle(cr, at.x, at.y, w, h);
       break;
@@ -235,11 +273,19 @@ void draw_swatch(Canvas& c, const Layer& layer, Vec2 at, double u) {
     case Swatch::text:
       c.device_text({at.x + 2.0 * u, at.y + h}, "Ab", 10.0, s.stroke);
       return;
+    case Swatch::ramp:
+      for (int i = 0; i < 8; ++i) {
+        cairo_rectangle(cr, at.x + w * i / 8.0, at.y, w / 8.0 + 0.05 * u, h);
+        set_source(cr, layer.ramp((i + 0.5) / 8.0));
+        cairo_fill(cr);
+      }
+      return;
   }
   Style scaled = s;
   // Thin layers get a thicker sample so their colour is readable in the legend.
-  if (layer.swatch == Swatch::line) scaled.line_width_px = std::max(s.line_width_px, 1.6);
-  if (layer.swatch == Swatch::area && scaled.fill.a < 0.5) scaled.fill.a = 0.35;
+  if (swatch == Swatch::line) scaled.line_width_px = std::max(s.line_width_px, 1.6);
+  if (swatch == Swatch::area && scaled.fill.a < 0.5) scaled.fill.a = 0.35;
+  if (swatch == Swatch::dot) scaled.line_width_px = std::min(s.line_width_px, 1.2);
   c.paint_path(scaled);
 }
 
@@ -249,7 +295,9 @@ void draw_legend(Canvas& c, const Layout& l, const std::vector<Drawn>& drawn) {
   const Vec2 tr = c.to_device(l.view.max);
   const double x = tr.x + 14.0 * u, w = kLegendPx * u - 24.0 * u;
   const double row = 17.0 * u;
-  const double h = 28.0 * u + row * static_cast<double>(drawn.size()) + 6.0 * u;
+  std::size_t rows = drawn.size();
+  for (const Drawn& d : drawn) rows += d.rows.size();
+  const double h = 28.0 * u + row * static_cast<double>(rows) + 6.0 * u;
   const double y = tr.y;
   cairo_identity_matrix(cr);
   cairo_new_path(cr);
@@ -267,6 +315,11 @@ void draw_legend(Canvas& c, const Layout& l, const std::vector<Drawn>& drawn) {
     c.device_text({x + 40.0 * u, ry + 9.0 * u}, d.label + " (" + std::to_string(d.count) + ")", 9.0,
                   kInk);
     ry += row;
+    for (const SceneOut::Row& r : d.rows) {
+      draw_swatch(c, *d.layer, {x + 18.0 * u, ry}, u, &r);
+      c.device_text({x + 48.0 * u, ry + 9.0 * u}, r.label, 8.5, kInk);
+      ry += row;
+    }
   }
 }
 
@@ -294,7 +347,13 @@ struct Resolved {
 Resolved resolve(const map::Bundle& bundle, const RenderOptions& o) {
   validate_options(o);
   Resolved r;
-  const std::vector<std::string> wanted = o.layers.empty() ? default_layers() : o.layers;
+  std::vector<std::string> wanted = o.layers;
+  if (wanted.empty()) {
+    wanted = o.view_kind == ViewKind::collision
+                 ? std::vector<std::string>{"obstacles", "pieces", "expanded", "goals", "names"}
+                 : default_layers();
+  }
+  if (o.view_kind == ViewKind::collision) wanted.emplace_back("arc");
   for (const Layer& l : layer_registry()) {
     if (std::find(wanted.begin(), wanted.end(), l.name) != wanted.end()) r.layers.push_back(&l);
   }
@@ -315,21 +374,80 @@ Resolved resolve(const map::Bundle& bundle, const RenderOptions& o) {
       throw Error("unknown robot shape '" + at.shape + "': the bundle has " + shape_names());
     }
   }
+  auto has = [&](const char* name) {
+    return std::any_of(r.layers.begin(), r.layers.end(),
+                       [&](const Layer* l) { return std::strcmp(l->name, name) == 0; });
+  };
+  auto goal_names = [&] {
+    std::string s;
+    for (const map::Goal& g : bundle.map.goals) s += std::string(s.empty() ? "" : ", ") + g.name;
+    return s;
+  };
+  const bool wants_goal = o.view_kind == ViewKind::samples || (has("nf") && !o.goal.empty());
+  if (wants_goal) {
+    if (o.goal.empty())
+      throw Error("the samples view needs --goal NAME (one of " + goal_names() + ")");
+    if (std::none_of(bundle.map.goals.begin(), bundle.map.goals.end(),
+                     [&](const map::Goal& g) { return g.name == o.goal; })) {
+      throw Error("unknown goal '" + o.goal + "': the map has " + goal_names());
+    }
+  }
+  const bool wants_nf = (has("nf") && !o.goal.empty()) ||
+                        (o.view_kind == ViewKind::samples && o.ranking == "gdwa-rhc");
+  if (wants_nf && bundle.find_nav_grid(o.goal, o.shape) == nullptr) {
+    throw Error("the bundle has no NF grid for goal '" + o.goal + "' and shape '" + o.shape +
+                "' (nav-map build computes one per named goal and shape)");
+  }
+  if (o.trajectory && has("trajectory")) {
+    for (std::size_t i = 0; i < o.trajectory->rows.size(); ++i) {
+      const std::string& s = o.trajectory->rows[i].shape;
+      if (!s.empty() && bundle.map.robot.find_shape(s) == nullptr) {
+        throw Error(SourceLocation{o.trajectory->source, 0, 0},
+                    "row " + std::to_string(i + 1) + ": unknown robot shape '" + s +
+                        "': the bundle has " + shape_names());
+      }
+    }
+  }
+  if (o.view_kind != ViewKind::map) {
+    const geometry::Pose& p = o.probe_pose;
+    if (!(std::isfinite(p.x_mm) && std::isfinite(p.y_mm) && std::isfinite(p.theta_rad) &&
+          std::isfinite(o.wheel_left_mm_s) && std::isfinite(o.wheel_right_mm_s))) {
+      throw Error("the pose and the wheel speeds must be finite numbers");
+    }
+  }
+  if (o.view_kind == ViewKind::samples) {
+    samplers_of(o);
+    if (!dwa::parse_ranking(o.ranking)) {
+      throw Error("--ranking '" + o.ranking + "': expected dwa or gdwa-rhc");
+    }
+    if (o.resolution < 2 || o.resolution > 200) {
+      throw Error("--resolution " + std::to_string(o.resolution) + ": expected 2 ... 200");
+    }
+  }
   return r;
 }
 
 void draw_picture(cairo_t* cr, const map::Bundle& bundle, const RenderOptions& o, const Layout& l,
-                  const Resolved& r) {
+                  const Resolved& r, RenderInfo* info) {
   Canvas c(cr, l.view, l.view_origin_px, l.scale, l.ui);
-  const Scene scene{bundle, o, *r.shape, *r.expanded};
+  SceneOut out;
+  out.info = info;
+  const Scene scene{bundle, o, *r.shape, *r.expanded, l.view, &out};
   set_source(cr, kPaper);
   cairo_paint(cr);
   std::vector<Drawn> drawn;
   c.clip_to_view();
   c.box(l.table, {{0, 0, 0, 0}, 0.0, kTable, {}});
   for (const Layer* layer : r.layers) {
+    out.label.clear();
+    out.rows.clear();
     const int n = layer->draw(c, scene, layer->style);
-    drawn.push_back({layer, n, layer->legend_fn ? layer->legend_fn(scene) : layer->legend});
+    drawn.push_back({layer, n,
+                     !out.label.empty() ? out.label
+                     : layer->legend_fn ? layer->legend_fn(scene)
+                                        : layer->legend,
+                     out.rows});
+    if (info != nullptr) info->layers.push_back({layer->name, n});
   }
   c.reset_clip();
   if (o.decorations) {
@@ -396,6 +514,10 @@ void check(cairo_status_t status, const char* what) {
 }  // namespace
 
 void validate_options(const RenderOptions& o) {
+  if (!(std::isfinite(o.fit_px) && o.fit_px >= 0.0 && o.fit_px <= max_picture_side_px)) {
+    throw Error("the fitted picture size must be in [0, " + std::to_string(max_picture_side_px) +
+                "] px");
+  }
   if (!(std::isfinite(o.px_per_mm) && o.px_per_mm > 0.0 && o.px_per_mm <= 20.0)) {
     throw Error("the scale must be in (0, 20] px/mm, got " + number(o.px_per_mm));
   }
@@ -422,6 +544,10 @@ void validate_options(const RenderOptions& o) {
 
 PictureGeometry picture_geometry(const map::Bundle& bundle, const RenderOptions& options) {
   validate_options(options);
+  if (options.view_kind == ViewKind::samples) {
+    const SamplesLayout s = samples_layout(options);
+    return {s.width_px, s.height_px, 0.0, {}};
+  }
   const Layout l = make_layout(bundle, options);
   return {
       l.width_px,
@@ -430,10 +556,19 @@ PictureGeometry picture_geometry(const map::Bundle& bundle, const RenderOptions&
       {l.view_origin_px.x - l.view.min.x * l.scale, l.view_origin_px.y + l.view.max.y * l.scale}};
 }
 
-std::string render_to_bytes(const map::Bundle& bundle, const RenderOptions& options,
-                            Format format) {
+std::string render_to_bytes(const map::Bundle& bundle, const RenderOptions& options, Format format,
+                            RenderInfo* info) {
   const Resolved r = resolve(bundle, options);
-  const Layout l = make_layout(bundle, options);
+  if (info != nullptr) *info = {};
+  Layout l;
+  SamplesLayout sl;
+  if (options.view_kind == ViewKind::samples) {
+    sl = samples_layout(options);
+    l.width_px = sl.width_px;
+    l.height_px = sl.height_px;
+  } else {
+    l = make_layout(bundle, options);
+  }
   std::string bytes;
   std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface;
   if (format == Format::svg) {
@@ -447,7 +582,11 @@ std::string render_to_bytes(const map::Bundle& bundle, const RenderOptions& opti
   check(cairo_surface_status(surface.get()), "surface");
   {
     std::unique_ptr<cairo_t, ContextDeleter> cr(cairo_create(surface.get()));
-    draw_picture(cr.get(), bundle, options, l, r);
+    if (options.view_kind == ViewKind::samples) {
+      draw_samples_view(cr.get(), bundle, options, sl, info);
+    } else {
+      draw_picture(cr.get(), bundle, options, l, r, info);
+    }
     check(cairo_status(cr.get()), "drawing");
   }
   if (format == Format::png) {
@@ -459,10 +598,10 @@ std::string render_to_bytes(const map::Bundle& bundle, const RenderOptions& opti
 }
 
 void render_to_file(const map::Bundle& bundle, const RenderOptions& options,
-                    const std::string& path) {
+                    const std::string& path, RenderInfo* info) {
   const std::optional<Format> format = format_from_path(path);
   if (!format) throw Error("output '" + path + "' must end in .svg or .png");
-  const std::string bytes = render_to_bytes(bundle, options, *format);
+  const std::string bytes = render_to_bytes(bundle, options, *format, info);
 
   namespace fs = std::filesystem;
   const fs::path target(path);

@@ -16,7 +16,18 @@ struct RenderCliOptions {
   std::vector<std::string> robot_at;  ///< "X,Y,DEG" each
   std::string view;                   ///< "X0,Y0,X1,Y1" in mm, or empty for the whole table
   double px_per_mm = 0.3;
+  bool px_per_mm_given = false;  ///< else the collision view fits its zoom to about 1000 px
   bool bare = false;
+  std::string from, to;           ///< "X,Y" in mm or a goal name (path layer)
+  std::string goal;               ///< goal name (nf layer, samples view)
+  std::string trajectory;         ///< nav-run --log file (trajectory layer)
+  int every = 20;                 ///< robot outline every N log rows
+  std::string view_kind = "map";  ///< map, collision or samples
+  std::string pose;               ///< "X,Y,DEG" (collision and samples views)
+  std::string wheels;             ///< "VL,VR" in mm/s (collision and samples views)
+  std::string sampling = "all";
+  std::string ranking = "dwa";
+  int resolution = 21;
 };
 
 /// `nav-render`: reads the bundle, renders the picture and writes it atomically; errors (a bad
