@@ -115,6 +115,7 @@ BENCHMARK_CAPTURE(BM_cycle, radial, SamplerKind::radial)
     ->Arg(15)
     ->Arg(20)
     ->Arg(36)
+    ->Arg(43)
     ->Arg(50)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_cycle, stochastic_grid, SamplerKind::stochastic_grid)

@@ -38,7 +38,7 @@ add_test(NAME nav_map_binary_builds_every_bundled_map
 nav_test(test_decompose SOURCES unit/test_decompose.cpp DEPS nav::geometry nav::geometry_exact)
 nav_test(test_planning SOURCES unit/test_planning.cpp DEPS nav::planning)
 nav_test(test_collision SOURCES unit/test_collision.cpp
-  DEPS nav::collision nav::map_offline nav::geometry_exact)
+  DEPS nav::collision nav::dwa nav::map_offline nav::geometry_exact)
 if(NAV_SANITIZE)
   target_compile_definitions(test_collision PRIVATE NAV_SANITIZED=1)
 endif()

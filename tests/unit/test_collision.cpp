@@ -850,3 +850,80 @@ TEST(CollisionBundle, EurobotWorldFromBundle) {
                                     r.progress - 1e-6)));
   EXPECT_THROW(nav::collision::make_collision_world(b, "no_such_shape"), nav::Error);
 }
+
+// ---- The dynamic window's commands against the same reference (the dwa issue's property):
+// every command a controller cycle chooses is admissible by dense sampling, i.e. its arc is
+// free for one cycle and braking on the same curvature.
+#include "nav/dwa/controller.hpp"
+
+namespace {
+struct DistanceField final : nav::dwa::NavigationField {
+  Vec2 goal;
+  double value_mm(Vec2 p) const override { return nav::geometry::distance(p, goal); }
+  double resolution_mm() const override { return 10.0; }
+};
+}  // namespace
+
+TEST(DwaCommands, AreAdmissibleByTheDenseReference) {
+  const nav::map::Bundle& b = bundle_for("eurobot.yaml");
+  const CollisionWorld w = nav::collision::make_collision_world(b, "default");
+  const Reference ref{&w, world_polygons(w)};
+  const nav::map::Robot& robot = b.map.robot;
+  const nav::dwa::RobotLimits limits{robot.wheel_base_mm,
+                                     {robot.max_wheel_speed_mm_s, robot.max_wheel_accel_mm_s2},
+                                     robot.cycle_s};
+  Rng rng(77);
+  const int cycles = nav::test::scaled(5000) / kSanitizerDivisor;
+  int checked = 0, moving = 0;
+  for (int i = 0; i < cycles; ++i) {
+    nav::dwa::ControllerParams params;
+    params.ranking = i % 2 == 0 ? nav::dwa::Ranking::dwa : nav::dwa::Ranking::gdwa_rhc;
+    params.sampler.kind = static_cast<nav::dwa::SamplerKind>(i % 4);
+    params.sampler.resolution = 11;
+    params.sampler.seed = static_cast<std::uint64_t>(i);
+    params.no_reverse = i % 7 == 0;
+    nav::dwa::Controller c(w, limits, params);
+    // A free pose (fulcrum outside every expanded piece), random heading and wheel speeds.
+    Pose pose;
+    for (;;) {
+      pose = {uniform(rng, 0, 3000), uniform(rng, 0, 2000), uniform(rng, -3.14, 3.14)};
+      bool clear = true;
+      for (const auto& e : b.find_shape("default")->pieces) {
+        clear = clear && !nav::geometry::inside_expanded(e.expanded, pose.position());
+      }
+      if (clear) break;
+    }
+    nav::dwa::CycleInput in;
+    in.pose = pose;
+    in.measured = {uniform(rng, -800, 800), uniform(rng, -800, 800)};
+    in.target = {uniform(rng, 0, 3000), uniform(rng, 0, 2000)};
+    DistanceField field;
+    field.goal = in.target;
+    in.field = &field;
+    const nav::dwa::CycleResult r = c.cycle(in);
+    const nav::dwa::WheelSpeeds v = r.command;
+    if (r.chosen < 0) continue;  // braking: no admissible sample was claimed
+    const Motion m = nav::collision::motion_from_wheel_speeds(pose, v.left_mm_s, v.right_mm_s,
+                                                              limits.wheel_base_mm);
+    if (m.kind == Motion::Kind::stationary) continue;
+    const double rate =
+        nav::collision::progress_per_s(v.left_mm_s, v.right_mm_s, limits.wheel_base_mm);
+    const double required =
+        nav::dwa::required_progress(v, rate, limits.cycle_s, limits.wheels.max_accel_mm_s2);
+    const CollisionResult answer = free_distance_along(w, m, required);
+    const Bracket br = reference_bracket(ref, m, required, answer, false);
+    ++checked;
+    ++moving;
+    EXPECT_TRUE(br.first_colliding < 0 || br.first_colliding >= required - 1e-6)
+        << "cycle " << i << ": command " << v.left_mm_s << "," << v.right_mm_s << " needs "
+        << required << " but the reference collides at " << br.first_colliding;
+    if (params.no_reverse) {
+      EXPECT_GE(v.left_mm_s + v.right_mm_s, -1e-9);
+    }
+  }
+  std::printf(
+      "dwa commands checked against the reference: %d of %d cycles (the rest braked "
+      "or stood still)\n",
+      checked, cycles);
+  EXPECT_GT(moving, cycles / 4);  // random states brake often: too fast for where they are
+}

@@ -11,9 +11,35 @@ namespace nav::dwa {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Into [-pi, pi] for angles within a few turns of it (differences of atan2 results and
+// headings): cheaper than std::remainder in the ranking's per-sample loop.
 double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  if (!(std::abs(a) <= 3.0 * std::numbers::pi)) return std::remainder(a, two_pi);  // far, or NaN
+  if (a > std::numbers::pi) a -= two_pi;
+  if (a < -std::numbers::pi) a += two_pi;
   return a;
+}
+
+// atan2 to within 1e-6 rad (a minimax polynomial on [0, 1] and octant folding): the heading
+// term ranks samples, it does not steer by itself, and libm's atan2 was a sixth of a cycle.
+double fast_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double lo = std::min(ax, ay), hi = std::max(ax, ay);
+  if (hi == 0.0) return 0.0;
+  const double t = lo / hi, t2 = t * t;
+  double r =
+      ((((((-0.0040540580 * t2 + 0.0218612288) * t2 - 0.0559098861) * t2 + 0.0964200441) * t2 -
+         0.1390853351) *
+            t2 +
+        0.1994653599) *
+           t2 -
+       0.3332985605) *
+          t2 * t +
+      t;
+  if (ay > ax) r = 0.5 * std::numbers::pi - r;
+  if (x < 0) r = std::numbers::pi - r;
+  return y < 0 ? -r : r;
 }
 
 bool finite(const geometry::Pose& p) {
@@ -175,7 +201,7 @@ void Controller::rank_dwa(const CycleInput& input) {
     // Heading where the robot would come to rest after this cycle and braking on the same arc:
     // judged after one cycle only, momentum makes the robot swing past the target direction.
     const geometry::Pose p = collision::pose_after(m, x.required_progress);
-    const double to_target = std::atan2(input.target.y - p.y_mm, input.target.x - p.x_mm);
+    const double to_target = fast_atan2(input.target.y - p.y_mm, input.target.x - p.x_mm);
     Terms& t = terms_[i];
     t.heading = 1.0 - std::abs(wrap_angle(to_target - p.theta_rad)) / std::numbers::pi;
     const double look =

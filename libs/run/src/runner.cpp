@@ -346,8 +346,16 @@ RunReport run_mission(const RunSetup& setup) {
       const Vec2 goal = leg->goal.position();
       const double to_goal = geometry::distance(est.position(), goal);
 
-      if (phase == Phase::drive && to_goal <= params.goal_tolerance_mm) {
+      // At the goal only when also slow enough to stop within the tolerance (latency or a fast
+      // approach would carry the robot past it); a turn that drifted off goes back to driving.
+      const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(measured));
+      const bool can_stop_here =
+          speed_mm_s * speed_mm_s <= limits.wheels.max_accel_mm_s2 * params.goal_tolerance_mm;
+      if (phase == Phase::drive && to_goal <= params.goal_tolerance_mm && can_stop_here) {
         phase = leg->final_heading ? Phase::final_turn : Phase::done;
+      } else if (phase == Phase::final_turn && to_goal > 2.0 * params.goal_tolerance_mm) {
+        phase = Phase::drive;
+        need_plan = true;
       }
       if (phase == Phase::final_turn &&
           std::abs(wrap(leg->goal.theta_rad - est.theta_rad)) <= params.heading_tolerance_rad) {
