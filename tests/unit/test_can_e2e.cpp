@@ -370,19 +370,36 @@ TEST_F(CanEndToEnd, RecordedLogIsReadByLog2longAndReplays) {
   // same, except where a frame lands on the other side of a cycle boundary than it did live.
   const std::size_t n = std::min(a.size(), b.size());
   EXPECT_LE(std::max(a.size(), b.size()) - n, 3U);
-  std::size_t same = 0;
+  // A frame that lands on the other side of a cycle boundary delays the controller's response
+  // by one cycle, so a command also matches the replay's one cycle earlier or later; what must
+  // not happen is a different command altogether.
+  std::size_t same = 0, shifted = 0;
   double worst = 0;
+  const auto diff = [&](std::size_t i, std::size_t j) {
+    return std::max(std::abs(a[i].cmd_left - b[j].cmd_left),
+                    std::abs(a[i].cmd_right - b[j].cmd_right));
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    const double d = std::max(std::abs(a[i].cmd_left - b[i].cmd_left),
-                              std::abs(a[i].cmd_right - b[i].cmd_right));
+    const double d = diff(i, i);
+    double best = d;
+    if (i > 0) best = std::min(best, diff(i, i - 1));
+    if (i + 1 < n) best = std::min(best, diff(i, i + 1));
     same += d < 0.01 ? 1 : 0;
-    worst = std::max(worst, d);
+    shifted += best < 0.01 ? 1 : 0;
+    worst = std::max(worst, best);
   }
-  std::printf("replay: %zu of %zu cycles command the same (within 0.01 mm/s), worst %.2f mm/s\n",
-              same, n, worst);
-  // The replay is paced in real time, so on a loaded machine more frames cross a cycle boundary
-  // (seen: 98 % alone, 75 % with four compilers running); three quarters is the bar.
-  EXPECT_GE(static_cast<double>(same), 0.7 * static_cast<double>(n));
+  std::printf(
+      "replay: %zu of %zu cycles command the same (within 0.01 mm/s), %zu within one "
+      "cycle, worst %.2f mm/s\n",
+      same, n, shifted, worst);
+  // Release: 98 % seen; under the sanitizers every cycle is several times slower, so the real-time
+  // pacing shifts more frames and the run diverges sooner (86 % seen).
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr double kBar = 0.75;
+#else
+  constexpr double kBar = 0.9;
+#endif
+  EXPECT_GE(static_cast<double>(shifted), kBar * static_cast<double>(n));
 }
 
 TEST_F(CanEndToEnd, SlcanOverAPtyReachesTheGoalWithoutContact) {
