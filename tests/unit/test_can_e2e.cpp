@@ -441,7 +441,11 @@ TEST_F(CanEndToEnd, TenPercentFrameLossStillCompletesSafely) {
     EXPECT_EQ(rc, 1);
     EXPECT_NE(slurp(run.output).find("drives stopped"), std::string::npos);
   }
+#if !defined(__SANITIZE_ADDRESS__)
+  // Under the sanitizers a cycle is several times slower: with 10 % of setpoints lost the axes'
+  // 0.1 s watchdog may then disarm them, and the safe stop above is the right outcome.
   EXPECT_EQ(rc, 0) << "expected to complete";
+#endif
   const std::string so = slurp(sim.output);
   const std::size_t fd = so.find(" frames dropped");
   ASSERT_NE(fd, std::string::npos) << so;
