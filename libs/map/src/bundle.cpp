@@ -271,8 +271,9 @@ GraphData decode_graph(const json& j, const Bundle& b) {
     const std::array<int, 2> node = {n.at(0).get<int>(), n.at(1).get<int>()};
     if (n.size() != 2 || node[0] < 0 || node[0] >= static_cast<int>(shape->pieces.size()) ||
         node[1] < 0 ||
-        node[1] >= static_cast<int>(
-                       shape->pieces[static_cast<std::size_t>(node[0])].expanded.circumscribed.size())) {
+        node[1] >=
+            static_cast<int>(
+                shape->pieces[static_cast<std::size_t>(node[0])].expanded.circumscribed.size())) {
       throw json::out_of_range::create(401, "graph node is not a vertex of an expanded piece", &n);
     }
     g.nodes.push_back(node);
@@ -581,7 +582,8 @@ Bundle read_bundle(const std::string& dir, const BundleReadOptions& options) {
   if (manifest.contains("graphs")) {
     std::vector<std::string> graph_files;
     try {
-      for (const json& g : manifest.at("graphs")) graph_files.push_back(g.at("path").get<std::string>());
+      for (const json& g : manifest.at("graphs"))
+        graph_files.push_back(g.at("path").get<std::string>());
     } catch (const json::exception& e) {
       bundle_error(manifest_path, std::string("malformed graphs (") + e.what() + ")" + kRebuild);
     }

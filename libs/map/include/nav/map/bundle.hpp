@@ -52,8 +52,8 @@ struct Bundle {
   std::vector<ObstacleGeometry> obstacles;
   std::vector<ShapeGeometry> shapes;  ///< one per robot shape, in the map's order
   /// Planning artefacts (nav::planning::add_planning_artefacts); empty when not built.
-  std::vector<GraphData> graphs;    ///< tangent graph per robot shape
-  std::vector<NavGrid> nav_grids;   ///< NF grid per goal x shape
+  std::vector<GraphData> graphs;   ///< tangent graph per robot shape
+  std::vector<NavGrid> nav_grids;  ///< NF grid per goal x shape
 
   const ShapeGeometry* find_shape(const std::string& name) const;
   const GraphData* find_graph(const std::string& shape) const;
