@@ -145,6 +145,26 @@ void add_stop_sample(const SamplingContext& ctx, const UnitWindow& unit, SampleS
   (void)ctx;
 }
 
+// One sample with its own collision check (grid samplers); false when the budget or the buffer
+// ends the sampling. Reversing samples are skipped under no_reverse.
+bool add_checked(const SamplingContext& ctx, const SamplerConfig& config, const Budget& budget,
+                 WheelSpeeds v, SampleStats& stats, SampleSet& out) {
+  if (ctx.window.no_reverse && reverse(v)) return true;
+  if (over_budget(budget, stats.checks)) {
+    stats.cut_by_budget = true;
+    return false;
+  }
+  if (out.full()) {
+    stats.cut_by_capacity = true;
+    return false;
+  }
+  const Sample& s = out.push(check_sample(ctx, v, config));
+  ++stats.checks;
+  ++stats.examined;
+  stats.admissible += s.admissible;
+  return true;
+}
+
 void sample_grid(const SamplingContext& ctx, const SamplerConfig& config, const Budget& budget,
                  SampleStats& stats, SampleSet& out) {
   const UnitWindow unit(ctx.window);
@@ -153,19 +173,7 @@ void sample_grid(const SamplingContext& ctx, const SamplerConfig& config, const 
     for (int j = 0; j < n; ++j) {
       const WheelSpeeds v =
           unit.speeds(static_cast<double>(i) / (n - 1), static_cast<double>(j) / (n - 1));
-      if (ctx.window.no_reverse && reverse(v)) continue;
-      if (over_budget(budget, stats.checks)) {
-        stats.cut_by_budget = true;
-        return;
-      }
-      if (out.full()) {
-        stats.cut_by_capacity = true;
-        return;
-      }
-      const Sample& s = out.push(check_sample(ctx, v, config));
-      ++stats.checks;
-      ++stats.examined;
-      stats.admissible += s.admissible;
+      if (!add_checked(ctx, config, budget, v, stats, out)) return;
     }
   }
 }
@@ -184,19 +192,7 @@ void sample_stochastic_grid(const SamplingContext& ctx, const SamplerConfig& con
   for (int k = 0; k < total; ++k) {
     const double u = std::fmod(o1 + a1 * k, 1.0), v = std::fmod(o2 + a2 * k, 1.0);
     const WheelSpeeds s = unit.speeds(u, v);
-    if (ctx.window.no_reverse && reverse(s)) continue;
-    if (over_budget(budget, stats.checks)) {
-      stats.cut_by_budget = true;
-      return;
-    }
-    if (out.full()) {
-      stats.cut_by_capacity = true;
-      return;
-    }
-    const Sample& added = out.push(check_sample(ctx, s, config));
-    ++stats.checks;
-    ++stats.examined;
-    stats.admissible += added.admissible;
+    if (!add_checked(ctx, config, budget, s, stats, out)) return;
   }
 }
 
