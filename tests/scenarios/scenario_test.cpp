@@ -4,6 +4,8 @@
 // every obstacle polygon of the map and the table's edges — not the controller's collision code.
 // Prints a table: scenario, outcome, time to goal, path length / shortest, minimum clearance.
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -113,7 +115,8 @@ int count_contacts(const nav::map::Map& m, const std::string& log_path, int& pos
 TEST(Scenarios, EveryRunEndsAsExpectedWithoutContact) {
   fs::current_path(NAV_SOURCE_DIR);
   const YAML::Node suite = YAML::LoadFile("tests/scenarios/scenarios.yaml");
-  const fs::path work = fs::path(::testing::TempDir()) / "tablenav-scenarios";
+  const fs::path work =
+      fs::path(::testing::TempDir()) / ("tablenav-scenarios-" + std::to_string(::getpid()));
   fs::remove_all(work);
   fs::create_directories(work);
 

@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -34,7 +36,8 @@ class BundleTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) / (std::string("tablenav-") + info->name());
+    root_ = fs::path(::testing::TempDir()) /
+            (std::string("tablenav-") + info->name() + "-" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
     map_path_ = root_ / "eurobot.yaml";

@@ -353,6 +353,80 @@ TEST(CandumpLog, PacedReplayKeepsTheRecordedSpacing) {
   std::filesystem::remove_all(dir);
 }
 
+// Stepped replay: cycles as recorded (received frames, then the host's sends), on the log's
+// clock, never waiting; the replayed sends are checked against the recorded ones.
+TEST(CandumpLog, SteppedReplayFollowsTheRecordedCycles) {
+  const auto dir = temp_dir();
+  const std::string log = (dir / "cycles.log").string();
+  {
+    std::ofstream out(log);
+    out << "(1000000000.000000) can0 00D#01\n"   // cycle 0: nothing received, one send
+        << "(1000000000.015000) can0 009#A1\n"   // cycle 1: two received
+        << "(1000000000.016000) can0 029#A2\n"   //
+        << "(1000000000.020000) can0 00D#02\n"   //   two sent
+        << "(1000000000.020100) can0 02D#02\n"   //
+        << "(1000000000.025000) can0 00D#03\n"   // cycle 2: late, nothing received
+        << "(1000000000.055000) can0 009#B1\n";  // the tail: received, never answered
+  }
+  // Frames with command 0x0D are the host's.
+  const HostFrameTest host = [](const void*, const CanFrame& f) { return (f.id & 0x1F) == 0x0D; };
+  LogReplayBus bus({.path = log, .paced = true, .sent_log_path = ""});
+  bus.step_by_cycles(host, nullptr);
+  RxBatch batch;
+  const MonoTime wall_start = MonoClock::now();
+
+  const MonoTime t0 = bus.begin_cycle();
+  EXPECT_EQ(bus.begin_cycle(), t0) << "one time per cycle";
+  bus.poll(100ms, batch);
+  EXPECT_EQ(batch.frame_count, 0U);
+  EXPECT_EQ(bus.try_send(make_frame(0x00D, {0x01})), SendStatus::ok);
+  bus.end_cycle(0.02);
+
+  const MonoTime t1 = bus.begin_cycle();
+  EXPECT_NEAR(seconds(t1 - t0), 0.020, 1e-9);
+  bus.poll(100ms, batch);
+  ASSERT_EQ(batch.frame_count, 2U);
+  EXPECT_EQ(batch.frames[0], make_frame(0x009, {0xA1}));
+  EXPECT_NEAR(seconds(batch.frames[0].time - t0), 0.015, 1e-9);
+  EXPECT_EQ(batch.frames[1], make_frame(0x029, {0xA2}));
+  bus.poll(100ms, batch);
+  EXPECT_EQ(batch.frame_count, 0U) << "the next cycle's frames wait for it";
+  EXPECT_EQ(bus.try_send(make_frame(0x00D, {0x02})), SendStatus::ok);
+  EXPECT_EQ(bus.try_send(make_frame(0x02D, {0x02})), SendStatus::ok);
+  bus.end_cycle(0.02);
+
+  const MonoTime t2 = bus.begin_cycle();
+  EXPECT_NEAR(seconds(t2 - t0), 0.025, 1e-9) << "the recorded cycle started late";
+  bus.poll(0ms, batch);
+  EXPECT_EQ(batch.frame_count, 0U);
+  EXPECT_EQ(bus.try_send(make_frame(0x00D, {0x7F})), SendStatus::ok);  // not what was recorded
+  bus.end_cycle(0.02);
+
+  // Past the last recorded send: the tail, then silence, time going on by the period.
+  EXPECT_EQ(bus.recorded_sends_left(), 0U);
+  const MonoTime t3 = bus.begin_cycle();
+  EXPECT_NEAR(seconds(t3 - t0), 0.055, 1e-9) << "the last record's time";
+  bus.poll(0ms, batch);
+  ASSERT_EQ(batch.frame_count, 1U);
+  EXPECT_EQ(batch.frames[0], make_frame(0x009, {0xB1}));
+  ASSERT_EQ(batch.event_count, 1U);
+  EXPECT_EQ(batch.events[0].kind, BusEventKind::end_of_log);
+  bus.end_cycle(0.02);
+  EXPECT_NEAR(seconds(bus.begin_cycle() - t0), 0.075, 1e-9);
+  bus.poll(0ms, batch);
+  EXPECT_EQ(batch.frame_count + batch.event_count, 0U);
+  bus.end_cycle(0.02);
+
+  const ReplayMatch& m = bus.match();
+  EXPECT_EQ(m.cycles, 3U);
+  EXPECT_EQ(m.cycles_matched, 2U);
+  EXPECT_EQ(m.frames_sent, 4U);
+  EXPECT_EQ(m.frames_unmatched, 1U);
+  // Polls with 100 ms timeouts on cycles with nothing due: a waiting replay would take 200 ms.
+  EXPECT_LT(seconds(MonoClock::now() - wall_start), 0.19) << "a stepped replay never waits";
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CandumpLog, BadLinesAreReportedWithFileAndLine) {
   const auto dir = temp_dir();
   const std::string log = (dir / "bad.log").string();

@@ -752,3 +752,47 @@ TEST(MappedDrives, ConfigErrors) {
                        "left: {node: 1}\nright: {node: 2}\nmapped: {}\n"),
             "drives.yaml:6:1: error: a 'mapped' section needs protocol: mapped");
 }
+
+// A stepped replay finds the recorded cycles by the host's own frames: every frame a protocol
+// sends must count as the host's, and none of the drives' frames may.
+TEST(WheelDrives, EachProtocolTellsItsOwnFrames) {
+  const MonoTime now = MonoClock::now();
+  const auto exercise = [&](WheelDrives& drives, Bus& drive_end) {
+    drives.send_velocity(120.0, -80.0);
+    for (int i = 0; i < 40; ++i) drives.enable(now + std::chrono::milliseconds(25 * i));
+    drives.idle();
+    drives.clear_errors();
+    const std::vector<CanFrame> sent = drain(drive_end);
+    EXPECT_GE(sent.size(), 2U);  // mapped: the setpoint frame, then zero
+    for (const CanFrame& f : sent) EXPECT_TRUE(drives.is_host_frame(f)) << to_string(f);
+  };
+  {
+    auto [host, drive] = make_loopback_pair();
+    odrive::OdriveDrives drives(*host, load_drive_config_string(kOdriveYaml, "drives.yaml"));
+    exercise(drives, *drive);
+    EXPECT_TRUE(drives.is_host_frame(odrive::request_encoder_estimates(1)));
+    EXPECT_FALSE(drives.is_host_frame(odrive::heartbeat_frame(0, {})));
+    EXPECT_FALSE(drives.is_host_frame(odrive::encoder_estimates_frame(1, {})));
+    EXPECT_FALSE(drives.is_host_frame(odrive::set_input_vel(2, 1.0f))) << "another node";
+  }
+  {
+    auto [host, drive] = make_loopback_pair();
+    cia402::Cia402Drives drives(*host, load_drive_config_string(kCiaYaml, "cia.yaml"));
+    exercise(drives, *drive);
+    EXPECT_TRUE(drives.is_host_frame(cia402::nmt(cia402::NmtCommand::start, 3)));
+    EXPECT_FALSE(drives.is_host_frame(cia402::heartbeat(3, cia402::NmtState::operational)));
+    for (const std::uint32_t base :
+         {cia402::kTpdo1Base, cia402::kTpdo2Base, cia402::kSdoResponseBase, cia402::kEmcyBase}) {
+      EXPECT_FALSE(drives.is_host_frame(make_frame(base + 4, {0, 0, 0, 0, 0, 0, 0, 0})));
+    }
+    EXPECT_FALSE(drives.is_host_frame(cia402::rpdo1(5, 0x000F, 0))) << "another node";
+  }
+  {
+    auto [host, drive] = make_loopback_pair();
+    mapped::MappedDrives drives(*host, load_drive_config_string(kMappedYaml, "mapped.yaml"));
+    exercise(drives, *drive);
+    EXPECT_FALSE(drives.is_host_frame(make_frame(0x310, {0, 0, 0, 0, 0, 0, 0, 0})));
+    EXPECT_FALSE(drives.is_host_frame(make_frame(0x311, {0, 0, 0, 0})));
+    EXPECT_FALSE(drives.is_host_frame(make_frame(0x18FF0001, {}, true)));
+  }
+}

@@ -352,54 +352,41 @@ TEST_F(CanEndToEnd, RecordedLogIsReadByLog2longAndReplays) {
       long_lines += line.find("udp0") != std::string::npos;
   }
   EXPECT_EQ(long_lines, recorded.size());
-  // Replayed with --bus log:, nav-run drives the same way: the replayed odometry brings its
-  // estimate to the same place with the same commands, cycle for cycle within the replay's
-  // timing jitter.
+  // Replayed with --bus log:, nav-run steps through the recorded cycles on the log's clock:
+  // each cycle sees the frames the recorded one saw, so the controller sends the recorded
+  // commands bit for bit (nav-run checks every frame against the recording and says so) and
+  // the trajectory log's commands and estimates repeat exactly, however loaded the machine.
   fs::rename(path("can.log"), path("recorded.log"));
   fs::rename(path("run.csv"), path("recorded.csv"));
   Process replay = start_run("log:" + path("recorded.log"));
   g.procs.push_back(&replay);
   ASSERT_EQ(wait_exit(replay, 40s), 0) << slurp(replay.output);
+  const std::string said = slurp(replay.output);
+  std::printf("%s", said.c_str());
+  const std::size_t at = said.find("replay: ");
+  ASSERT_NE(at, std::string::npos) << said;
+  std::size_t matched = 0, cycles = 0, differ = 1, sent = 0, left = 1;
+  ASSERT_EQ(
+      std::sscanf(
+          said.c_str() + at,
+          "replay: %zu of %zu recorded cycles sent as recorded (%zu of %zu frames differ, %zu",
+          &matched, &cycles, &differ, &sent, &left),
+      5)
+      << said;
+  EXPECT_GT(cycles, 200U);
+  EXPECT_EQ(matched, cycles);
+  EXPECT_EQ(differ, 0U);
+  EXPECT_EQ(left, 0U) << "every recorded send replayed";
+  EXPECT_GE(sent, 2 * cycles);  // both wheels' setpoints every cycle
   const std::vector<Row> a = read_log(path("recorded.csv")), b = read_log(path("run.csv"));
-  ASSERT_FALSE(a.empty());
-  ASSERT_FALSE(b.empty());
-  EXPECT_NEAR(a.back().x, b.back().x, 5.0);
-  EXPECT_NEAR(a.back().y, b.back().y, 5.0);
-  // The commands, cycle by cycle (the trajectory logs' cmd columns): the replayed feedback
-  // arrives at its recorded spacing, so the controller sees the same odometry and commands the
-  // same, except where a frame lands on the other side of a cycle boundary than it did live.
-  const std::size_t n = std::min(a.size(), b.size());
-  EXPECT_LE(std::max(a.size(), b.size()) - n, 3U);
-  // A frame that lands on the other side of a cycle boundary delays the controller's response
-  // by one cycle, so a command also matches the replay's one cycle earlier or later; what must
-  // not happen is a different command altogether.
-  std::size_t same = 0, shifted = 0;
-  double worst = 0;
-  const auto diff = [&](std::size_t i, std::size_t j) {
-    return std::max(std::abs(a[i].cmd_left - b[j].cmd_left),
-                    std::abs(a[i].cmd_right - b[j].cmd_right));
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = diff(i, i);
-    double best = d;
-    if (i > 0) best = std::min(best, diff(i, i - 1));
-    if (i + 1 < n) best = std::min(best, diff(i, i + 1));
-    same += d < 0.01 ? 1 : 0;
-    shifted += best < 0.01 ? 1 : 0;
-    worst = std::max(worst, best);
+  ASSERT_GT(a.size(), 200U);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].cmd_left, b[i].cmd_left) << "cycle " << i;
+    ASSERT_EQ(a[i].cmd_right, b[i].cmd_right) << "cycle " << i;
+    ASSERT_EQ(a[i].x, b[i].x) << "cycle " << i;  // the estimate: no truth over CAN
+    ASSERT_EQ(a[i].y, b[i].y) << "cycle " << i;
   }
-  std::printf(
-      "replay: %zu of %zu cycles command the same (within 0.01 mm/s), %zu within one "
-      "cycle, worst %.2f mm/s\n",
-      same, n, shifted, worst);
-  // Release: 98 % seen; under the sanitizers every cycle is several times slower, so the real-time
-  // pacing shifts more frames and the run diverges sooner (86 % seen).
-#if defined(__SANITIZE_ADDRESS__)
-  constexpr double kBar = 0.75;
-#else
-  constexpr double kBar = 0.9;
-#endif
-  EXPECT_GE(static_cast<double>(shifted), kBar * static_cast<double>(n));
 }
 
 TEST_F(CanEndToEnd, SlcanOverAPtyReachesTheGoalWithoutContact) {

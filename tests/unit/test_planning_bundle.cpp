@@ -1,6 +1,8 @@
 // Planning artefacts in the bundle (graph-<shape>.json, nf-<goal>-<shape>.npy): round trip,
 // corruption checks, and the nav-map path / export-ros commands over a freshly built bundle.
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -37,7 +39,8 @@ class PlanningBundle : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) / (std::string("tablenav-planning-") + info->name());
+    root_ = fs::path(::testing::TempDir()) /
+            (std::string("tablenav-planning-") + info->name() + "-" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
     map_path_ = root_ / "eurobot.yaml";

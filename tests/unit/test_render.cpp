@@ -2,6 +2,8 @@
 // (pixels read back at known obstacle and free points), determinism, atomic writes, and the
 // nav-render command line.
 
+#include <unistd.h>
+
 #include <cairo.h>
 #include <gtest/gtest.h>
 
@@ -498,7 +500,8 @@ class RenderFiles : public ::testing::Test {
   void SetUp() override {
     root_ = fs::path(::testing::TempDir()) /
             (std::string("tablenav-render-") +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+             ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
+             std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
   }

@@ -158,19 +158,50 @@ LogReplayBus::LogReplayBus(const LogReplayOptions& options)
 SendStatus LogReplayBus::try_send(const CanFrame& frame) noexcept {
   if (!is_valid(frame)) return SendStatus::invalid;
   if (sent_log_) sent_log_->write(frame, name_);
+  if (is_host_ != nullptr && in_cycle_) {
+    // The replay sends in the recorded order: each send is compared with the next recorded
+    // send and consumes it, equal or not, so one differing value does not shift the rest.
+    ++match_.frames_sent;
+    ++cycle_sends_;
+    if (host_next_ >= records_.size() || !(records_[host_next_].frame == frame)) {
+      ++match_.frames_unmatched;
+      ++cycle_unmatched_;
+    }
+    if (host_next_ < records_.size()) host_next_ = next_host(host_next_ + 1);
+  }
   return SendStatus::ok;
+}
+
+MonoTime LogReplayBus::due(std::size_t k) const {
+  return start_ + std::chrono::microseconds(records_[k].wall_us - records_.front().wall_us);
 }
 
 void LogReplayBus::poll(Duration timeout, RxBatch& out) noexcept {
   out.clear();
+  if (is_host_ != nullptr) {
+    // The frames received before this cycle's first recorded send (the consumed sends of
+    // earlier cycles in between are skipped).
+    if (!in_cycle_) begin_cycle();
+    while (next_ < rx_limit_ && !out.full()) {
+      if (!is_host(next_)) {
+        CanFrame f = records_[next_].frame;
+        f.time = due(next_);
+        out.push_frame(f);
+      }
+      ++next_;
+    }
+    if (rx_limit_ == records_.size() && next_ == rx_limit_ && !end_reported_) {
+      end_reported_ = true;
+      out.push_event(BusEventKind::end_of_log, static_cast<std::uint32_t>(records_.size()),
+                     cycle_time_);
+    }
+    return;
+  }
   const MonoTime now = MonoClock::now();
   if (!started_) {
     started_ = true;
     start_ = now;
   }
-  const auto due = [&](std::size_t k) {
-    return start_ + std::chrono::microseconds(records_[k].wall_us - records_.front().wall_us);
-  };
   if (paced_ && next_ < records_.size() && due(next_) > now && timeout > Duration::zero()) {
     // Nothing due yet: wait for the next frame or the timeout, whichever comes first.
     const MonoTime until = std::min(due(next_), now + timeout);
@@ -187,6 +218,53 @@ void LogReplayBus::poll(Duration timeout, RxBatch& out) noexcept {
     end_reported_ = true;
     out.push_event(BusEventKind::end_of_log, static_cast<std::uint32_t>(records_.size()), t);
   }
+}
+
+void LogReplayBus::step_by_cycles(HostFrameTest host_test, const void* context) {
+  is_host_ = host_test;
+  host_context_ = context;
+  start_ = MonoClock::now();
+  started_ = true;
+  past_end_time_ = start_;
+  host_next_ = next_host(0);
+}
+
+std::size_t LogReplayBus::next_host(std::size_t from) const noexcept {
+  while (from < records_.size() && !is_host(from)) ++from;
+  return from;
+}
+
+std::size_t LogReplayBus::recorded_sends_left() const noexcept {
+  std::size_t n = 0;
+  for (std::size_t k = host_next_; k < records_.size(); k = next_host(k + 1)) ++n;
+  return n;
+}
+
+MonoTime LogReplayBus::begin_cycle() noexcept {
+  if (is_host_ == nullptr) return MonoClock::now();
+  if (in_cycle_) return cycle_time_;
+  in_cycle_ = true;
+  cycle_sends_ = cycle_unmatched_ = 0;
+  // The recorded cycle began with its first send; it had received everything logged before.
+  rx_limit_ = host_next_;
+  if (host_next_ < records_.size()) {
+    cycle_time_ = due(host_next_);
+  } else {
+    cycle_time_ = past_end_time_;
+    if (!records_.empty()) cycle_time_ = std::max(cycle_time_, due(records_.size() - 1));
+  }
+  return cycle_time_;
+}
+
+void LogReplayBus::end_cycle(double cycle_s) noexcept {
+  if (is_host_ == nullptr) return;
+  if (!in_cycle_) begin_cycle();
+  if (rx_limit_ < records_.size()) {
+    ++match_.cycles;
+    if (cycle_sends_ > 0 && cycle_unmatched_ == 0) ++match_.cycles_matched;
+  }
+  past_end_time_ = cycle_time_ + from_seconds(cycle_s);
+  in_cycle_ = false;
 }
 
 }  // namespace nav::can

@@ -281,6 +281,17 @@ EnableStatus Cia402Drives::enable(MonoTime now) noexcept {
   return all;
 }
 
+bool Cia402Drives::is_host_frame(const CanFrame& f) const noexcept {
+  if (f.extended) return false;
+  if (f.id == 0x000) return true;  // NMT
+  for (const Node& n : nodes_) {
+    if (f.id == kSdoRequestBase + static_cast<std::uint32_t>(n.id) ||
+        f.id == kRpdo1Base + static_cast<std::uint32_t>(n.id))
+      return true;
+  }
+  return false;
+}
+
 SendStatus Cia402Drives::idle() noexcept {
   SendStatus r = SendStatus::ok;
   for (Node& n : nodes_) {

@@ -143,6 +143,13 @@ EnableStatus MappedDrives::enable(MonoTime) noexcept {
 
 SendStatus MappedDrives::idle() noexcept { return send_velocity(0.0, 0.0); }
 
+bool MappedDrives::is_host_frame(const CanFrame& f) const noexcept {
+  for (std::size_t k = 0; k < frame_count_; ++k) {
+    if (f.id == templates_[k].id && f.extended == templates_[k].extended) return true;
+  }
+  return false;
+}
+
 void MappedDrives::handle_frame(const CanFrame& f) noexcept {
   for (std::size_t i = 0; i < 2; ++i) {
     const MappedWheelConfig& m = config_.mapped.wheels[i];

@@ -173,6 +173,23 @@ EnableStatus OdriveDrives::enable(MonoTime now) noexcept {
   return EnableStatus::in_progress;
 }
 
+bool OdriveDrives::is_host_frame(const CanFrame& f) const noexcept {
+  if (f.extended) return false;
+  const int node = node_of(f.id);
+  if (node != config_.drives[0].node && node != config_.drives[1].node) return false;
+  if (f.rtr) return true;  // encoder estimate requests
+  switch (static_cast<Command>(f.id & 0x1F)) {
+    case Command::set_axis_state:
+    case Command::set_controller_mode:
+    case Command::set_input_vel:
+    case Command::clear_errors:
+    case Command::estop:
+      return true;
+    default:
+      return false;
+  }
+}
+
 SendStatus OdriveDrives::idle() noexcept {
   enable_requested_ = false;
   SendStatus r = SendStatus::ok;

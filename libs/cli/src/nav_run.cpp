@@ -23,6 +23,7 @@
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
 #include "nav/run/realtime_clock.hpp"
+#include "nav/run/replay_clock.hpp"
 #include "nav/run/runner.hpp"
 #include "nav/sim/robot_model.hpp"
 #include "nav/sim/sim_drives.hpp"
@@ -117,6 +118,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
   can::RecordingBus* recording = nullptr;
   std::unique_ptr<can::WheelDrives> can_drives;
   std::unique_ptr<run::RealtimeClock> real_clock;
+  std::unique_ptr<run::ReplayClock> replay_clock;
+  can::LogReplayBus* replay = nullptr;
   if (simulated) {
     sim::RobotModelParams model_params;
     model_params.wheel_base_mm = bundle.map.robot.wheel_base_mm;
@@ -142,15 +145,22 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
     setup.supervisor.heartbeat_stale_s = 10.0 * bundle.map.robot.cycle_s;
   } else {
     bus = can::open_bus(spec);
+    replay = dynamic_cast<can::LogReplayBus*>(bus.get());
     if (!o.can_log.empty()) {
       auto rec = std::make_unique<can::RecordingBus>(std::move(bus), o.can_log);
       recording = rec.get();
       bus = std::move(rec);
     }
     can_drives = can::make_wheel_drives(*bus, drive_config);
-    real_clock = std::make_unique<run::RealtimeClock>();
     setup.drives = can_drives.get();
-    setup.clock = real_clock.get();
+    if (replay != nullptr) {
+      // A replay runs on the log's clock, cycle for cycle as recorded, not in real time.
+      replay_clock = std::make_unique<run::ReplayClock>(*replay, *can_drives);
+      setup.clock = replay_clock.get();
+    } else {
+      real_clock = std::make_unique<run::RealtimeClock>();
+      setup.clock = real_clock.get();
+    }
     setup.supervisor = can::supervisor_limits(drive_config);
   }
   setup.interrupt = interrupt;
@@ -187,6 +197,16 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
                   1e3 * real_clock->worst_lateness_s());
     text += line;
   }
+  if (replay != nullptr) {
+    // A deterministic controller fed the recorded frames must send the recorded commands.
+    const can::ReplayMatch& m = replay->match();
+    std::snprintf(line, sizeof line,
+                  "%s: replay: %zu of %zu recorded cycles sent as recorded (%zu of %zu frames "
+                  "differ, %zu recorded frames not sent)\n",
+                  bus->name().c_str(), m.cycles_matched, m.cycles, m.frames_unmatched,
+                  m.frames_sent, replay->recorded_sends_left());
+    text += line;
+  }
   (r.exit_code() == 0 ? out : err) << text;
   return r.exit_code();
 }
@@ -215,7 +235,7 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.add_option("--bus", o.bus,
                  "robot link: sim (built-in simulated robot), socketcan:IFACE, "
                  "slcan:TTY[@BAUD][,bitrate=N], udp:HOST:PORT[:LOCALPORT] (cannelloni), "
-                 "log:FILE (replay a candump -L log); docs/can.md")
+                 "log:FILE (replay a candump -L log cycle for cycle on its own clock); docs/can.md")
       ->capture_default_str();
   app.add_option("--drives", o.drives,
                  "drive configuration YAML tablenav-drives/1 (default: the built-in "

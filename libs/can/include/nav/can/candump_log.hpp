@@ -71,9 +71,26 @@ struct LogReplayOptions {
   std::string sent_log_path;  ///< if set, frames sent to the replay bus are logged there
 };
 
-/// `log:FILE`: plays a recorded log back as received traffic (every frame in it; the protocols
-/// ignore the command ids they send themselves) and accepts sends (optionally logging them, so
-/// a replay's commands can be compared with the recording's). No descriptor: fd() is -1.
+/// Which recorded frames the host sent itself (WheelDrives::is_host_frame).
+using HostFrameTest = bool (*)(const void* context, const CanFrame& frame);
+
+/// How the replayed commands compare with the recorded ones (stepped replay).
+struct ReplayMatch {
+  std::size_t cycles = 0;          ///< cycles replayed while recorded sends were left
+  std::size_t cycles_matched = 0;  ///< of those, cycles whose every send equals the recorded one
+  std::size_t frames_sent = 0;
+  std::size_t frames_unmatched = 0;  ///< sends that differ from the recorded send they replay
+};
+
+/// `log:FILE`: plays a recorded log back as received traffic and accepts sends (optionally
+/// logging them, so a replay's commands can be compared with the recording's). No
+/// descriptor: fd() is -1.
+///
+/// Two ways to play: by the wall clock (paced or at once: every frame in the log, the
+/// protocols ignore the command ids they send themselves), or *stepped* on the log's own clock
+/// (see step_by_cycles): the run loop's cycles follow the recorded ones exactly, each seeing
+/// the frames the recorded cycle saw, so a deterministic controller reproduces its commands
+/// bit for bit whatever the machine's load.
 class LogReplayBus final : public Bus {
  public:
   explicit LogReplayBus(const LogReplayOptions& options);
@@ -86,7 +103,26 @@ class LogReplayBus final : public Bus {
     if (sent_log_) sent_log_->flush();
   }
 
+  /// Switches to stepped replay. `host_test` tells the frames the recorded host sent itself.
+  /// The replayed host sends the same frames in the same order, so each replayed send is
+  /// matched with the next recorded one: that keeps the replay aligned with the recording
+  /// through cycles that received nothing, late cycles and repeated ids. begin_cycle() gives the
+  /// cycle's time: that of the next recorded send (on the monotonic clock of this replay);
+  /// poll() then delivers the frames received before it, with their recorded stamps, and never
+  /// waits; end_cycle() closes the cycle. Past the last recorded send time goes on by a period a
+  /// cycle with nothing received (the drives fall silent, as when a recording stops).
+  void step_by_cycles(HostFrameTest host_test, const void* context);
+  MonoTime begin_cycle() noexcept;
+  void end_cycle(double cycle_s) noexcept;
+  const ReplayMatch& match() const { return match_; }
+  /// Recorded sends the replay has not sent (yet).
+  std::size_t recorded_sends_left() const noexcept;
+
  private:
+  MonoTime due(std::size_t k) const;
+  bool is_host(std::size_t k) const noexcept { return is_host_(host_context_, records_[k].frame); }
+  std::size_t next_host(std::size_t from) const noexcept;
+
   std::vector<LogRecord> records_;
   std::size_t next_ = 0;
   bool paced_ = true;
@@ -95,6 +131,18 @@ class LogReplayBus final : public Bus {
   MonoTime start_{};
   std::string name_;
   std::unique_ptr<LogWriter> sent_log_;
+
+  // Stepped replay.
+  HostFrameTest is_host_ = nullptr;
+  const void* host_context_ = nullptr;
+  bool in_cycle_ = false;
+  std::size_t host_next_ = 0;  ///< the next recorded send not yet replayed
+  std::size_t rx_limit_ = 0;   ///< this cycle receives the frames logged before this
+  MonoTime cycle_time_{};
+  MonoTime past_end_time_{};
+  std::size_t cycle_sends_ = 0;
+  std::size_t cycle_unmatched_ = 0;
+  ReplayMatch match_{};
 };
 
 }  // namespace nav::can

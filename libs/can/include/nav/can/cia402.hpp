@@ -105,6 +105,7 @@ class Cia402Drives final : public BusWheelDrives {
   SendStatus send_velocity(double left_mm_s, double right_mm_s) noexcept override;
   EnableStatus enable(MonoTime now) noexcept override;
   SendStatus idle() noexcept override;
+  bool is_host_frame(const CanFrame& frame) const noexcept override;
   SendStatus clear_errors() noexcept override;
 
   PowerState power_state(Wheel w) const { return nodes_[index(w)].power; }

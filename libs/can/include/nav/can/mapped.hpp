@@ -31,6 +31,7 @@ class MappedDrives final : public BusWheelDrives {
   SendStatus send_velocity(double left_mm_s, double right_mm_s) noexcept override;
   EnableStatus enable(MonoTime now) noexcept override;
   SendStatus idle() noexcept override;
+  bool is_host_frame(const CanFrame& frame) const noexcept override;
   /// The mapping has no clear-errors command: returns ok without sending.
   SendStatus clear_errors() noexcept override { return SendStatus::ok; }
 

@@ -81,6 +81,7 @@ class OdriveDrives final : public BusWheelDrives {
   SendStatus send_velocity(double left_mm_s, double right_mm_s) noexcept override;
   EnableStatus enable(MonoTime now) noexcept override;
   SendStatus idle() noexcept override;
+  bool is_host_frame(const CanFrame& frame) const noexcept override;
   SendStatus clear_errors() noexcept override;
 
   const Heartbeat& last_heartbeat(Wheel w) const { return heartbeats_[index(w)]; }

@@ -84,6 +84,11 @@ class WheelDrives {
 
   /// The bus descriptor, for an outer event loop (-1 if none).
   virtual int fd() const noexcept = 0;
+
+  /// True for a frame this (host) side sends: setpoints, state requests, NMT, SDO requests.
+  /// A replay of a recorded log tells the recorded run's own commands from the drives' traffic
+  /// by it, and so finds the cycle boundaries.
+  virtual bool is_host_frame(const CanFrame& frame) const noexcept = 0;
 };
 
 /// Worse of two send results (ok < would_block < bus_off < io_error < invalid).

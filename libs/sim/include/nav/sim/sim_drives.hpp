@@ -45,6 +45,7 @@ class SimDrives final : public can::WheelDrives {
   }
   const can::DrivesFeedback& feedback() const noexcept override { return feedback_; }
   int fd() const noexcept override { return -1; }
+  bool is_host_frame(const can::CanFrame&) const noexcept override { return false; }
 
  private:
   RobotModel& model_;
