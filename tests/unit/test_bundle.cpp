@@ -1,10 +1,9 @@
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -19,35 +18,21 @@ using namespace nav;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void spit(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
-
 // A scratch directory per test, removed afterwards.
 class BundleTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) /
-            (std::string("tablenav-") + info->name() + "-" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    scratch_ = std::make_unique<test::ScratchDir>(
+        "tablenav-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    root_ = scratch_->path();
     map_path_ = root_ / "eurobot.yaml";
     fs::copy_file(test::source_path("maps/eurobot.yaml"), map_path_);
   }
-  void TearDown() override { fs::remove_all(root_); }
+  void TearDown() override { scratch_.reset(); }
 
   map::Bundle build(const fs::path& map_path) {
     const map::Map m = map::load_map_file(map_path.string());
-    return map::build_bundle(m, map_path.string(), slurp(map_path));
+    return map::build_bundle(m, map_path.string(), test::read_file(map_path));
   }
   fs::path write_fresh(const std::string& name) {
     const fs::path dir = root_ / name;
@@ -63,6 +48,7 @@ class BundleTest : public ::testing::Test {
     return "";
   }
 
+  std::unique_ptr<test::ScratchDir> scratch_;
   fs::path root_;
   fs::path map_path_;
 };
@@ -87,7 +73,7 @@ TEST_F(BundleTest, RoundTripIsBitExact) {
   map::write_bundle(original, dir.string());
   const map::Bundle loaded = map::read_bundle(dir.string());
 
-  EXPECT_EQ(loaded.source_map_sha256, map::sha256_hex(slurp(map_path_)));
+  EXPECT_EQ(loaded.source_map_sha256, map::sha256_hex(test::read_file(map_path_)));
   ASSERT_EQ(loaded.obstacles.size(), original.obstacles.size());
   for (std::size_t i = 0; i < original.obstacles.size(); ++i) {
     EXPECT_EQ(loaded.obstacles[i].name, original.obstacles[i].name);
@@ -130,14 +116,14 @@ TEST_F(BundleTest, RoundTripIsBitExact) {
   const fs::path again = root_ / "again";
   map::write_bundle(loaded, again.string());
   for (const char* f : {"manifest.json", "map.json", "geometry.json"}) {
-    EXPECT_EQ(slurp(dir / f), slurp(again / f)) << f;
+    EXPECT_EQ(test::read_file(dir / f), test::read_file(again / f)) << f;
   }
 }
 
 TEST_F(BundleTest, BuildIsDeterministic) {
   const fs::path a = write_fresh("a");
   const fs::path b = write_fresh("b");
-  EXPECT_EQ(slurp(a / "geometry.json"), slurp(b / "geometry.json"));
+  EXPECT_EQ(test::read_file(a / "geometry.json"), test::read_file(b / "geometry.json"));
 }
 
 TEST_F(BundleTest, BordersAndShapesArePresent) {
@@ -166,8 +152,8 @@ TEST_F(BundleTest, NotADirectory) {
 
 TEST_F(BundleTest, TruncatedManifest) {
   const fs::path dir = write_fresh("b");
-  const std::string m = slurp(dir / "manifest.json");
-  spit(dir / "manifest.json", m.substr(0, m.size() / 2));
+  const std::string m = test::read_file(dir / "manifest.json");
+  test::write_file(dir / "manifest.json", m.substr(0, m.size() / 2));
   const std::string e = error_of(dir);
   EXPECT_EQ(e.rfind((dir / "manifest.json").string() + ": error: not valid JSON at byte ", 0), 0u)
       << e;
@@ -176,9 +162,9 @@ TEST_F(BundleTest, TruncatedManifest) {
 
 TEST_F(BundleTest, OtherFormatVersion) {
   const fs::path dir = write_fresh("b");
-  auto m = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  auto m = nlohmann::json::parse(test::read_file(dir / "manifest.json"));
   m["format"] = "tablenav-bundle/0";
-  spit(dir / "manifest.json", m.dump(2));
+  test::write_file(dir / "manifest.json", m.dump(2));
   EXPECT_EQ(error_of(dir), (dir / "manifest.json").string() +
                                ": error: bundle format 'tablenav-bundle/0' is not supported: this "
                                "tool reads 'tablenav-bundle/1'; rebuild it with nav-map build");
@@ -186,8 +172,8 @@ TEST_F(BundleTest, OtherFormatVersion) {
 
 TEST_F(BundleTest, TruncatedGeometry) {
   const fs::path dir = write_fresh("b");
-  const std::string g = slurp(dir / "geometry.json");
-  spit(dir / "geometry.json", g.substr(0, 100));
+  const std::string g = test::read_file(dir / "geometry.json");
+  test::write_file(dir / "geometry.json", g.substr(0, 100));
   EXPECT_EQ(error_of(dir), (dir / "geometry.json").string() +
                                ": error: 100 bytes where the manifest says " +
                                std::to_string(g.size()) +
@@ -196,10 +182,10 @@ TEST_F(BundleTest, TruncatedGeometry) {
 
 TEST_F(BundleTest, AlteredGeometry) {
   const fs::path dir = write_fresh("b");
-  std::string g = slurp(dir / "geometry.json");
+  std::string g = test::read_file(dir / "geometry.json");
   const std::size_t digit = g.find_first_of("123456789", g.size() / 2);
   g[digit] = g[digit] == '9' ? '8' : static_cast<char>(g[digit] + 1);
-  spit(dir / "geometry.json", g);
+  test::write_file(dir / "geometry.json", g);
   EXPECT_EQ(error_of(dir), (dir / "geometry.json").string() +
                                ": error: SHA-256 differs from the manifest: the file was altered; "
                                "rebuild it with nav-map build");
@@ -215,7 +201,7 @@ TEST_F(BundleTest, MissingListedFile) {
 
 TEST_F(BundleTest, SourceMapChanged) {
   const fs::path dir = write_fresh("b");
-  spit(map_path_, slurp(map_path_) + "# edited\n");
+  test::write_file(map_path_, test::read_file(map_path_) + "# edited\n");
   const std::string e = error_of(dir);
   EXPECT_EQ(e.rfind(dir.string() + ": error: the map " + map_path_.string() +
                         " changed since this bundle was built from it (SHA-256 ",
@@ -229,9 +215,9 @@ TEST_F(BundleTest, SourceMapChanged) {
 
 TEST_F(BundleTest, ManifestPointingOutside) {
   const fs::path dir = write_fresh("b");
-  auto m = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  auto m = nlohmann::json::parse(test::read_file(dir / "manifest.json"));
   m["files"][0]["path"] = "../../etc/passwd";
-  spit(dir / "manifest.json", m.dump(2));
+  test::write_file(dir / "manifest.json", m.dump(2));
   EXPECT_EQ(error_of(dir), (dir / "manifest.json").string() +
                                ": error: lists a file outside the bundle: '../../etc/passwd'");
 }
@@ -240,15 +226,15 @@ TEST_F(BundleTest, MalformedContentWithValidChecksum) {
   // A hand-edited bundle whose manifest was updated to match: the structure check still holds.
   const fs::path dir = write_fresh("b");
   const std::string g = "{\"obstacles\": 3}\n";
-  spit(dir / "geometry.json", g);
-  auto m = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  test::write_file(dir / "geometry.json", g);
+  auto m = nlohmann::json::parse(test::read_file(dir / "manifest.json"));
   for (auto& f : m["files"]) {
     if (f["path"] == "geometry.json") {
       f["bytes"] = g.size();
       f["sha256"] = map::sha256_hex(g);
     }
   }
-  spit(dir / "manifest.json", m.dump(2));
+  test::write_file(dir / "manifest.json", m.dump(2));
   const std::string e = error_of(dir);
   EXPECT_EQ(e.rfind((dir / "geometry.json").string() + ": error: malformed (", 0), 0u) << e;
 }
@@ -263,13 +249,13 @@ void crash_after_geometry(const std::string& file) {
 
 TEST_F(BundleTest, FailedWriteLeavesThePreviousBundle) {
   const fs::path dir = write_fresh("b");
-  const std::string before = slurp(dir / "manifest.json");
+  const std::string before = test::read_file(dir / "manifest.json");
   map::Bundle changed = build(map_path_);
   changed.map.name = "changed";
   map::BundleWriteOptions crash;
   crash.after_file = crash_after_geometry;
   EXPECT_THROW(map::write_bundle(changed, dir.string(), crash), Error);
-  EXPECT_EQ(slurp(dir / "manifest.json"), before);
+  EXPECT_EQ(test::read_file(dir / "manifest.json"), before);
   EXPECT_EQ(error_of(dir), "");
   // No temporary directory is left behind.
   for (const auto& e : fs::directory_iterator(root_)) {
@@ -283,7 +269,7 @@ TEST_F(BundleTest, FailedWriteLeavesThePreviousBundle) {
 TEST_F(BundleTest, RefusesToReplaceADirectoryThatIsNotABundle) {
   const fs::path dir = root_ / "precious";
   fs::create_directories(dir);
-  spit(dir / "notes.txt", "keep me");
+  test::write_file(dir / "notes.txt", "keep me");
   try {
     map::write_bundle(build(map_path_), dir.string());
     FAIL() << "should refuse";
@@ -293,5 +279,5 @@ TEST_F(BundleTest, RefusesToReplaceADirectoryThatIsNotABundle) {
                   ": error: refusing to replace it: it exists and is not a tablenav "
                   "bundle (no manifest.json)");
   }
-  EXPECT_EQ(slurp(dir / "notes.txt"), "keep me");
+  EXPECT_EQ(test::read_file(dir / "notes.txt"), "keep me");
 }

@@ -1,13 +1,12 @@
 // Planning artefacts in the bundle (graph-<shape>.json, nf-<goal>-<shape>.npy): round trip,
 // corruption checks, and the nav-map path / export-ros commands over a freshly built bundle.
 
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -24,36 +23,24 @@ using namespace nav;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-void spit(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
-
 class PlanningBundle : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::path(::testing::TempDir()) /
-            (std::string("tablenav-planning-") + info->name() + "-" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    scratch_ = std::make_unique<test::ScratchDir>(
+        "tablenav-planning-" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    root_ = scratch_->path();
     map_path_ = root_ / "eurobot.yaml";
     fs::copy_file(test::source_path("maps/eurobot.yaml"), map_path_);
     dir_ = root_ / "bundle";
     const map::Map m = map::load_map_file(map_path_.string());
-    map::Bundle b = map::build_bundle(m, map_path_.string(), slurp(map_path_));
+    map::Bundle b = map::build_bundle(m, map_path_.string(), test::read_file(map_path_));
     planning::PlanningBuildOptions o;
     o.resolution_mm = 20;
     planning::add_planning_artefacts(b, o);
     map::write_bundle(b, dir_.string());
   }
-  void TearDown() override { fs::remove_all(root_); }
+  void TearDown() override { scratch_.reset(); }
 
   std::string error_of() {
     try {
@@ -65,15 +52,15 @@ class PlanningBundle : public ::testing::Test {
   }
   // Rewrites a file and its manifest entry so that only the content checks can catch it.
   void replace_with_valid_digest(const std::string& name, const std::string& bytes) {
-    spit(dir_ / name, bytes);
-    nlohmann::json manifest = nlohmann::json::parse(slurp(dir_ / "manifest.json"));
+    test::write_file(dir_ / name, bytes);
+    nlohmann::json manifest = nlohmann::json::parse(test::read_file(dir_ / "manifest.json"));
     for (auto& f : manifest["files"]) {
       if (f["path"] == name) {
         f["bytes"] = bytes.size();
         f["sha256"] = map::sha256_hex(bytes);
       }
     }
-    spit(dir_ / "manifest.json", manifest.dump(2));
+    test::write_file(dir_ / "manifest.json", manifest.dump(2));
   }
   int cli(std::vector<std::string> args, std::string& out, std::string& err) {
     args.insert(args.begin(), "nav-map");
@@ -86,6 +73,7 @@ class PlanningBundle : public ::testing::Test {
     return rc;
   }
 
+  std::unique_ptr<test::ScratchDir> scratch_;
   fs::path root_, map_path_, dir_;
 };
 
@@ -110,13 +98,14 @@ TEST_F(PlanningBundle, RoundTripKeepsGraphsAndGridsBitExact) {
   const fs::path again = root_ / "again";
   map::write_bundle(b, again.string());
   for (const auto& e : fs::directory_iterator(dir_)) {
-    EXPECT_EQ(slurp(e.path()), slurp(again / e.path().filename())) << e.path().filename();
+    EXPECT_EQ(test::read_file(e.path()), test::read_file(again / e.path().filename()))
+        << e.path().filename();
   }
-  const std::string npy = slurp(dir_ / "nf-target-default.npy");
+  const std::string npy = test::read_file(dir_ / "nf-target-default.npy");
   EXPECT_EQ(npy.substr(0, 6), "\x93NUMPY");
   EXPECT_NE(npy.find("'descr': '<f4', 'fortran_order': False, 'shape': (100, 150)"),
             std::string::npos);
-  const auto manifest = nlohmann::json::parse(slurp(dir_ / "manifest.json"));
+  const auto manifest = nlohmann::json::parse(test::read_file(dir_ / "manifest.json"));
   bool found = false;
   for (const auto& m : manifest["nav_grids"]) {
     if (m["path"] == "nf-target-default.npy") {
@@ -130,8 +119,8 @@ TEST_F(PlanningBundle, RoundTripKeepsGraphsAndGridsBitExact) {
 }
 
 TEST_F(PlanningBundle, TruncatedNpy) {
-  const std::string bytes = slurp(dir_ / "nf-target-default.npy");
-  spit(dir_ / "nf-target-default.npy", bytes.substr(0, bytes.size() / 2));
+  const std::string bytes = test::read_file(dir_ / "nf-target-default.npy");
+  test::write_file(dir_ / "nf-target-default.npy", bytes.substr(0, bytes.size() / 2));
   EXPECT_NE(error_of().find("nf-target-default.npy: error: " + std::to_string(bytes.size() / 2) +
                             " bytes where the manifest says " + std::to_string(bytes.size()) +
                             ": the file is truncated or altered"),
@@ -140,16 +129,16 @@ TEST_F(PlanningBundle, TruncatedNpy) {
 }
 
 TEST_F(PlanningBundle, AlteredNpy) {
-  std::string bytes = slurp(dir_ / "nf-start-arm_open.npy");
+  std::string bytes = test::read_file(dir_ / "nf-start-arm_open.npy");
   bytes[bytes.size() - 3] ^= 0x40;
-  spit(dir_ / "nf-start-arm_open.npy", bytes);
+  test::write_file(dir_ / "nf-start-arm_open.npy", bytes);
   EXPECT_NE(error_of().find("nf-start-arm_open.npy: error: SHA-256 differs from the manifest"),
             std::string::npos)
       << error_of();
 }
 
 TEST_F(PlanningBundle, NpyWithAnotherShapeAndValidDigest) {
-  std::string bytes = slurp(dir_ / "nf-target-default.npy");
+  std::string bytes = test::read_file(dir_ / "nf-target-default.npy");
   const auto at = bytes.find("(100, 150)");
   ASSERT_NE(at, std::string::npos);
   bytes.replace(at, 10, "(150, 100)");
@@ -161,7 +150,7 @@ TEST_F(PlanningBundle, NpyWithAnotherShapeAndValidDigest) {
 }
 
 TEST_F(PlanningBundle, NpyWithAnotherDtypeAndValidDigest) {
-  std::string bytes = slurp(dir_ / "nf-target-default.npy");
+  std::string bytes = test::read_file(dir_ / "nf-target-default.npy");
   bytes.replace(bytes.find("<f4"), 3, "<f8");
   replace_with_valid_digest("nf-target-default.npy", bytes);
   EXPECT_NE(error_of().find("dtype '<f8' where '<f4' (float32) is expected"), std::string::npos)
@@ -169,7 +158,7 @@ TEST_F(PlanningBundle, NpyWithAnotherDtypeAndValidDigest) {
 }
 
 TEST_F(PlanningBundle, GraphWithAMissingNodeAndValidDigest) {
-  nlohmann::json g = nlohmann::json::parse(slurp(dir_ / "graph-default.json"));
+  nlohmann::json g = nlohmann::json::parse(test::read_file(dir_ / "graph-default.json"));
   g["edges"].push_back({0, 100000});
   replace_with_valid_digest("graph-default.json", g.dump());
   EXPECT_NE(error_of().find("graph-default.json: error: malformed ("), std::string::npos)
@@ -177,9 +166,9 @@ TEST_F(PlanningBundle, GraphWithAMissingNodeAndValidDigest) {
 }
 
 TEST_F(PlanningBundle, ManifestNamingAnUnlistedGrid) {
-  nlohmann::json manifest = nlohmann::json::parse(slurp(dir_ / "manifest.json"));
+  nlohmann::json manifest = nlohmann::json::parse(test::read_file(dir_ / "manifest.json"));
   manifest["nav_grids"][0]["path"] = "nf-nowhere-default.npy";
-  spit(dir_ / "manifest.json", manifest.dump(2));
+  test::write_file(dir_ / "manifest.json", manifest.dump(2));
   EXPECT_NE(error_of().find("names 'nf-nowhere-default.npy' but does not list it in files"),
             std::string::npos)
       << error_of();
@@ -225,11 +214,11 @@ TEST_F(PlanningBundle, ExportRos) {
   const fs::path ros = root_ / "ros";
   ASSERT_EQ(cli({"export-ros", dir_.string(), "--goal", "target", "-o", ros.string()}, out, err), 0)
       << err;
-  const std::string yaml = slurp(ros / "nf-target-default.yaml");
+  const std::string yaml = test::read_file(ros / "nf-target-default.yaml");
   EXPECT_NE(yaml.find("image: nf-target-default.pgm"), std::string::npos);
   EXPECT_NE(yaml.find("resolution: 0.02"), std::string::npos);
   EXPECT_NE(yaml.find("mode: scale"), std::string::npos);
-  const std::string pgm = slurp(ros / "occupancy.pgm");
+  const std::string pgm = test::read_file(ros / "occupancy.pgm");
   EXPECT_EQ(pgm.substr(0, 2), "P5");
   const auto header_end = pgm.find("255\n");
   ASSERT_NE(header_end, std::string::npos);

@@ -2,8 +2,6 @@
 // (pixels read back at known obstacle and free points), determinism, atomic writes, and the
 // nav-render command line.
 
-#include <unistd.h>
-
 #include <cairo.h>
 #include <gtest/gtest.h>
 
@@ -41,13 +39,6 @@ using geometry::Vec2;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::vector<std::string> map_names() {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(test::source_path("maps"))) {
@@ -63,7 +54,7 @@ const map::Bundle& bundle_of(const std::string& name) {
   auto it = cache.find(name);
   if (it == cache.end()) {
     const std::string path = test::source_path("maps/" + name + ".yaml");
-    map::Bundle b = map::build_bundle(map::load_map_file(path), path, slurp(path));
+    map::Bundle b = map::build_bundle(map::load_map_file(path), path, test::read_file(path));
     planning::add_planning_artefacts(b);  // graphs and NF grids, as nav-map build writes them
     it = cache.emplace(name, std::move(b)).first;
   }
@@ -498,20 +489,19 @@ TEST(Render, FormatFollowsTheExtension) {
 class RenderFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::path(::testing::TempDir()) /
-            (std::string("tablenav-render-") +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
-             std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
+    scratch_ = std::make_unique<test::ScratchDir>(
+        "tablenav-render-" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    root_ = scratch_->path();
   }
-  void TearDown() override { fs::remove_all(root_); }
+  void TearDown() override { scratch_.reset(); }
   std::vector<std::string> listing() const {
     std::vector<std::string> out;
     for (const auto& e : fs::directory_iterator(root_)) out.push_back(e.path().filename());
     std::sort(out.begin(), out.end());
     return out;
   }
+  std::unique_ptr<test::ScratchDir> scratch_;
   fs::path root_;
 };
 
@@ -520,7 +510,7 @@ TEST_F(RenderFiles, WritesTheFileAndReplacesAnOldOne) {
   const fs::path out = root_ / "u.png";
   { std::ofstream(out) << "old"; }
   render::render_to_file(b, {}, out.string());
-  EXPECT_EQ(slurp(out), render::render_to_bytes(b, {}, render::Format::png));
+  EXPECT_EQ(test::read_file(out), render::render_to_bytes(b, {}, render::Format::png));
   EXPECT_EQ(listing(), std::vector<std::string>{"u.png"});
   EXPECT_EQ(fs::status(out).permissions() & fs::perms::others_read, fs::perms::others_read);
 }
@@ -562,17 +552,17 @@ TEST_F(RenderFiles, CliRendersABundle) {
             0)
       << err;
   EXPECT_EQ(out, "wrote " + png.string() + "\n");
-  EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+  EXPECT_EQ(test::read_file(png).substr(1, 3), "PNG");
   EXPECT_EQ(run({bundle.string(), "-o", svg.string(), "--layers", "obstacles,robot", "--bare",
                  "--robot-at", "500,500,45"}),
             0);
-  EXPECT_EQ(body_paths(slurp(svg)), 1 + 14 + 2);
+  EXPECT_EQ(body_paths(test::read_file(svg)), 1 + 14 + 2);
 }
 
 TEST_F(RenderFiles, CliReportsACorruptBundleAsReadBundleDoes) {
   const fs::path bundle = root_ / "bundle";
   map::write_bundle(bundle_of("eurobot"), bundle.string());
-  std::string geometry = slurp(bundle / "geometry.json");
+  std::string geometry = test::read_file(bundle / "geometry.json");
   geometry[geometry.size() / 2] = geometry[geometry.size() / 2] == '1' ? '2' : '1';
   { std::ofstream(bundle / "geometry.json", std::ios::binary | std::ios::trunc) << geometry; }
   std::string expected;
