@@ -49,6 +49,7 @@ nav_test(test_can_codecs SOURCES unit/test_can_codecs.cpp DEPS nav::can)
 nav_test(test_can_backends SOURCES unit/test_can_backends.cpp DEPS nav::can)
 nav_test(test_can_drives SOURCES unit/test_can_drives.cpp DEPS nav::can)
 nav_test(test_can_loop SOURCES unit/test_can_loop.cpp DEPS nav::can)
+nav_test(test_can_sim_drives SOURCES unit/test_can_sim_drives.cpp DEPS nav::can)
 nav_test(test_render SOURCES unit/test_render.cpp
   DEPS nav::render nav::cli nav::map_offline nav::planning nav::collision nav::dwa
        PkgConfig::CAIRO)

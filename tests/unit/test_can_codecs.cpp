@@ -128,6 +128,77 @@ TEST(Cia402, FramesAndStatuswordTable) {
   EXPECT_FALSE(cia402::decode_sdo_reply(compact("586#6017100000000000"), 5, r));
 }
 
+// The drive side's frames (the simulated drives) and the host's decoders of them, and the other
+// way round: one layout, checked byte for byte against CiA 301/402.
+TEST(Cia402, DriveSideFramesAndRoundTrips) {
+  using cia402::PowerState;
+  for (int s = 1; s <= 8; ++s) {
+    const auto state = static_cast<PowerState>(s);
+    EXPECT_EQ(cia402::decode_statusword(cia402::statusword_of(state)), state)
+        << cia402::to_string(state);
+  }
+  // SDO: upload request (ccs=2), expedited upload reply (scs=2, size in the command byte),
+  // download confirmation (scs=3), abort (0x80, code little-endian).
+  EXPECT_EQ(to_string(cia402::sdo_upload(5, 0x1000, 0)), "605#4000100000000000");
+  EXPECT_EQ(to_string(cia402::sdo_upload_reply(5, 0x1000, 0, 0x00020192, 4)),
+            "585#4300100092010200");
+  EXPECT_EQ(to_string(cia402::sdo_upload_reply(5, 0x6041, 0, 0x0237, 2)), "585#4B41600037020000");
+  EXPECT_EQ(to_string(cia402::sdo_upload_reply(5, 0x6061, 0, 3, 1)), "585#4F61600003000000");
+  EXPECT_EQ(to_string(cia402::sdo_download_reply(5, 0x1017, 0)), "585#6017100000000000");
+  EXPECT_EQ(to_string(cia402::sdo_abort(5, 0x2345, 1, 0x06020000)), "585#8045230100000206");
+  cia402::SdoReply r;
+  ASSERT_TRUE(cia402::decode_sdo_reply(cia402::sdo_upload_reply(5, 0x6041, 0, 0x0237, 2), 5, r));
+  EXPECT_EQ(r.kind, cia402::SdoReplyKind::upload_ok);
+  EXPECT_EQ(r.value, 0x0237U);
+  EXPECT_EQ(r.size, 2);
+  ASSERT_TRUE(cia402::decode_sdo_reply(cia402::sdo_abort(5, 0x2345, 1, 0x06090011), 5, r));
+  EXPECT_EQ(r.kind, cia402::SdoReplyKind::abort);
+  EXPECT_EQ(r.abort_code, 0x06090011U);
+  EXPECT_EQ(r.sub, 1);
+  cia402::SdoRequest q;
+  ASSERT_TRUE(cia402::decode_sdo_request(cia402::sdo_download(5, 0x1017, 0, 100, 2), 5, q));
+  EXPECT_EQ(q.kind, cia402::SdoRequestKind::download);
+  EXPECT_TRUE(q.expedited);
+  EXPECT_EQ(q.size, 2);
+  EXPECT_EQ(q.value, 100U);
+  EXPECT_EQ(q.index, 0x1017);
+  ASSERT_TRUE(cia402::decode_sdo_request(cia402::sdo_upload(5, 0x606C, 0), 5, q));
+  EXPECT_EQ(q.kind, cia402::SdoRequestKind::upload);
+  EXPECT_EQ(q.index, 0x606C);
+  EXPECT_FALSE(cia402::decode_sdo_request(cia402::sdo_upload(6, 0x606C, 0), 5, q)) << "node 6";
+  for (const cia402::SdoWrite& w : cia402::setup_writes(7, {})) {
+    ASSERT_TRUE(
+        cia402::decode_sdo_request(cia402::sdo_download(7, w.index, w.sub, w.value, w.size), 7, q));
+    EXPECT_EQ(q.value, w.value);
+    EXPECT_EQ(q.size, w.size);
+  }
+  // PDOs, EMCY, heartbeat, NMT.
+  EXPECT_EQ(to_string(cia402::tpdo1(5, 0x0237)), "185#3702");
+  EXPECT_EQ(to_string(cia402::tpdo2(5, -1, 600)), "285#FFFFFFFF58020000");
+  EXPECT_EQ(to_string(cia402::emcy(5, 0x8250, 0x10)), "085#5082100000000000");
+  std::uint16_t word = 0;
+  std::int32_t a = 0, b = 0;
+  ASSERT_TRUE(cia402::decode_tpdo1(cia402::tpdo1(5, 0x0218), 5, word));
+  EXPECT_EQ(word, 0x0218);
+  ASSERT_TRUE(cia402::decode_tpdo2(cia402::tpdo2(5, -123456, 789), 5, a, b));
+  EXPECT_EQ(a, -123456);
+  EXPECT_EQ(b, 789);
+  ASSERT_TRUE(cia402::decode_rpdo1(cia402::rpdo1(5, 0x000F, -1000), 5, word, a));
+  EXPECT_EQ(word, 0x000F);
+  EXPECT_EQ(a, -1000);
+  EXPECT_FALSE(cia402::decode_rpdo1(cia402::rpdo1(5, 0x000F, -1000), 4, word, a));
+  ASSERT_TRUE(cia402::decode_emcy(cia402::emcy(5, 0x8250, 0x10), 5, word));
+  EXPECT_EQ(word, 0x8250);
+  cia402::NmtState hb{};
+  ASSERT_TRUE(cia402::decode_heartbeat(cia402::heartbeat(5, cia402::NmtState::operational), 5, hb));
+  EXPECT_EQ(hb, cia402::NmtState::operational);
+  cia402::NmtCommand cmd{};
+  int target = -1;
+  ASSERT_TRUE(cia402::decode_nmt(cia402::nmt(cia402::NmtCommand::reset_node, 0), cmd, target));
+  EXPECT_EQ(cmd, cia402::NmtCommand::reset_node);
+  EXPECT_EQ(target, 0);
+}
+
 TEST(Slcan, EncodesEveryFrameKind) {
   char buf[32];
   std::size_t n = encode_slcan_frame(make_frame(0x02D, {0, 0, 0x20, 0x40, 0, 0, 0, 0}), buf);

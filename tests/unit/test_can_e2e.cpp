@@ -303,6 +303,45 @@ class CanEndToEnd : public ::testing::Test {
     EXPECT_LT(miss, 100.0);
   }
 
+  // After a SIGKILL of nav-run at `killed` (monotonic seconds): both drives disarm within
+  // their watchdog of their last setpoint and of the kill, the wheels stop, no contact.
+  void expect_watchdog_stop(Process& sim, double killed) {
+    ASSERT_TRUE(wait_for_text(sim, "watchdog: disarmed", 5s, 2)) << slurp(sim.output);
+    std::this_thread::sleep_for(1s);  // the wheels brake at their acceleration limit (< 0.6 s)
+    stop_sim(sim);
+    const std::string out = slurp(sim.output);
+    // + one nav-sim step and its poll; under the sanitizers nav-sim's steps are slower.
+#if defined(__SANITIZE_ADDRESS__)
+    constexpr double kSlack = 0.05;
+#else
+    constexpr double kSlack = 0.0;
+#endif
+    int found = 0;
+    for (std::size_t p = out.find("watchdog: disarmed"); p != std::string::npos;
+         p = out.find("watchdog: disarmed", p + 1)) {
+      const std::size_t line_start = out.rfind('\n', p) + 1;
+      double t = 0, mono = 0, after = 0;
+      ASSERT_EQ(
+          std::sscanf(out.c_str() + line_start, "nav-sim: t %lf s (monotonic %lf)", &t, &mono), 2);
+      ASSERT_EQ(std::sscanf(out.c_str() + p, "watchdog: disarmed %lf", &after), 1);
+      std::printf("drive disarmed %.3f s after its last setpoint, %.3f s after the SIGKILL\n",
+                  after, mono - killed);
+      EXPECT_LE(after, kWatchdogS + 0.02 + kSlack);
+      EXPECT_LE(mono - killed, kWatchdogS + 0.03 + kSlack);
+      ++found;
+    }
+    EXPECT_EQ(found, 2);
+    // The robot was moving and its wheels then stopped.
+    const std::vector<Row> rows = read_log(path("true.csv"));
+    ASSERT_FALSE(rows.empty());
+    EXPECT_EQ(rows.back().v_left, 0.0);
+    EXPECT_EQ(rows.back().v_right, 0.0);
+    EXPECT_EQ(contacts(rows), 0);
+  }
+  static std::string config_file(const std::string& name) {
+    return std::string(NAV_SOURCE_DIR) + "/config/" + name;
+  }
+
   static inline std::string bundle_;
   std::string dir_;
 };
@@ -450,31 +489,95 @@ TEST_F(CanEndToEnd, SigkillOfNavRunStopsTheDrivesWithinTheirWatchdog) {
   ::kill(run.pid, SIGKILL);
   const double killed = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
   EXPECT_EQ(wait_exit(run, 5s), 128 + SIGKILL);
-  ASSERT_TRUE(wait_for_text(sim, "watchdog: disarmed", 5s, 2)) << slurp(sim.output);
-  std::this_thread::sleep_for(1s);  // the wheels brake at their acceleration limit (< 0.6 s)
+  expect_watchdog_stop(sim, killed);
+}
+
+// --- the same nav-run and nav-sim with the other protocols (--drives on both sides)
+
+TEST_F(CanEndToEnd, Cia402OverUdpReachesTheGoalWithoutContact) {
+  const std::string drives = config_file("drives-cia402.yaml");
+  std::string bus;
+  Process sim = start_sim_udp(bus, {"--drives", drives});
+  Process run = start_run(bus, {"--drives", drives});
+  Guard g{{&sim, &run}};
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
+  std::printf("%s", slurp(run.output).c_str());
+  ASSERT_TRUE(wait_for_text(sim, ": ready to switch on", 5s, 4)) << slurp(sim.output);
   stop_sim(sim);
-  const std::string out = slurp(sim.output);
-  int found = 0;
-  for (std::size_t p = out.find("watchdog: disarmed"); p != std::string::npos;
-       p = out.find("watchdog: disarmed", p + 1)) {
-    const std::size_t line_start = out.rfind('\n', p) + 1;
-    double t = 0, mono = 0, after = 0;
-    ASSERT_EQ(std::sscanf(out.c_str() + line_start, "nav-sim: t %lf s (monotonic %lf)", &t, &mono),
-              2);
-    ASSERT_EQ(std::sscanf(out.c_str() + p, "watchdog: disarmed %lf", &after), 1);
-    std::printf("drive disarmed %.3f s after its last setpoint, %.3f s after the SIGKILL\n", after,
-                mono - killed);
-    EXPECT_LE(after, kWatchdogS + 0.02);  // + one nav-sim step and its poll
-    EXPECT_LE(mono - killed, kWatchdogS + 0.03);
-    ++found;
+  std::printf("%s", slurp(sim.output).c_str());
+  expect_reached_without_contact();
+  const std::string so = slurp(sim.output);
+  EXPECT_EQ(so.find("watchdog", so.find('\n')), std::string::npos) << "shut down, not watchdogged";
+  // nodes 1 and 2: RPDO1 with zero velocity before the first NMT command, the set-up over SDO
+  // confirmed write by write, then operation enabled.
+  const std::vector<Frame> frames = read_can_log(path("can.log"));
+  bool zero[2] = {false, false};
+  int sdo_ok[2] = {0, 0};
+  for (const Frame& f : frames) {
+    if (f.id == 0x000) {
+      EXPECT_TRUE(zero[0] && zero[1]) << "NMT before zero";
+      break;
+    }
+    for (int n = 0; n < 2; ++n) {
+      if (f.id == 0x201U + static_cast<unsigned>(n))
+        zero[n] = zero[n] || f.data.substr(4, 8) == "00000000";
+    }
   }
-  EXPECT_EQ(found, 2);
-  // The robot was moving and its wheels then stopped.
+  for (const Frame& f : frames) {
+    if ((f.id == 0x581 || f.id == 0x582) && f.data.substr(0, 2) == "60") ++sdo_ok[f.id - 0x581];
+    EXPECT_FALSE((f.id == 0x581 || f.id == 0x582) && f.data.substr(0, 2) == "80")
+        << "SDO abort " << f.data;
+  }
+  EXPECT_GE(sdo_ok[0], 24) << "every set-up write confirmed (a retry may be confirmed twice)";
+  EXPECT_GE(sdo_ok[1], 24);
+}
+
+TEST_F(CanEndToEnd, MappedDrivesOverUdpReachTheGoalWithoutContact) {
+  const std::string drives = config_file("drives-mapped.yaml");
+  std::string bus;
+  Process sim = start_sim_udp(bus, {"--drives", drives});
+  Process run = start_run(bus, {"--drives", drives});
+  Guard g{{&sim, &run}};
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
+  std::printf("%s", slurp(run.output).c_str());
+  stop_sim(sim);
+  std::printf("%s", slurp(sim.output).c_str());
+  expect_reached_without_contact();
+  // One setpoint frame for both wheels (0x300, 4 bytes), zero first and last; the three
+  // feedback frames came from nav-sim.
+  const std::vector<Frame> frames = read_can_log(path("can.log"));
+  std::vector<std::string> setpoints;
+  std::map<std::uint32_t, int> feedback;
+  for (const Frame& f : frames) {
+    if (f.id == 0x300) setpoints.push_back(f.data);
+    if (f.id == 0x310 || f.id == 0x311 || f.id == 0x18FF0001) ++feedback[f.id];
+  }
+  ASSERT_GT(setpoints.size(), 100U);
+  EXPECT_EQ(setpoints.front(), "00000000");
+  EXPECT_EQ(setpoints.back(), "00000000");
+  EXPECT_NE(std::find_if(setpoints.begin(), setpoints.end(),
+                         [](const std::string& d) { return d != "00000000"; }),
+            setpoints.end());
+  EXPECT_GT(feedback[0x310], 100);
+  EXPECT_GT(feedback[0x311], 100);
+  EXPECT_GT(feedback[0x18FF0001], 10);
+}
+
+TEST_F(CanEndToEnd, SigkillOfNavRunStopsTheCia402DrivesWithinTheirWatchdog) {
+  const std::string drives = config_file("drives-cia402.yaml");
+  std::string bus;
+  Process sim = start_sim_udp(bus, {"--drives", drives});
+  Process run = start_run(bus, {"--drives", drives});
+  Guard g{{&sim, &run}};
+  ASSERT_TRUE(wait_for_text(sim, ": operation enabled", 20s, 2)) << slurp(sim.output);
+  std::this_thread::sleep_for(1s);  // driving at speed
+  ::kill(run.pid, SIGKILL);
+  const double killed = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  EXPECT_EQ(wait_exit(run, 5s), 128 + SIGKILL);
+  expect_watchdog_stop(sim, killed);
   const std::vector<Row> rows = read_log(path("true.csv"));
   ASSERT_FALSE(rows.empty());
-  EXPECT_EQ(rows.back().v_left, 0.0);
-  EXPECT_EQ(rows.back().v_right, 0.0);
-  EXPECT_EQ(contacts(rows), 0);
+  EXPECT_EQ(rows.back().status, "watchdog/watchdog");
 }
 
 TEST_F(CanEndToEnd, StoppingNavSimMakesNavRunCommandZeroAndExit1) {

@@ -404,7 +404,7 @@ TEST(CanLoop, Cia402OverUdpEnablesDrivesAndShutsDown) {
   }
 }
 
-TEST(CanLoop, Cia402DrivesFaultWhenTheHostDies) {
+TEST(CanLoop, Cia402DrivesQuickStopWhenTheHostDies) {
   CiaLoop loop;
   loop.run(3s, [&] { return loop.session.supervisor().mode() == SupervisorMode::running; });
   ASSERT_EQ(loop.session.supervisor().mode(), SupervisorMode::running);
@@ -416,7 +416,8 @@ TEST(CanLoop, Cia402DrivesFaultWhenTheHostDies) {
     return loop.sims[0].velocity_setpoint() == 0 && loop.sims[1].velocity_setpoint() == 0;
   });
   EXPECT_LE(seconds(MonoClock::now() - killed), 0.1 + 0.05);
-  EXPECT_EQ(loop.sims[0].power_state(), cia402::PowerState::fault);
+  EXPECT_EQ(loop.sims[0].power_state(), cia402::PowerState::quick_stop_active);
+  EXPECT_TRUE(loop.sims[0].watchdog_tripped());
 }
 
 // --- Record and replay -----------------------------------------------------------------------

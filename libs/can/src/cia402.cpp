@@ -93,21 +93,68 @@ std::uint16_t next_controlword(PowerState state) {
   return controlword::disable_voltage;
 }
 
+std::uint16_t statusword_of(PowerState state) {
+  switch (state) {
+    case PowerState::unknown:
+    case PowerState::not_ready_to_switch_on:
+      return 0x0000;
+    case PowerState::switch_on_disabled:
+      return 0x0250;
+    case PowerState::ready_to_switch_on:
+      return 0x0231;
+    case PowerState::switched_on:
+      return 0x0233;
+    case PowerState::operation_enabled:
+      return 0x0237;
+    case PowerState::quick_stop_active:
+      return 0x0217;
+    case PowerState::fault_reaction_active:
+      return 0x021F;
+    case PowerState::fault:
+      return 0x0218;
+  }
+  return 0x0000;
+}
+
 CanFrame nmt(NmtCommand command, int node) {
   return make_frame(0x000, {static_cast<std::uint8_t>(command), static_cast<std::uint8_t>(node)});
 }
 
-CanFrame sdo_download(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
-                      int size) {
+namespace {
+
+// An SDO frame: command byte, index (LE), sub, four data bytes.
+CanFrame sdo_frame(std::uint32_t id, std::uint8_t command, std::uint16_t index, std::uint8_t sub,
+                   std::uint32_t data, int size) {
   CanFrame f;
-  f.id = kSdoRequestBase + static_cast<std::uint32_t>(node);
+  f.id = id;
   f.dlc = 8;
-  // ccs=1 (download), expedited, size indicated; n = 4 - size unused bytes.
-  f.data[0] = static_cast<std::uint8_t>(0x23 | ((4 - size) << 2));
+  f.data[0] = command;
   put_le(f, 1, index, 2);
   f.data[3] = sub;
-  put_le(f, 4, value, size);
+  put_le(f, 4, data, size);
   return f;
+}
+
+std::uint32_t sdo_request_id(int node) {
+  return kSdoRequestBase + static_cast<std::uint32_t>(node);
+}
+std::uint32_t sdo_reply_id(int node) { return kSdoResponseBase + static_cast<std::uint32_t>(node); }
+
+bool is_data(const CanFrame& f, std::uint32_t id, std::size_t min_dlc) {
+  return !f.extended && !f.rtr && f.id == id && f.dlc >= min_dlc;
+}
+
+}  // namespace
+
+CanFrame sdo_download(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                      int size) {
+  // ccs=1 (download), expedited, size indicated; n = 4 - size unused bytes.
+  return sdo_frame(sdo_request_id(node), static_cast<std::uint8_t>(0x23 | ((4 - size) << 2)), index,
+                   sub, value, size);
+}
+
+CanFrame sdo_upload(int node, std::uint16_t index, std::uint8_t sub) {
+  return sdo_frame(sdo_request_id(node), 0x40, index, sub, 0, 4);  // ccs=2
 }
 
 CanFrame rpdo1(int node, std::uint16_t cw, std::int32_t target_velocity) {
@@ -124,23 +171,127 @@ CanFrame heartbeat(int node, NmtState state) {
                     {static_cast<std::uint8_t>(state)});
 }
 
+CanFrame sdo_download_reply(int node, std::uint16_t index, std::uint8_t sub) {
+  return sdo_frame(sdo_reply_id(node), 0x60, index, sub, 0, 4);  // scs=3
+}
+
+CanFrame sdo_upload_reply(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                          int size) {
+  // scs=2, expedited, size indicated.
+  return sdo_frame(sdo_reply_id(node), static_cast<std::uint8_t>(0x43 | ((4 - size) << 2)), index,
+                   sub, value, size);
+}
+
+CanFrame sdo_abort(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
+  return sdo_frame(sdo_reply_id(node), 0x80, index, sub, code, 4);
+}
+
+CanFrame tpdo1(int node, std::uint16_t statusword) {
+  CanFrame f;
+  f.id = kTpdo1Base + static_cast<std::uint32_t>(node);
+  f.dlc = 2;
+  put_le(f, 0, statusword, 2);
+  return f;
+}
+
+CanFrame tpdo2(int node, std::int32_t position, std::int32_t velocity) {
+  CanFrame f;
+  f.id = kTpdo2Base + static_cast<std::uint32_t>(node);
+  f.dlc = 8;
+  put_le(f, 0, static_cast<std::uint32_t>(position), 4);
+  put_le(f, 4, static_cast<std::uint32_t>(velocity), 4);
+  return f;
+}
+
+CanFrame emcy(int node, std::uint16_t error_code, std::uint8_t error_register) {
+  CanFrame f;
+  f.id = kEmcyBase + static_cast<std::uint32_t>(node);
+  f.dlc = 8;
+  put_le(f, 0, error_code, 2);
+  f.data[2] = error_register;
+  return f;
+}
+
 bool decode_sdo_reply(const CanFrame& f, int node, SdoReply& out) {
-  if (f.extended || f.rtr || f.id != kSdoResponseBase + static_cast<std::uint32_t>(node) ||
-      f.dlc < 4) {
-    return false;
-  }
+  if (!is_data(f, sdo_reply_id(node), 4)) return false;
   out.index = static_cast<std::uint16_t>(get_le(f, 1, 2));
   out.sub = f.data[3];
   out.abort_code = 0;
+  out.value = 0;
+  out.size = 0;
   const std::uint8_t scs = f.data[0] & 0xE0;
   if (f.data[0] == 0x60) {
     out.kind = SdoReplyKind::download_ok;
   } else if (scs == 0x80 && f.dlc >= 8) {
     out.kind = SdoReplyKind::abort;
     out.abort_code = get_le(f, 4, 4);
+  } else if (scs == 0x40 && (f.data[0] & 0x02) != 0 && f.dlc >= 8) {
+    out.kind = SdoReplyKind::upload_ok;
+    out.size = (f.data[0] & 0x01) != 0 ? 4 - ((f.data[0] >> 2) & 3) : 0;
+    out.value = get_le(f, 4, out.size == 0 ? 4 : out.size);
   } else {
     out.kind = SdoReplyKind::other;
   }
+  return true;
+}
+
+bool decode_nmt(const CanFrame& f, NmtCommand& command, int& target) {
+  if (!is_data(f, 0x000, 2)) return false;
+  command = static_cast<NmtCommand>(f.data[0]);
+  target = f.data[1];
+  return true;
+}
+
+bool decode_sdo_request(const CanFrame& f, int node, SdoRequest& out) {
+  if (!is_data(f, sdo_request_id(node), 8)) return false;
+  out = SdoRequest{};
+  out.index = static_cast<std::uint16_t>(get_le(f, 1, 2));
+  out.sub = f.data[3];
+  switch (f.data[0] & 0xE0) {
+    case 0x20:  // ccs=1: initiate download
+      out.kind = SdoRequestKind::download;
+      out.expedited = (f.data[0] & 0x02) != 0;
+      out.size = (f.data[0] & 0x01) != 0 ? 4 - ((f.data[0] >> 2) & 3) : 0;
+      out.value = get_le(f, 4, out.size == 0 ? 4 : out.size);
+      break;
+    case 0x40:  // ccs=2: initiate upload
+      out.kind = SdoRequestKind::upload;
+      break;
+    default:
+      out.kind = SdoRequestKind::other;
+  }
+  return true;
+}
+
+bool decode_rpdo1(const CanFrame& f, int node, std::uint16_t& cw, std::int32_t& target_velocity) {
+  if (!is_data(f, kRpdo1Base + static_cast<std::uint32_t>(node), 6)) return false;
+  cw = static_cast<std::uint16_t>(get_le(f, 0, 2));
+  target_velocity = static_cast<std::int32_t>(get_le(f, 2, 4));
+  return true;
+}
+
+bool decode_heartbeat(const CanFrame& f, int node, NmtState& state) {
+  if (!is_data(f, kHeartbeatBase + static_cast<std::uint32_t>(node), 1)) return false;
+  state = static_cast<NmtState>(f.data[0] & 0x7F);  // bit 7: node guarding toggle
+  return true;
+}
+
+bool decode_tpdo1(const CanFrame& f, int node, std::uint16_t& statusword) {
+  if (!is_data(f, kTpdo1Base + static_cast<std::uint32_t>(node), 2)) return false;
+  statusword = static_cast<std::uint16_t>(get_le(f, 0, 2));
+  return true;
+}
+
+bool decode_tpdo2(const CanFrame& f, int node, std::int32_t& position, std::int32_t& velocity) {
+  if (!is_data(f, kTpdo2Base + static_cast<std::uint32_t>(node), 8)) return false;
+  position = static_cast<std::int32_t>(get_le(f, 0, 4));
+  velocity = static_cast<std::int32_t>(get_le(f, 4, 4));
+  return true;
+}
+
+bool decode_emcy(const CanFrame& f, int node, std::uint16_t& error_code) {
+  if (!is_data(f, kEmcyBase + static_cast<std::uint32_t>(node), 2)) return false;
+  error_code = static_cast<std::uint16_t>(get_le(f, 0, 2));
   return true;
 }
 
@@ -154,22 +305,22 @@ std::array<SdoWrite, kSetupWrites> setup_writes(int node, const Cia402Config& c)
       {0x6060, 0x00, static_cast<std::uint32_t>(kProfileVelocityMode), 1},
       {0x1400, 0x01, invalid | (kRpdo1Base + n), 4},
       {0x1600, 0x00, 0, 1},
-      {0x1600, 0x01, 0x60400010, 4},
-      {0x1600, 0x02, 0x60FF0020, 4},
+      {0x1600, 0x01, kRpdo1Mapping[0], 4},
+      {0x1600, 0x02, kRpdo1Mapping[1], 4},
       {0x1600, 0x00, 2, 1},
       {0x1400, 0x02, 0xFF, 1},
       {0x1400, 0x01, kRpdo1Base + n, 4},
       {0x1800, 0x01, invalid | (kTpdo1Base + n), 4},
       {0x1A00, 0x00, 0, 1},
-      {0x1A00, 0x01, 0x60410010, 4},
+      {0x1A00, 0x01, kTpdo1Mapping[0], 4},
       {0x1A00, 0x00, 1, 1},
       {0x1800, 0x02, 0xFF, 1},
       {0x1800, 0x05, pdo, 2},
       {0x1800, 0x01, kTpdo1Base + n, 4},
       {0x1801, 0x01, invalid | (kTpdo2Base + n), 4},
       {0x1A01, 0x00, 0, 1},
-      {0x1A01, 0x01, 0x60640020, 4},
-      {0x1A01, 0x02, 0x606C0020, 4},
+      {0x1A01, 0x01, kTpdo2Mapping[0], 4},
+      {0x1A01, 0x02, kTpdo2Mapping[1], 4},
       {0x1A01, 0x00, 2, 1},
       {0x1801, 0x02, 0xFF, 1},
       {0x1801, 0x05, pdo, 2},
@@ -321,7 +472,6 @@ void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
   for (std::size_t i = 0; i < 2; ++i) {
     Node& n = nodes_[i];
     WheelFeedback& w = feedback_.wheels[i];
-    const auto id = static_cast<std::uint32_t>(n.id);
     SdoReply reply;
     if (decode_sdo_reply(f, n.id, reply)) {
       if (!n.awaiting || n.phase != Phase::configuring) return;
@@ -338,8 +488,9 @@ void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
       }
       return;
     }
-    if (f.id == kTpdo1Base + id && f.dlc >= 2) {
-      n.power = decode_statusword(static_cast<std::uint16_t>(get_le(f, 0, 2)));
+    std::uint16_t statusword = 0;
+    if (decode_tpdo1(f, n.id, statusword)) {
+      n.power = decode_statusword(statusword);
       const bool faulted =
           n.power == PowerState::fault || n.power == PowerState::fault_reaction_active;
       if (faulted) {
@@ -353,29 +504,29 @@ void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
       }
       return;
     }
-    if (f.id == kTpdo2Base + id && f.dlc >= 8) {
-      const auto pos = static_cast<std::int32_t>(get_le(f, 0, 4));
-      const auto vel = static_cast<std::int32_t>(get_le(f, 4, 4));
+    std::int32_t pos = 0, vel = 0;
+    if (decode_tpdo2(f, n.id, pos, vel)) {
       w.position_mm = n.scale.to_wheel_mm(pos / config_.cia402.position_units_per_rev);
       w.velocity_mm_s = n.scale.to_wheel_mm_s(vel / config_.cia402.velocity_units_per_rev_s);
       w.has_odometry = true;
       w.odometry_time = f.time;
       return;
     }
-    if (f.id == kHeartbeatBase + id && f.dlc >= 1) {
+    NmtState nmt_state = NmtState::boot_up;
+    if (decode_heartbeat(f, n.id, nmt_state)) {
       w.has_heartbeat = true;
       w.heartbeat_time = f.time;
       // A boot-up message after set-up means the drive reset: its PDO mapping is gone.
-      if (f.data[0] == static_cast<std::uint8_t>(NmtState::boot_up) &&
-          n.phase != Phase::pre_operational && n.phase != Phase::configuring) {
+      if (nmt_state == NmtState::boot_up && n.phase != Phase::pre_operational &&
+          n.phase != Phase::configuring) {
         n.phase = Phase::pre_operational;
         n.power = PowerState::unknown;
         w.status = AxisStatus::idle;
       }
       return;
     }
-    if (f.id == kEmcyBase + id && f.dlc >= 2) {
-      const auto code = static_cast<std::uint16_t>(get_le(f, 0, 2));
+    std::uint16_t code = 0;
+    if (decode_emcy(f, n.id, code)) {
       if (code != 0) {  // 0x0000 is "error reset / no error"
         w.fault = true;
         w.fault_code = code;

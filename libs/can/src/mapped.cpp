@@ -1,7 +1,9 @@
 #include "nav/can/mapped.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
 
 #include "nav/core/error.hpp"
 
@@ -177,6 +179,119 @@ void MappedDrives::handle_frame(const CanFrame& f) noexcept {
     w.status = w.fault          ? AxisStatus::fault
                : w.has_odometry ? AxisStatus::enabled
                                 : AxisStatus::unknown;
+  }
+}
+
+SimulatedDrives::SimulatedDrives(const DriveConfig& config, double watchdog_s)
+    : config_(config), watchdog_s_(watchdog_s) {
+  if (config.protocol != DriveProtocolKind::mapped) {
+    throw Error("mapped::SimulatedDrives needs a drive configuration with protocol: mapped");
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    sign_[i] = config.drives[i].sign < 0 ? -1.0 : 1.0;
+    const MappedWheelConfig& m = config.mapped.wheels[i];
+    const std::array<std::pair<Kind, const SignalSpec*>, 4> signals{
+        {{Kind::velocity, &m.velocity},
+         {Kind::position, &m.position},
+         {Kind::fault, &m.fault},
+         {Kind::heartbeat, &m.heartbeat}}};
+    for (const auto& [kind, s] : signals) {
+      if (!s->present) continue;
+      std::size_t k = 0;
+      while (k < tx_count_ && !(tx_[k].frame.id == s->id && tx_[k].frame.extended == s->extended))
+        ++k;
+      TxFrame& t = tx_[k];
+      if (k == tx_count_) {
+        ++tx_count_;
+        t.frame.id = s->id;
+        t.frame.extended = s->extended;
+        t.frame.dlc = 0;
+      }
+      t.signals[t.signal_count++] = Signal{i, kind};
+      const int bytes = (s->offset_bits + s->bits + 7) / 8;
+      t.frame.dlc = static_cast<std::uint8_t>(std::max({int{t.frame.dlc}, bytes, s->dlc}));
+      if (s->period_s > 0.0 && (t.period_s == 0.0 || s->period_s < t.period_s))
+        t.period_s = s->period_s;
+    }
+  }
+  for (std::size_t k = 0; k < tx_count_; ++k) {
+    TxFrame& t = tx_[k];
+    if (t.period_s > 0.0) continue;
+    // A frame without a period of its own (a position or fault signal alone) goes out with
+    // its wheel's velocity.
+    t.period_s = config.mapped.wheels[t.signals[0].wheel].velocity.period_s;
+  }
+}
+
+const SignalSpec& SimulatedDrives::spec(const Signal& s) const {
+  const MappedWheelConfig& m = config_.mapped.wheels[s.wheel];
+  switch (s.kind) {
+    case Kind::velocity:
+      return m.velocity;
+    case Kind::position:
+      return m.position;
+    case Kind::fault:
+      return m.fault;
+    case Kind::heartbeat:
+      break;
+  }
+  return m.heartbeat;
+}
+
+unsigned SimulatedDrives::handle(const CanFrame& f, MonoTime now) noexcept {
+  unsigned mask = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    double v = 0.0;
+    if (!decode(f, config_.mapped.wheels[i].setpoint, v)) continue;
+    WheelState& w = wheels_[i];
+    w.setpoint_mm_s = v * sign_[i];
+    w.commanded = true;
+    w.tripped = false;
+    w.last_setpoint = now;
+    mask |= 1U << i;
+  }
+  return mask;
+}
+
+void SimulatedDrives::update(MonoTime now, Bus& bus) noexcept {
+  if (!started_) {
+    started_ = true;
+    for (std::size_t k = 0; k < tx_count_; ++k) tx_[k].next = now;
+  }
+  for (WheelState& w : wheels_) {
+    if (watchdog_s_ > 0.0 && w.commanded && now - w.last_setpoint > from_seconds(watchdog_s_)) {
+      w.commanded = false;
+      w.tripped = true;
+    }
+  }
+  if (silent) return;
+  for (std::size_t k = 0; k < tx_count_; ++k) {
+    TxFrame& t = tx_[k];
+    if (now < t.next) continue;
+    t.frame.data = {};
+    for (std::size_t j = 0; j < t.signal_count; ++j) {
+      const Signal& s = t.signals[j];
+      const WheelState& w = wheels_[s.wheel];
+      switch (s.kind) {
+        case Kind::velocity:
+          encode(t.frame, spec(s), w.velocity_mm_s * sign_[s.wheel]);
+          break;
+        case Kind::position:
+          encode(t.frame, spec(s), w.position_mm * sign_[s.wheel]);
+          break;
+        case Kind::fault:
+          // The raw code: undo the scale encode() applies.
+          encode(t.frame, spec(s), static_cast<double>(w.fault) * spec(s).scale);
+          break;
+        case Kind::heartbeat:
+          break;  // any frame with the id
+      }
+    }
+    t.frame.time = now;
+    bus.try_send(t.frame);
+    const Duration period = from_seconds(t.period_s);
+    t.next += period;
+    if (t.next < now) t.next = now + period;
   }
 }
 

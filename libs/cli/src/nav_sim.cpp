@@ -22,6 +22,7 @@
 #include "nav/can/cia402_sim.hpp"
 #include "nav/can/drive_config.hpp"
 #include "nav/can/lossy_bus.hpp"
+#include "nav/can/mapped.hpp"
 #include "nav/can/odrive.hpp"
 #include "nav/can/odrive_sim.hpp"
 #include "nav/can/slcan.hpp"
@@ -37,89 +38,105 @@ namespace {
 using can::MonoClock;
 using can::MonoTime;
 
-// One simulated drive, whatever its protocol: CAN in, the wheel's setpoint out (mm/s, + forward),
-// the wheel's travel and speed in.
-class SimWheel {
+// The two simulated drives, whatever their protocol: CAN in, each wheel's setpoint out (mm/s,
+// + forward), each wheel's travel and speed in.
+class SimDrives {
  public:
-  virtual ~SimWheel() = default;
-  virtual bool handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) = 0;
+  virtual ~SimDrives() = default;
+  /// Applies a frame; returns the wheels (bit mask, 1 left, 2 right) it was a setpoint for
+  /// (what the watchdogs wait for).
+  virtual unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) = 0;
   virtual void update(MonoTime now, can::Bus& bus) = 0;
-  virtual double setpoint_mm_s() const = 0;
-  virtual void set_measured(double travel_mm, double speed_mm_s) = 0;
-  /// A velocity setpoint for this drive (what its watchdog waits for).
-  virtual bool is_setpoint(const can::CanFrame& f) const = 0;
-  virtual bool armed() const = 0;
-  /// The state as one word for the log and the messages.
-  virtual const char* state() const = 0;
-  virtual int node() const = 0;
+  virtual double setpoint_mm_s(std::size_t wheel) const = 0;
+  virtual void set_measured(std::size_t wheel, double travel_mm, double speed_mm_s) = 0;
+  /// The state as one word for the log and the messages; "watchdog" once the command
+  /// watchdog disarmed the wheel.
+  virtual const char* state(std::size_t wheel) const = 0;
+  /// Node id, or the setpoint's CAN id for mapped drives.
+  virtual std::uint32_t node(std::size_t wheel) const = 0;
 };
 
-class OdriveWheel final : public SimWheel {
+class OdriveSim final : public SimDrives {
  public:
-  OdriveWheel(const can::odrive::SimulatedAxisOptions& o, const can::WheelScale& scale)
-      : axis_(o), scale_(scale), node_(o.node) {}
-  bool handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) override {
-    return axis_.handle(f, now, bus);
+  OdriveSim(const can::DriveConfig& c, double watchdog_s)
+      : axes_{can::odrive::SimulatedAxis({c.drives[0].node, c.odrive.heartbeat_period_s,
+                                          c.odrive.encoder_period_s, watchdog_s}),
+              can::odrive::SimulatedAxis({c.drives[1].node, c.odrive.heartbeat_period_s,
+                                          c.odrive.encoder_period_s, watchdog_s})},
+        scale_{c.scale(can::Wheel::left), c.scale(can::Wheel::right)},
+        node_{c.drives[0].node, c.drives[1].node} {}
+  unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) override {
+    unsigned mask = 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (axes_[i].handle(f, now, bus) && !f.rtr &&
+          f.id == can::odrive::arbitration_id(node_[i], can::odrive::Command::set_input_vel))
+        mask |= 1U << i;
+    }
+    return mask;
   }
-  void update(MonoTime now, can::Bus& bus) override { axis_.update(now, bus); }
-  double setpoint_mm_s() const override {
-    return scale_.to_wheel_mm_s(axis_.velocity_setpoint_rev_s());
+  void update(MonoTime now, can::Bus& bus) override {
+    for (auto& a : axes_) a.update(now, bus);
   }
-  void set_measured(double travel_mm, double speed_mm_s) override {
-    axis_.set_measured(travel_mm / scale_.mm_per_motor_rev, speed_mm_s / scale_.mm_per_motor_rev);
+  double setpoint_mm_s(std::size_t i) const override {
+    return scale_[i].to_wheel_mm_s(axes_[i].velocity_setpoint_rev_s());
   }
-  bool is_setpoint(const can::CanFrame& f) const override {
-    return !f.extended && !f.rtr &&
-           f.id == can::odrive::arbitration_id(node_, can::odrive::Command::set_input_vel);
+  void set_measured(std::size_t i, double travel_mm, double speed_mm_s) override {
+    axes_[i].set_measured(travel_mm / scale_[i].mm_per_motor_rev,
+                          speed_mm_s / scale_[i].mm_per_motor_rev);
   }
-  bool armed() const override {
-    return axis_.state() == can::odrive::AxisState::closed_loop_control;
-  }
-  const char* state() const override {
-    if (armed()) return "closed-loop";
-    if ((axis_.axis_error() & can::odrive::kErrorWatchdogTimerExpired) != 0) return "watchdog";
-    if (axis_.axis_error() != 0) return "error";
+  const char* state(std::size_t i) const override {
+    const auto& a = axes_[i];
+    if (a.state() == can::odrive::AxisState::closed_loop_control) return "closed-loop";
+    if ((a.axis_error() & can::odrive::kErrorWatchdogTimerExpired) != 0) return "watchdog";
+    if (a.axis_error() != 0) return "error";
     return "idle";
   }
-  int node() const override { return node_; }
+  std::uint32_t node(std::size_t i) const override { return static_cast<std::uint32_t>(node_[i]); }
 
  private:
-  can::odrive::SimulatedAxis axis_;
-  can::WheelScale scale_;
-  int node_;
+  std::array<can::odrive::SimulatedAxis, 2> axes_;
+  std::array<can::WheelScale, 2> scale_;
+  std::array<int, 2> node_;
 };
 
-class Cia402Wheel final : public SimWheel {
+class Cia402Sim final : public SimDrives {
  public:
-  Cia402Wheel(const can::cia402::SimulatedDriveOptions& o, const can::WheelScale& scale,
-              const can::Cia402Config& units)
-      : drive_(o), scale_(scale), units_(units), node_(o.node) {}
-  bool handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) override {
-    return drive_.handle(f, now, bus);
+  Cia402Sim(const can::DriveConfig& c, double watchdog_s, can::cia402::WatchdogReaction reaction)
+      : drives_{can::cia402::SimulatedDrive({c.drives[0].node, watchdog_s, reaction}),
+                can::cia402::SimulatedDrive({c.drives[1].node, watchdog_s, reaction})},
+        scale_{c.scale(can::Wheel::left), c.scale(can::Wheel::right)},
+        units_(c.cia402),
+        node_{c.drives[0].node, c.drives[1].node} {}
+  unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) override {
+    unsigned mask = 0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      std::uint16_t cw = 0;
+      std::int32_t v = 0;
+      if (drives_[i].handle(f, now, bus) && can::cia402::decode_rpdo1(f, node_[i], cw, v))
+        mask |= 1U << i;
+    }
+    return mask;
   }
-  void update(MonoTime now, can::Bus& bus) override { drive_.update(now, bus); }
-  double setpoint_mm_s() const override {
-    return scale_.to_wheel_mm_s(static_cast<double>(drive_.velocity_setpoint()) /
-                                units_.velocity_units_per_rev_s);
+  void update(MonoTime now, can::Bus& bus) override {
+    for (auto& d : drives_) d.update(now, bus);
   }
-  void set_measured(double travel_mm, double speed_mm_s) override {
-    const double rev = travel_mm / scale_.mm_per_motor_rev;
-    const double rev_s = speed_mm_s / scale_.mm_per_motor_rev;
-    drive_.set_measured(to_i32(rev * units_.position_units_per_rev),
-                        to_i32(rev_s * units_.velocity_units_per_rev_s));
+  double setpoint_mm_s(std::size_t i) const override {
+    return scale_[i].to_wheel_mm_s(static_cast<double>(drives_[i].velocity_setpoint()) /
+                                   units_.velocity_units_per_rev_s);
   }
-  bool is_setpoint(const can::CanFrame& f) const override {
-    return !f.extended && !f.rtr &&
-           f.id == can::cia402::kRpdo1Base + static_cast<std::uint32_t>(node_);
+  void set_measured(std::size_t i, double travel_mm, double speed_mm_s) override {
+    const double rev = travel_mm / scale_[i].mm_per_motor_rev;
+    const double rev_s = speed_mm_s / scale_[i].mm_per_motor_rev;
+    drives_[i].set_measured(to_i32(rev * units_.position_units_per_rev),
+                            to_i32(rev_s * units_.velocity_units_per_rev_s));
   }
-  bool armed() const override {
-    return drive_.power_state() == can::cia402::PowerState::operation_enabled;
+  const char* state(std::size_t i) const override {
+    const can::cia402::PowerState p = drives_[i].power_state();
+    if (drives_[i].watchdog_tripped() && p != can::cia402::PowerState::operation_enabled)
+      return "watchdog";
+    return can::cia402::to_string(p);
   }
-  const char* state() const override {
-    if (drive_.power_state() == can::cia402::PowerState::fault) return "watchdog";
-    return can::cia402::to_string(drive_.power_state());
-  }
-  int node() const override { return node_; }
+  std::uint32_t node(std::size_t i) const override { return static_cast<std::uint32_t>(node_[i]); }
 
  private:
   static std::int32_t to_i32(double v) {
@@ -128,14 +145,41 @@ class Cia402Wheel final : public SimWheel {
     if (!(r < 2147483647.0)) return INT32_MAX;
     return static_cast<std::int32_t>(r);
   }
-  can::cia402::SimulatedDrive drive_;
-  can::WheelScale scale_;
+  std::array<can::cia402::SimulatedDrive, 2> drives_;
+  std::array<can::WheelScale, 2> scale_;
   can::Cia402Config units_;
-  int node_;
+  std::array<int, 2> node_;
+};
+
+class MappedSim final : public SimDrives {
+ public:
+  MappedSim(const can::DriveConfig& c, double watchdog_s)
+      : drives_(c, watchdog_s),
+        node_{c.mapped.wheels[0].setpoint.id, c.mapped.wheels[1].setpoint.id} {}
+  unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus&) override {
+    return drives_.handle(f, now);
+  }
+  void update(MonoTime now, can::Bus& bus) override { drives_.update(now, bus); }
+  double setpoint_mm_s(std::size_t i) const override {
+    return drives_.setpoint_mm_s(static_cast<can::Wheel>(i));
+  }
+  void set_measured(std::size_t i, double travel_mm, double speed_mm_s) override {
+    drives_.set_measured(static_cast<can::Wheel>(i), travel_mm, speed_mm_s);
+  }
+  const char* state(std::size_t i) const override {
+    const auto w = static_cast<can::Wheel>(i);
+    if (drives_.commanded(w)) return "commanded";
+    return drives_.watchdog_tripped(w) ? "watchdog" : "waiting";
+  }
+  std::uint32_t node(std::size_t i) const override { return node_[i]; }
+
+ private:
+  can::mapped::SimulatedDrives drives_;
+  std::array<std::uint32_t, 2> node_;
 };
 
 struct Options {
-  std::string map, bus, drives, start, log, pty_link;
+  std::string map, bus, drives, start, log, pty_link, cia402_reaction = "quick-stop";
   double latency_s = 0.0, ticks_per_mm = 0.0, slip = 0.0, drop_rate = 0.0;
   double duration_s = 0.0, watchdog_s = 0.1, log_period_s = 0.01, step_s = 0.001;
   long long seed = 1;
@@ -213,8 +257,14 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
   const can::DriveConfig config =
       o.drives.empty() ? can::load_drive_config_string(kDefaultDrivesYaml, kDefaultDrivesName)
                        : can::load_drive_config_file(o.drives);
-  if (config.protocol == can::DriveProtocolKind::mapped) {
-    throw Error("nav-sim simulates odrive and cia402 drives, not protocol: mapped");
+  can::cia402::WatchdogReaction reaction = can::cia402::WatchdogReaction::quick_stop;
+  if (o.cia402_reaction == "fault") {
+    reaction = can::cia402::WatchdogReaction::fault;
+  } else if (o.cia402_reaction == "disable-voltage") {
+    reaction = can::cia402::WatchdogReaction::disable_voltage;
+  } else if (o.cia402_reaction != "quick-stop") {
+    throw Error("--cia402-watchdog-reaction must be quick-stop, disable-voltage or fault, got '" +
+                o.cia402_reaction + "'");
   }
   if (!(o.drop_rate >= 0.0 && o.drop_rate < 1.0)) throw Error("--drop-rate must be in [0, 1)");
   if (!(o.step_s > 0.0 && o.step_s <= 0.01)) throw Error("--step-s must be in (0, 0.01]");
@@ -244,19 +294,17 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
   }
   can::Bus& bus = lossy ? static_cast<can::Bus&>(*lossy) : *link;
 
-  std::array<std::unique_ptr<SimWheel>, 2> wheels;
-  for (std::size_t i = 0; i < 2; ++i) {
-    const can::WheelScale scale = config.scale(static_cast<can::Wheel>(i));
-    const int node = config.drives[i].node;
-    if (config.protocol == can::DriveProtocolKind::odrive) {
-      wheels[i] = std::make_unique<OdriveWheel>(
-          can::odrive::SimulatedAxisOptions{node, config.odrive.heartbeat_period_s,
-                                            config.odrive.encoder_period_s, o.watchdog_s},
-          scale);
-    } else {
-      wheels[i] = std::make_unique<Cia402Wheel>(
-          can::cia402::SimulatedDriveOptions{node, o.watchdog_s}, scale, config.cia402);
-    }
+  std::unique_ptr<SimDrives> drives;
+  switch (config.protocol) {
+    case can::DriveProtocolKind::odrive:
+      drives = std::make_unique<OdriveSim>(config, o.watchdog_s);
+      break;
+    case can::DriveProtocolKind::cia402:
+      drives = std::make_unique<Cia402Sim>(config, o.watchdog_s, reaction);
+      break;
+    case can::DriveProtocolKind::mapped:
+      drives = std::make_unique<MappedSim>(config, o.watchdog_s);
+      break;
   }
 
   sim::RobotModelParams mp;
@@ -278,12 +326,23 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
     log << run::log_header() << "\n";
   }
 
+  // "node 1" or, for mapped drives, "setpoint id 0x300".
+  std::array<std::string, 2> who;
+  for (std::size_t i = 0; i < 2; ++i) {
+    char text[48];
+    if (config.protocol == can::DriveProtocolKind::mapped) {
+      std::snprintf(text, sizeof text, "setpoint id %#x", drives->node(i));
+    } else {
+      std::snprintf(text, sizeof text, "node %u", drives->node(i));
+    }
+    who[i] = text;
+  }
   char line[512];
   const auto say = [&](const char* text) { out << "nav-sim: " << text << "\n" << std::flush; };
   const auto mono = [](MonoTime t) { return can::seconds(t.time_since_epoch()); };
-  std::snprintf(line, sizeof line, "%s drives (nodes %d, %d) on %s, watchdog %.3f s%s",
-                can::to_string(config.protocol), config.drives[0].node, config.drives[1].node,
-                o.bus.c_str(), o.watchdog_s,
+  std::snprintf(line, sizeof line, "%s drives (%s, %s) on %s, watchdog %.3f s%s",
+                can::to_string(config.protocol), who[0].c_str(), who[1].c_str(), o.bus.c_str(),
+                o.watchdog_s,
                 o.drop_rate > 0 ? (", dropping " + std::to_string(o.drop_rate)).c_str() : "");
   say(line);
   if (pty.master >= 0) {
@@ -297,7 +356,7 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
   const MonoTime t0 = MonoClock::now();
   MonoTime last = t0, next_log = t0;
   std::array<MonoTime, 2> last_setpoint{t0, t0};
-  std::array<const char*, 2> shown{wheels[0]->state(), wheels[1]->state()};
+  std::array<const char*, 2> shown{drives->state(0), drives->state(1)};
   std::array<double, 2> commanded{0.0, 0.0};
   can::RxBatch batch;
   const can::Duration step = can::from_seconds(o.step_s);
@@ -309,32 +368,34 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
     model.advance(can::seconds(now - last));
     last = now;
     for (std::size_t k = 0; k < batch.frame_count; ++k) {
+      const unsigned setpoints = drives->handle(batch.frames[k], now, bus);
       for (std::size_t i = 0; i < 2; ++i) {
-        if (wheels[i]->handle(batch.frames[k], now, bus) && wheels[i]->is_setpoint(batch.frames[k]))
-          last_setpoint[i] = now;
+        if ((setpoints & (1U << i)) != 0) last_setpoint[i] = now;
       }
     }
-    const std::array<double, 2> sp{wheels[0]->setpoint_mm_s(), wheels[1]->setpoint_mm_s()};
+    const std::array<double, 2> sp{drives->setpoint_mm_s(0), drives->setpoint_mm_s(1)};
     if (sp != commanded) {
       model.command(sp[0], sp[1]);
       commanded = sp;
     }
     for (std::size_t i = 0; i < 2; ++i) {
-      wheels[i]->set_measured(model.encoder_mm(static_cast<int>(i)),
-                              model.wheel_speed_mm_s(static_cast<int>(i)));
-      wheels[i]->update(now, bus);
-      const char* s = wheels[i]->state();
+      drives->set_measured(i, model.encoder_mm(static_cast<int>(i)),
+                           model.wheel_speed_mm_s(static_cast<int>(i)));
+    }
+    drives->update(now, bus);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const char* s = drives->state(i);
       if (std::strcmp(s, shown[i]) != 0) {
         const double t = can::seconds(now - t0);
         if (std::strcmp(s, "watchdog") == 0) {
           std::snprintf(line, sizeof line,
-                        "t %.3f s (monotonic %.6f): %s drive (node %d) watchdog: disarmed %.3f s "
+                        "t %.3f s (monotonic %.6f): %s drive (%s) watchdog: disarmed %.3f s "
                         "after its last setpoint",
-                        t, mono(now), kWheelName[i], wheels[i]->node(),
+                        t, mono(now), kWheelName[i], who[i].c_str(),
                         can::seconds(now - last_setpoint[i]));
         } else {
-          std::snprintf(line, sizeof line, "t %.3f s (monotonic %.6f): %s drive (node %d): %s", t,
-                        mono(now), kWheelName[i], wheels[i]->node(), s);
+          std::snprintf(line, sizeof line, "t %.3f s (monotonic %.6f): %s drive (%s): %s", t,
+                        mono(now), kWheelName[i], who[i].c_str(), s);
         }
         say(line);
         shown[i] = s;
@@ -345,8 +406,8 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
       std::snprintf(line, sizeof line,
                     "%.4f,%.3f,%.3f,%.6f,%.2f,%.2f,%.2f,%.2f,,,,,%s/%s,,nan,nan,\n", model.time_s(),
                     p.x_mm, p.y_mm, p.theta_rad, model.wheel_speed_mm_s(0),
-                    model.wheel_speed_mm_s(1), commanded[0], commanded[1], wheels[0]->state(),
-                    wheels[1]->state());
+                    model.wheel_speed_mm_s(1), commanded[0], commanded[1], drives->state(0),
+                    drives->state(1));
       log << line;
       next_log += can::from_seconds(o.log_period_s);
       if (next_log < now) next_log = now + can::from_seconds(o.log_period_s);
@@ -373,10 +434,20 @@ int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostr
                  const volatile std::sig_atomic_t* interrupt) {
   CLI::App app{
       "nav-sim: simulated wheel drives on a CAN bus, the robot model behind them, in real time.\n"
-      "The other end of nav-run --bus udp:|slcan: for tests and bench work: the drives speak "
-      "the configured protocol (ODrive CAN Simple or CiA 402: heartbeat, encoder estimates at "
-      "their rates, velocity setpoints, a command watchdog that disarms them when setpoints "
-      "stop). Runs until SIGINT/SIGTERM or --duration-s. Exit codes: 0 stopped, 2 bad input.",
+      "The other end of nav-run --bus udp:|slcan: for tests and bench work. The drives speak the "
+      "protocol of the drive configuration (--drives, the same file as nav-run's), with the "
+      "host's own frame codecs:\n"
+      "  odrive: ODrive CAN Simple axes: heartbeat and encoder estimates at their rates, "
+      "Set_Axis_State / Set_Controller_Mode / Set_Input_Vel / Clear_Errors; the watchdog sets "
+      "WATCHDOG_TIMER_EXPIRED and IDLE.\n"
+      "  cia402: CANopen profile velocity: boot-up, NMT, SDO server (expedited download and "
+      "upload, abort codes), controlword/statusword state machine, 0x60FF in RPDO1, statusword "
+      "and 0x6064/0x606C in TPDO1/TPDO2 on their event timers, heartbeat producer; the "
+      "watchdog sends EMCY 0x8250 and leaves operation enabled (--cia402-watchdog-reaction).\n"
+      "  mapped: the YAML signals: setpoints decoded, velocity/position/fault/heartbeat frames "
+      "encoded and sent at their period_s; the watchdog zeroes the wheel until the next "
+      "setpoint.\n"
+      "Runs until SIGINT/SIGTERM or --duration-s. Exit codes: 0 stopped, 2 bad input.",
       "nav-sim"};
   Options o;
   app.add_option("MAP", o.map, "bundle directory or map YAML (the robot's size and limits)")
@@ -404,6 +475,10 @@ int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.add_option("--seed", o.seed, "seed of the slip and the frame loss")->capture_default_str();
   app.add_option("--watchdog-s", o.watchdog_s,
                  "drive command watchdog: disarm after this long without a setpoint (0: off)")
+      ->capture_default_str();
+  app.add_option("--cia402-watchdog-reaction", o.cia402_reaction,
+                 "CiA 402 drives' reaction to lost RPDOs (object 0x6007): quick-stop, "
+                 "disable-voltage or fault")
       ->capture_default_str();
   app.add_option("--duration-s", o.duration_s, "stop after this long (0: run until a signal)");
   app.add_option("--step-s", o.step_s, "simulation and bus-poll step (s)")->capture_default_str();

@@ -69,22 +69,84 @@ constexpr std::uint32_t kHeartbeatBase = 0x700;
 constexpr std::uint32_t kEmcyBase = 0x080;
 constexpr std::int8_t kProfileVelocityMode = 3;
 
+/// The canonical statusword of a power state (remote bit 9 and voltage-enabled bit 4 set, as
+/// drives report them); decode_statusword(statusword_of(s)) == s for every state but unknown.
+std::uint16_t statusword_of(PowerState state);
+
+/// The PDO mapping entries (index << 16 | sub << 8 | bits) Cia402Drives writes, in order; the
+/// simulated drive accepts exactly these.
+constexpr std::array<std::uint32_t, 2> kRpdo1Mapping{0x60400010, 0x60FF0020};
+constexpr std::array<std::uint32_t, 1> kTpdo1Mapping{0x60410010};
+constexpr std::array<std::uint32_t, 2> kTpdo2Mapping{0x60640020, 0x606C0020};
+
+/// SDO abort codes (CiA 301) the simulated drive answers with.
+namespace abort_code {
+constexpr std::uint32_t bad_command = 0x05040001;  ///< command specifier unknown
+constexpr std::uint32_t unsupported_access = 0x06010000;
+constexpr std::uint32_t read_only = 0x06010002;        ///< write to a read-only object
+constexpr std::uint32_t no_object = 0x06020000;        ///< object not in the dictionary
+constexpr std::uint32_t cannot_map = 0x06040041;       ///< object cannot be mapped to the PDO
+constexpr std::uint32_t length_mismatch = 0x06070010;  ///< data type / length does not match
+constexpr std::uint32_t no_sub_index = 0x06090011;
+constexpr std::uint32_t value_range = 0x06090030;
+constexpr std::uint32_t device_state = 0x08000022;  ///< not in the present device state
+}  // namespace abort_code
+
+// Host → drive.
 CanFrame nmt(NmtCommand command, int node);
 /// Expedited download (write) of `size` (1, 2 or 4) bytes.
 CanFrame sdo_download(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
                       int size);
+/// Upload (read) request.
+CanFrame sdo_upload(int node, std::uint16_t index, std::uint8_t sub);
 CanFrame rpdo1(int node, std::uint16_t controlword, std::int32_t target_velocity);
-CanFrame heartbeat(int node, NmtState state);
 
-enum class SdoReplyKind : int { download_ok = 0, abort = 1, other = 2 };
+// Drive → host.
+CanFrame heartbeat(int node, NmtState state);
+CanFrame sdo_download_reply(int node, std::uint16_t index, std::uint8_t sub);
+/// Expedited upload reply with `size` (1, 2 or 4) bytes.
+CanFrame sdo_upload_reply(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                          int size);
+CanFrame sdo_abort(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t code);
+CanFrame tpdo1(int node, std::uint16_t statusword);
+CanFrame tpdo2(int node, std::int32_t position, std::int32_t velocity);
+/// Emergency: error code, error register (0x1001), no vendor bytes.
+CanFrame emcy(int node, std::uint16_t error_code, std::uint8_t error_register);
+
+enum class SdoReplyKind : int { download_ok = 0, abort = 1, other = 2, upload_ok = 3 };
 struct SdoReply {
   SdoReplyKind kind = SdoReplyKind::other;
   std::uint16_t index = 0;
   std::uint8_t sub = 0;
   std::uint32_t abort_code = 0;
+  std::uint32_t value = 0;  ///< upload_ok: the value (size bytes, little-endian)
+  int size = 0;             ///< upload_ok: 1..4, 0 when the reply does not say
 };
 /// Decodes a server→client SDO frame (0x580+n); false if it is not one of `node`.
 bool decode_sdo_reply(const CanFrame& frame, int node, SdoReply& out);
+
+// Drive side decoding of host frames. False for another node, another object or a short frame.
+/// NMT; `target` is the addressed node (0: all nodes).
+bool decode_nmt(const CanFrame& frame, NmtCommand& command, int& target);
+enum class SdoRequestKind : int { download = 0, upload = 1, other = 2 };
+struct SdoRequest {
+  SdoRequestKind kind = SdoRequestKind::other;
+  std::uint16_t index = 0;
+  std::uint8_t sub = 0;
+  std::uint32_t value = 0;  ///< download: the expedited data
+  int size = 0;             ///< download: 1..4 bytes, 0 when not indicated (then 4 are read)
+  bool expedited = false;   ///< download: false means a segmented transfer was asked for
+};
+/// A client→server SDO frame (0x600+n, 8 bytes).
+bool decode_sdo_request(const CanFrame& frame, int node, SdoRequest& out);
+bool decode_rpdo1(const CanFrame& frame, int node, std::uint16_t& controlword,
+                  std::int32_t& target_velocity);
+
+// Host side decoding of drive frames.
+bool decode_heartbeat(const CanFrame& frame, int node, NmtState& state);
+bool decode_tpdo1(const CanFrame& frame, int node, std::uint16_t& statusword);
+bool decode_tpdo2(const CanFrame& frame, int node, std::int32_t& position, std::int32_t& velocity);
+bool decode_emcy(const CanFrame& frame, int node, std::uint16_t& error_code);
 
 /// One expedited write of the set-up sequence.
 struct SdoWrite {
