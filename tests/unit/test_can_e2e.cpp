@@ -3,7 +3,8 @@
 // touches an obstacle or a table edge (exact predicates, independent of the controller's
 // collision code); 10 % frame loss; SIGKILL of nav-run (the drives' watchdog stops them);
 // nav-sim stopping (nav-run commands zero and exits 1); SIGINT (zero twice, then idle); the
-// recorded candump -L log read by can-utils' log2long and replayed with --bus log:.
+// recorded candump -L log read by can-utils' log2long and replayed with --bus log:; the same run
+// with CiA 402 and with mapped drives (--drives on both sides), and SIGKILL with CiA 402 drives.
 
 #include <fcntl.h>
 #include <signal.h>

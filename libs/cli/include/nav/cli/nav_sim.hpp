@@ -1,8 +1,8 @@
 #pragma once
 // nav-sim: the other end of nav-run's CAN bus for tests and bench work. Two simulated drives
-// (ODrive CAN Simple or CiA 402, per the drive configuration) answer on a real bus (cannelloni
-// UDP, or SLCAN on a tty / a pseudo-terminal it creates), with the robot model behind them in
-// real time; it can log the true pose in nav-run's trajectory CSV format.
+// (ODrive CAN Simple, CiA 402 or mapped, per the drive configuration) answer on a real bus
+// (cannelloni UDP, or SLCAN on a tty / a pseudo-terminal it creates), with the robot model behind
+// them in real time; it can log the true pose in nav-run's trajectory CSV format.
 
 #include <csignal>
 #include <iosfwd>
