@@ -3,11 +3,12 @@
 find_package(benchmark REQUIRED)
 
 # nav_benchmark(NAME SOURCES... DEPS ...): one benchmark program; it may use the seeded
-# generators in tests/support/.
+# generators in tests/support/. The machine description and the fixtures it shares with
+# nav-bench (collision queries, controller states, bundle loading) come from nav::bench.
 function(nav_benchmark name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} nav::bench benchmark::benchmark)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_options(${name} PRIVATE ${NAV_WARNINGS})
 endfunction()

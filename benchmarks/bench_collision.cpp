@@ -11,61 +11,33 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <map>
-#include <numbers>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "nav/bench/fixtures.hpp"
+#include "nav/bench/machine.hpp"
 #include "nav/collision/free_distance.hpp"
 #include "nav/collision/motion.hpp"
 #include "nav/collision/world.hpp"
-#include "nav/map/build.hpp"
-#include "nav/map/load.hpp"
 
 namespace {
 
-using nav::collision::Motion;
-
-struct Query {
-  Motion motion;
-  double max_progress = 0;
-};
+using nav::bench::CollisionQuery;
 
 struct Setup {
   nav::map::Bundle bundle;
   nav::collision::CollisionWorld world;
-  std::vector<Query> queries;
+  std::vector<CollisionQuery> queries;
 };
 
 const Setup& setup() {
   static const Setup s = [] {
     Setup out;
-    const std::string path = std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml";
-    out.bundle = nav::map::build_bundle(nav::map::load_map_file(path), path, "");
+    out.bundle = nav::bench::load_bundle_or_map(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
     out.world = nav::collision::make_collision_world(out.bundle, "default");
-    const auto& robot = out.bundle.map.robot;
-    std::mt19937_64 rng(4242);
-    std::uniform_real_distribution<double> x(0, out.bundle.map.table.width_mm),
-        y(0, out.bundle.map.table.height_mm), theta(-std::numbers::pi, std::numbers::pi),
-        wheel(-robot.max_wheel_speed_mm_s, robot.max_wheel_speed_mm_s);
-    while (out.queries.size() < 4096) {
-      const nav::geometry::Pose pose{x(rng), y(rng), theta(rng)};
-      if (nav::collision::footprint_touches(out.world, pose)) continue;
-      const double vl = wheel(rng), vr = wheel(rng);
-      Query q;
-      q.motion = nav::collision::motion_from_wheel_speeds(pose, vl, vr, robot.wheel_base_mm);
-      if (q.motion.kind == Motion::Kind::stationary) continue;
-      // Distance (or angle) covered in one cycle plus the braking distance at full deceleration.
-      const double rate = nav::collision::progress_per_s(vl, vr, robot.wheel_base_mm);
-      const double accel = q.motion.kind == Motion::Kind::turn_in_place
-                               ? 2 * robot.max_wheel_accel_mm_s2 / robot.wheel_base_mm
-                               : robot.max_wheel_accel_mm_s2;
-      q.max_progress = rate * robot.cycle_s + rate * rate / (2 * accel);
-      out.queries.push_back(q);
-    }
+    out.queries = nav::bench::random_collision_queries(out.world, out.bundle.map, 4096, 4242);
     return out;
   }();
   return s;
@@ -75,7 +47,7 @@ void three_step(benchmark::State& state) {
   const Setup& s = setup();
   std::size_t i = 0;
   for (auto _ : state) {
-    const Query& q = s.queries[i++ & 4095];
+    const CollisionQuery& q = s.queries[i++ & 4095];
     benchmark::DoNotOptimize(
         nav::collision::free_distance_along(s.world, q.motion, q.max_progress));
   }
@@ -87,7 +59,7 @@ void all_edges(benchmark::State& state) {
   options.prefilter = false;
   std::size_t i = 0;
   for (auto _ : state) {
-    const Query& q = s.queries[i++ & 4095];
+    const CollisionQuery& q = s.queries[i++ & 4095];
     benchmark::DoNotOptimize(
         nav::collision::free_distance_along(s.world, q.motion, q.max_progress, options));
   }
@@ -97,7 +69,7 @@ void footprint_31(benchmark::State& state) {
   const Setup& s = setup();
   std::size_t i = 0;
   for (auto _ : state) {
-    const Query& q = s.queries[i++ & 4095];
+    const CollisionQuery& q = s.queries[i++ & 4095];
     double free = q.max_progress;
     for (int k = 0; k <= 30; ++k) {
       const double p = q.max_progress * k / 30;
@@ -134,7 +106,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     // How often each outcome occurs in the query set (outside timing).
     const Setup& s = setup();
     int contact = 0;
-    for (const Query& q : s.queries) {
+    for (const CollisionQuery& q : s.queries) {
       const auto r = nav::collision::free_distance_along(s.world, q.motion, q.max_progress);
       contact += r.status == nav::collision::CollisionStatus::contact;
     }
@@ -154,6 +126,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  std::printf("%s\n", nav::bench::describe(nav::bench::current_machine()).c_str());
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   reporter.print_ratios();

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "nav/bench/machine.hpp"
 #include "nav/geometry/decompose.hpp"
 #include "random_polygons.hpp"
 
@@ -128,6 +129,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  std::printf("%s\n", nav::bench::describe(nav::bench::current_machine()).c_str());
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   reporter.print_ratios();

@@ -5,11 +5,10 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
-#include <fstream>
-#include <sstream>
+#include <cstdio>
 
-#include "nav/map/build.hpp"
-#include "nav/map/load.hpp"
+#include "nav/bench/fixtures.hpp"
+#include "nav/bench/machine.hpp"
 #include "nav/planning/planning.hpp"
 
 using namespace nav;
@@ -18,13 +17,8 @@ using geometry::Vec2;
 namespace {
 
 const map::Bundle& eurobot() {
-  static const map::Bundle bundle = [] {
-    const std::string path = std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml";
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    return map::build_bundle(map::load_map_file(path), path, bytes.str());
-  }();
+  static const map::Bundle bundle =
+      bench::load_bundle_or_map(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
   return bundle;
 }
 
@@ -143,4 +137,11 @@ BENCHMARK(BM_NavFunctionCorridor)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  std::printf("%s\n", nav::bench::describe(nav::bench::current_machine()).c_str());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

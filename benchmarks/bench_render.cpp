@@ -4,11 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include <fstream>
-#include <sstream>
-
-#include "nav/map/build.hpp"
-#include "nav/map/load.hpp"
+#include "nav/bench/fixtures.hpp"
 #include "nav/planning/artefacts.hpp"
 #include "nav/render/render.hpp"
 
@@ -16,11 +12,8 @@ namespace {
 
 const nav::map::Bundle& eurobot() {
   static const nav::map::Bundle bundle = [] {
-    const std::string path = std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml";
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    nav::map::Bundle b = nav::map::build_bundle(nav::map::load_map_file(path), path, bytes.str());
+    nav::map::Bundle b =
+        nav::bench::load_bundle_or_map(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
     nav::planning::add_planning_artefacts(b);  // tangent graphs and NF grids (nf, graph, path)
     return b;
   }();

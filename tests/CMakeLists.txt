@@ -15,7 +15,7 @@ endfunction()
 nav_test(test_polygon SOURCES unit/test_polygon.cpp DEPS nav::geometry nav::geometry_exact)
 nav_test(test_expansion SOURCES unit/test_expansion.cpp DEPS nav::geometry)
 nav_test(test_map_load SOURCES unit/test_map_load.cpp DEPS nav::map_offline)
-nav_test(test_cli_golden SOURCES cli/golden_test.cpp DEPS nav::cli yaml-cpp)
+nav_test(test_cli_golden SOURCES cli/golden_test.cpp DEPS nav::cli nav::cli_bench yaml-cpp)
 
 # The real binary, for the process exit codes the contract promises.
 add_test(NAME nav_map_binary_bad_input_exits_2
@@ -69,3 +69,28 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
   ${CMAKE_CURRENT_BINARY_DIR}/test_can_e2e_properties.cmake)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_can_e2e_properties.cmake
   "foreach(t \${test_can_e2e_TESTS})\n  set_tests_properties(\${t} PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)\nendforeach()\n")
+
+# nav-bench: the helpers (percentiles, the Dijkstra NF reference), then every subcommand on a
+# bundled map with two iterations: its --json document validated against docs/nav-bench.schema.json
+# (python3-jsonschema, a Debian package: a real JSON Schema implementation, not a hand-written
+# subset), the scaling CSV headers and PNGs, and the binary's exit code for bad usage.
+nav_test(test_bench SOURCES unit/test_bench.cpp DEPS nav::bench nav::planning)
+find_program(NAV_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(NAV_PYTHON3 python3)
+foreach(b collision samplers cycle graph nf decompose)
+  add_test(NAME nav_bench_${b}_json_validates
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/nav_bench_json.sh $<TARGET_FILE:nav-bench>
+            ${NAV_PYTHON3} ${b} maps/eurobot.yaml ${CMAKE_CURRENT_BINARY_DIR}/nav-bench-json
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
+# A bundle directory as input, too (what the robot computer has).
+add_test(NAME nav_bench_on_a_bundle_dir_json_validates
+  COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/nav-bench-bundle; rm -rf $d; mkdir -p $d; $<TARGET_FILE:nav-map> build maps/paper-fig5.yaml -o $d/bundle >/dev/null; sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/nav_bench_json.sh $<TARGET_FILE:nav-bench> ${NAV_PYTHON3} cycle $d/bundle $d"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME nav_bench_scaling_quick_writes_csv_and_png
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/nav_bench_scaling.sh $<TARGET_FILE:nav-bench>
+          ${CMAKE_CURRENT_BINARY_DIR}/nav-bench-scaling
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME nav_bench_binary_bad_usage_exits_2
+  COMMAND sh -c "rc=0; $<TARGET_FILE:nav-bench> collision maps/eurobot.yaml --iterations x 2>/dev/null || rc=$?; test $rc -eq 2 || exit 1; rc=0; $<TARGET_FILE:nav-bench> nosuch 2>/dev/null || rc=$?; test $rc -eq 2"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -29,3 +29,11 @@ target_include_directories(nav_cli_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gener
 install(FILES ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml
               ${PROJECT_SOURCE_DIR}/config/drives-cia402.yaml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tablenav/config)
+
+# nav::cli_bench: nav-bench's command line (timing figures, scaling sweeps).
+nav_library(cli_bench
+  SOURCES src/nav_bench.cpp src/nav_bench_main.cpp src/nav_bench_report.cpp
+          src/nav_bench_scaling.cpp
+  DEPS nav::core
+  PRIVATE_DEPS nav::bench nav::map nav::map_offline nav::planning nav::collision nav::dwa
+               nav::geometry nav::geometry_exact CLI11::CLI11 nlohmann_json::nlohmann_json)

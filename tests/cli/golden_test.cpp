@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "nav/cli/nav_bench.hpp"
 #include "nav/cli/nav_map.hpp"
 #include "nav/cli/nav_render.hpp"
 #include "test_support.hpp"
@@ -22,6 +23,7 @@ const std::map<std::string, Entry>& programs() {
   static const std::map<std::string, Entry> table = {
       {"nav-map", nav::cli::nav_map_main},
       {"nav-render", nav::cli::nav_render_main},
+      {"nav-bench", nav::cli::nav_bench_main},
   };
   return table;
 }
