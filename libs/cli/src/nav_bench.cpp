@@ -314,10 +314,17 @@ void nf(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostrea
       bench::measure("fast-marching", measure_options(o, err, {50, 2, 1, 4.0}), [&](std::int64_t) {
         keep(planning::compute_nav_function(mask, goal, options).values.data());
       }));
+  // The same march without the tangent-graph nodes as secondary sources: what seeding them costs.
+  const planning::NavFunctionOptions plain;
+  r.results.push_back(bench::measure(
+      "fast-marching-no-sources", measure_options(o, err, {50, 2, 1, 4.0}), [&](std::int64_t) {
+        keep(planning::compute_nav_function(mask, goal, plain).values.data());
+      }));
   r.results.push_back(bench::measure(
       "dijkstra-8", measure_options(o, err, {50, 2, 1, 4.0}),
       [&](std::int64_t) { keep(bench::dijkstra8_nav_function(mask, goal).data()); }));
   r.add_ratio("fast-marching", "dijkstra-8");
+  r.add_ratio("fast-marching-no-sources", "dijkstra-8");
   // Accuracy beside speed: how much longer the 8-connected distances are than the FMM's.
   const map::NavGrid fmm = planning::compute_nav_function(mask, goal, options);
   const std::vector<float> d8 = bench::dijkstra8_nav_function(mask, goal);
@@ -338,6 +345,7 @@ void nf(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostrea
               {"cells", cells},
               {"free_cells", free_cells},
               {"reached_cells", reached},
+              {"secondary_sources", static_cast<double>(known.size())},
               {"fast_marching_ns_per_cell", f->median_ns / cells},
               {"dijkstra8_mean_excess_pct", reached > 0 ? sum / reached : 0.0},
               {"dijkstra8_max_excess_pct", worst}};

@@ -31,8 +31,9 @@ constexpr Subcommand kSubcommands[] = {
      "free positions, without and with a moving 150 mm opponent inserted per query."},
     {"nf",
      "Navigation function of --goal at --resolution-mm over the whole table: the free mask, "
-     "fast marching (what nav-map build runs) and the reference Dijkstra on the 8-connected "
-     "grid; counts include how much longer the 8-connected distances are."},
+     "fast marching (what nav-map build runs: the tangent-graph nodes as secondary sources), the "
+     "same without the sources, and the reference Dijkstra on the 8-connected grid; counts "
+     "include how much longer the 8-connected distances are."},
     {"decompose",
      "Convex decomposition of every obstacle of the map: Keil-Snoeyink (what nav-map build "
      "runs) against the references CGAL optimal partition and Hertel-Mehlhorn; pieces and "

@@ -295,8 +295,11 @@ int run_scaling(const ScalingOptions& o, std::ostream& out, std::ostream& err) {
       nf.known = known;
       std::string csv =
           "resolution_mm,cells,free_cells,fast_marching_median_ns,fast_marching_p99_ns,"
+          "fast_marching_no_sources_median_ns,fast_marching_no_sources_p99_ns,"
           "dijkstra8_median_ns,dijkstra8_p99_ns,fast_marching_ns_per_cell\n";
+      const planning::NavFunctionOptions plain;
       bench::Series fmm{"fast marching (nav-map build)", {}, {}},
+          plain_fmm{"fast marching without the graph nodes as sources", {}, {}},
           d8{"Dijkstra, 8-connected grid (reference)", {}, {}};
       for (double h : resolutions) {
         const auto mask =
@@ -308,14 +311,21 @@ int run_scaling(const ScalingOptions& o, std::ostream& out, std::ostream& err) {
             "fast marching " + num(h) + " mm", sw.options(1, 3.0, 1), [&](std::int64_t) {
               keep(planning::compute_nav_function(mask, goal, nf).values.data());
             });
+        const auto p =
+            bench::measure("fast marching, no sources " + num(h) + " mm", sw.options(1, 3.0, 1),
+                           [&](std::int64_t) {
+                             keep(planning::compute_nav_function(mask, goal, plain).values.data());
+                           });
         const auto b = bench::measure(
             "dijkstra-8 " + num(h) + " mm", sw.options(1, 3.0, 1),
             [&](std::int64_t) { keep(bench::dijkstra8_nav_function(mask, goal).data()); });
         csv += num(h) + "," + num(cells) + "," + num(free_cells) + "," + num(a.median_ns) + "," +
-               num(a.p99_ns) + "," + num(b.median_ns) + "," + num(b.p99_ns) + "," +
-               num(a.median_ns / cells) + "\n";
+               num(a.p99_ns) + "," + num(p.median_ns) + "," + num(p.p99_ns) + "," +
+               num(b.median_ns) + "," + num(b.p99_ns) + "," + num(a.median_ns / cells) + "\n";
         fmm.x.push_back(cells);
         fmm.y.push_back(a.median_ns);
+        plain_fmm.x.push_back(cells);
+        plain_fmm.y.push_back(p.median_ns);
         d8.x.push_back(cells);
         d8.y.push_back(b.median_ns);
         sw.note("NF " + num(h) + " mm done");
@@ -324,7 +334,7 @@ int run_scaling(const ScalingOptions& o, std::ostream& out, std::ostream& err) {
                        "grid cells (count; cell size 50 ... 2 mm)",
                        "median CPU time per NF",
                        true,
-                       {fmm, d8},
+                       {fmm, plain_fmm, d8},
                        {}};
       write_outputs(o, "scaling-nf-resolution", csv, plot, out);
     }
