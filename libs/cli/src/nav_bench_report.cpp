@@ -56,7 +56,7 @@ std::string to_text(const Report& r) {
   if (!r.ratios.empty()) {
     o << "\nratios (median of the reference / median; > 1: faster than the reference)\n";
     for (const Ratio& x : r.ratios) {
-      std::snprintf(line, sizeof line, "  %-22s vs %-18s %8.2fx\n", x.name.c_str(),
+      std::snprintf(line, sizeof line, "  %-24s vs %-18s %8.2fx\n", x.name.c_str(),
                     x.reference.c_str(), x.speedup);
       o << line;
     }
