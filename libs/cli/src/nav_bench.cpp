@@ -27,12 +27,6 @@ namespace nav::cli {
 
 namespace bench_detail {
 
-// Keeps a result alive without a store the optimizer could drop (Google Benchmark's trick).
-template <class T>
-inline void keep(const T& value) {
-  asm volatile("" : : "r,m"(value) : "memory");
-}
-
 struct Plan {
   int iterations, warmup, batch;
   double max_seconds;
@@ -71,14 +65,15 @@ void collision(const BenchOptions& o, const map::Bundle& bundle, Report& r, std:
   r.results.push_back(
       bench::measure("three-step", measure_options(o, err, plan), [&](std::int64_t k) {
         const auto& q = queries[static_cast<std::size_t>(k) % kQueries];
-        keep(collision::free_distance_along(world, q.motion, q.max_progress));
+        bench::do_not_optimize(collision::free_distance_along(world, q.motion, q.max_progress));
       }));
   collision::QueryOptions all_edges;
   all_edges.prefilter = false;
   r.results.push_back(
       bench::measure("all-edges", measure_options(o, err, plan), [&](std::int64_t k) {
         const auto& q = queries[static_cast<std::size_t>(k) % kQueries];
-        keep(collision::free_distance_along(world, q.motion, q.max_progress, all_edges));
+        bench::do_not_optimize(
+            collision::free_distance_along(world, q.motion, q.max_progress, all_edges));
       }));
   r.results.push_back(bench::measure(
       "footprint-31-poses", measure_options(o, err, {plan.iterations, 10, 16, 3.0}),
@@ -92,7 +87,7 @@ void collision(const BenchOptions& o, const map::Bundle& bundle, Report& r, std:
             break;
           }
         }
-        keep(free);
+        bench::do_not_optimize(free);
       }));
   r.add_ratio("three-step", "all-edges");
   r.add_ratio("three-step", "footprint-31-poses");
@@ -137,8 +132,8 @@ void samplers(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::
         bench::measure(name, measure_options(o, err, {2000, 20, 1, 3.0}), [&](std::int64_t k) {
           const auto& in = inputs[static_cast<std::size_t>(k) % inputs.size()];
           set.clear();
-          keep(dwa::sample_window(context_of(in, static_cast<std::uint64_t>(k)), config, budget,
-                                  set));
+          bench::do_not_optimize(dwa::sample_window(context_of(in, static_cast<std::uint64_t>(k)),
+                                                    config, budget, set));
         }));
     double examined = 0, checks = 0, admissible = 0;
     for (std::size_t k = 0; k < inputs.size(); ++k) {
@@ -221,7 +216,8 @@ void cycle(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
     const std::string name = std::string("cycle-") + dwa::to_string(ranking);
     r.results.push_back(
         bench::measure(name, measure_options(o, err, {2000, 20, 1, 4.0}), [&](std::int64_t k) {
-          keep(controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
+          bench::do_not_optimize(
+              controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
         }));
     double samples = 0, checks = 0, admissible = 0;
     for (const auto& in : inputs) {
@@ -247,8 +243,9 @@ void graph(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
   const map::ShapeGeometry& shape = shape_of(bundle, o.shape);
   const auto polygons = planning::circumscribed_polygons(shape);
   r.results.push_back(bench::measure(
-      "tangent-graph-build", measure_options(o, err, {200, 3, 1, 3.0}),
-      [&](std::int64_t) { keep(planning::build_tangent_graph(polygons).node_count()); }));
+      "tangent-graph-build", measure_options(o, err, {200, 3, 1, 3.0}), [&](std::int64_t) {
+        bench::do_not_optimize(planning::build_tangent_graph(polygons).node_count());
+      }));
   const planning::TangentGraph g = planning::build_tangent_graph(polygons);
   planning::PathPlanner planner(g, shape.radius_mm);
   // Start/goal pairs from seeded free positions across the table.
@@ -260,7 +257,7 @@ void graph(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
   r.results.push_back(bench::measure("path-query", measure_options(o, err, {2000, 20, 1, 3.0}),
                                      [&](std::int64_t k) {
                                        const auto [s, t] = pair(k);
-                                       keep(planner.plan(s, t).length_mm);
+                                       bench::do_not_optimize(planner.plan(s, t).length_mm);
                                      }));
   // The opponent moves every cycle: inserting it is part of each query.
   const double w = bundle.map.table.width_mm, h = bundle.map.table.height_mm;
@@ -271,7 +268,7 @@ void graph(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
         const planning::MovingObstacle opponent{opponent_at[k % 4], 150.0, {}};
         planner.set_moving_obstacles({&opponent, 1});
         const auto [s, t] = pair(k);
-        keep(planner.plan(s, t).length_mm);
+        bench::do_not_optimize(planner.plan(s, t).length_mm);
       }));
   planner.clear_moving_obstacles();
   int found = 0;
@@ -297,7 +294,7 @@ void nf(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostrea
   const double tw = bundle.map.table.width_mm, th = bundle.map.table.height_mm;
   r.results.push_back(
       bench::measure("free-mask", measure_options(o, err, {50, 2, 1, 3.0}), [&](std::int64_t) {
-        keep(
+        bench::do_not_optimize(
             planning::make_free_mask(tw, th, pieces, shape.radius_mm, o.resolution_mm).free.data());
       }));
   const auto mask = planning::make_free_mask(tw, th, pieces, shape.radius_mm, o.resolution_mm);
@@ -312,17 +309,18 @@ void nf(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostrea
   options.known = known;
   r.results.push_back(
       bench::measure("fast-marching", measure_options(o, err, {50, 2, 1, 4.0}), [&](std::int64_t) {
-        keep(planning::compute_nav_function(mask, goal, options).values.data());
+        bench::do_not_optimize(planning::compute_nav_function(mask, goal, options).values.data());
       }));
   // The same march without the tangent-graph nodes as secondary sources: what seeding them costs.
   const planning::NavFunctionOptions plain;
   r.results.push_back(bench::measure(
       "fast-marching-no-sources", measure_options(o, err, {50, 2, 1, 4.0}), [&](std::int64_t) {
-        keep(planning::compute_nav_function(mask, goal, plain).values.data());
+        bench::do_not_optimize(planning::compute_nav_function(mask, goal, plain).values.data());
       }));
-  r.results.push_back(bench::measure(
-      "dijkstra-8", measure_options(o, err, {50, 2, 1, 4.0}),
-      [&](std::int64_t) { keep(bench::dijkstra8_nav_function(mask, goal).data()); }));
+  r.results.push_back(
+      bench::measure("dijkstra-8", measure_options(o, err, {50, 2, 1, 4.0}), [&](std::int64_t) {
+        bench::do_not_optimize(bench::dijkstra8_nav_function(mask, goal).data());
+      }));
   r.add_ratio("fast-marching", "dijkstra-8");
   r.add_ratio("fast-marching-no-sources", "dijkstra-8");
   // Accuracy beside speed: how much longer the 8-connected distances are than the FMM's.
@@ -371,7 +369,7 @@ void decompose(const BenchOptions& o, const map::Bundle& bundle, Report& r, std:
     r.results.push_back(
         bench::measure(name, measure_options(o, err, {500, 5, 1, 3.0}), [&](std::int64_t) {
           for (const geometry::Polygon* p : polygons) {
-            keep(geometry::decompose_convex(*p, method).size());
+            bench::do_not_optimize(geometry::decompose_convex(*p, method).size());
           }
         }));
     double pieces = 0, invalid = 0;

@@ -24,11 +24,6 @@
 namespace nav::cli {
 namespace {
 
-template <class T>
-inline void keep(const T& value) {
-  asm volatile("" : : "r,m"(value) : "memory");
-}
-
 // A Eurobot-sized robot (maps/eurobot.yaml) for generated tables.
 map::Robot builtin_robot() {
   map::Robot r;
@@ -84,19 +79,19 @@ CollisionCosts collision_costs(const Sweeper& sw, const map::Bundle& bundle) {
   c.queries = queries.size();
   c.three_step = bench::measure("three-step", sw.options(64, 1.5), [&](std::int64_t k) {
     const auto& q = queries[static_cast<std::size_t>(k) % nq];
-    keep(collision::free_distance_along(world, q.motion, q.max_progress));
+    bench::do_not_optimize(collision::free_distance_along(world, q.motion, q.max_progress));
   });
   collision::QueryOptions all;
   all.prefilter = false;
   c.all_edges = bench::measure("all-edges", sw.options(16, 1.5), [&](std::int64_t k) {
     const auto& q = queries[static_cast<std::size_t>(k) % nq];
-    keep(collision::free_distance_along(world, q.motion, q.max_progress, all));
+    bench::do_not_optimize(collision::free_distance_along(world, q.motion, q.max_progress, all));
   });
   const auto inputs = bench::random_cycle_inputs(bundle, "default", sw.o.quick ? 16 : 256, 7);
   dwa::Controller controller(world, bench::robot_limits(bundle.map.robot),
                              bench::sampling_params(dwa::SamplerKind::radial, 21));
   c.cycle = bench::measure("cycle", sw.options(1, 1.5), [&](std::int64_t k) {
-    keep(controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
+    bench::do_not_optimize(controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
   });
   return c;
 }
@@ -243,7 +238,8 @@ int run_scaling(const ScalingOptions& o, std::ostream& out, std::ostream& err) {
           const bench::Summary t = bench::measure(
               std::string(dwa::to_string(kind)) + " N=" + std::to_string(n), sw.options(1, 1.5),
               [&](std::int64_t k) {
-                keep(controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
+                bench::do_not_optimize(
+                    controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
               });
           double samples = 0, checks = 0, admissible = 0;
           for (const auto& in : inputs) {
@@ -309,16 +305,18 @@ int run_scaling(const ScalingOptions& o, std::ostream& out, std::ostream& err) {
         for (auto f : mask.free) free_cells += f;
         const auto a = bench::measure(
             "fast marching " + num(h) + " mm", sw.options(1, 3.0, 1), [&](std::int64_t) {
-              keep(planning::compute_nav_function(mask, goal, nf).values.data());
+              bench::do_not_optimize(planning::compute_nav_function(mask, goal, nf).values.data());
             });
         const auto p =
             bench::measure("fast marching, no sources " + num(h) + " mm", sw.options(1, 3.0, 1),
                            [&](std::int64_t) {
-                             keep(planning::compute_nav_function(mask, goal, plain).values.data());
+                             bench::do_not_optimize(
+                                 planning::compute_nav_function(mask, goal, plain).values.data());
                            });
         const auto b = bench::measure(
-            "dijkstra-8 " + num(h) + " mm", sw.options(1, 3.0, 1),
-            [&](std::int64_t) { keep(bench::dijkstra8_nav_function(mask, goal).data()); });
+            "dijkstra-8 " + num(h) + " mm", sw.options(1, 3.0, 1), [&](std::int64_t) {
+              bench::do_not_optimize(bench::dijkstra8_nav_function(mask, goal).data());
+            });
         csv += num(h) + "," + num(cells) + "," + num(free_cells) + "," + num(a.median_ns) + "," +
                num(a.p99_ns) + "," + num(p.median_ns) + "," + num(p.p99_ns) + "," +
                num(b.median_ns) + "," + num(b.p99_ns) + "," + num(a.median_ns / cells) + "\n";

@@ -13,6 +13,13 @@
 
 namespace nav::bench {
 
+/// Keeps a result alive without a store the optimizer could drop (Google Benchmark's trick):
+/// the measured call cannot be optimized away.
+template <class T>
+inline void do_not_optimize(const T& value) {
+  asm volatile("" : : "r,m"(value) : "memory");
+}
+
 /// CPU time of the calling thread, ns (CLOCK_THREAD_CPUTIME_ID).
 double thread_cpu_ns();
 
