@@ -74,7 +74,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_can_e2e_properties.cmake
 # bundled map with two iterations: its --json document validated against docs/nav-bench.schema.json
 # (python3-jsonschema, a Debian package: a real JSON Schema implementation, not a hand-written
 # subset), the scaling CSV headers and PNGs, and the binary's exit code for bad usage.
-nav_test(test_bench SOURCES unit/test_bench.cpp DEPS nav::bench nav::planning)
+nav_test(test_bench SOURCES unit/test_bench.cpp DEPS nav::bench nav::planning PkgConfig::CAIRO)
 find_program(NAV_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(NAV_PYTHON3 python3)
 foreach(b collision samplers cycle graph nf decompose)

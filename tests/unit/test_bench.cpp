@@ -1,17 +1,23 @@
 // nav::bench: percentiles, the measurement loop, the 8-connected Dijkstra NF reference against
 // straight-line distances on an empty table, and the seeded fixtures.
 
+#include <cairo.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <random>
+#include <sstream>
 
 #include "nav/bench/fixtures.hpp"
 #include "nav/bench/measure.hpp"
 #include "nav/bench/nf_reference.hpp"
+#include "nav/bench/plot.hpp"
 #include "nav/collision/free_distance.hpp"
+#include "nav/core/error.hpp"
 #include "nav/geometry/expansion.hpp"
 
 namespace {
@@ -161,6 +167,67 @@ TEST(Fixtures, RegularRobotHasItsCircumradius) {
   ASSERT_EQ(p.size(), 7u);
   for (auto v : p) EXPECT_NEAR(std::hypot(v.x, v.y), 150, 1e-9);
   EXPECT_GT(nav::geometry::area(p), 0.0);
+}
+
+TEST(ProgressBar, DrawsPercentOnceEachAndClearsItsLine) {
+  std::ostringstream out;
+  {
+    nav::bench::ProgressBar bar(&out, "grid", true);
+    bar.update(0.5);
+    bar.update(0.501);  // same percent: nothing new
+    bar.update(1.0);
+  }
+  const std::string s = out.str();
+  EXPECT_NE(s.find("\r  grid [###############...............] 50%"), std::string::npos) << s;
+  EXPECT_NE(s.find("] 100%"), std::string::npos);
+  EXPECT_EQ(s.find("50%"), s.rfind("50%"));
+  EXPECT_EQ(s.back(), '\r');  // cleared, the cursor back at the start of the line
+  std::ostringstream quiet;
+  nav::bench::ProgressBar off(&quiet, "grid", false);
+  off.update(0.5);
+  off.finish();
+  EXPECT_TRUE(quiet.str().empty());
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("nav-test-bench-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Plot, WritesAPngOfTheStatedSizeAndNoTemporaryFile) {
+  const auto dir = scratch("plot");
+  nav::bench::Plot plot{
+      "t", "size (count)", "time", true, {{"a", {1, 10, 100}, {50, 500, 5e6}}}, {{"20 ms", 2e7}}};
+  const std::string path = (dir / "p.png").string();
+  nav::bench::write_plot_png(plot, path);
+  cairo_surface_t* s = cairo_image_surface_create_from_png(path.c_str());
+  ASSERT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+  EXPECT_EQ(cairo_image_surface_get_width(s), 900);
+  EXPECT_EQ(cairo_image_surface_get_height(s), 600);
+  cairo_surface_destroy(s);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Plot, NoPlottablePointIsAnError) {
+  nav::bench::Plot plot{"t", "x", "y", false, {{"a", {0, -1}, {1, 2}}}, {}};
+  EXPECT_THROW(nav::bench::write_plot_png(plot, "/nonexistent/never.png"), nav::Error);
+}
+
+TEST(WriteFileAtomically, ReplacesWholeOrLeavesNothing) {
+  const auto dir = scratch("atomic");
+  const std::string path = (dir / "a.csv").string();
+  nav::bench::write_file_atomically(path, "x,y\n1,2\n");
+  nav::bench::write_file_atomically(path, "x,y\n3,4\n");
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), "x,y\n3,4\n");
+  EXPECT_THROW(nav::bench::write_file_atomically((dir / "no" / "b.csv").string(), "x"), nav::Error);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

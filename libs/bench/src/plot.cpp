@@ -13,6 +13,15 @@
 
 #include "nav/core/error.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Fontconfig (through Cairo's text) keeps its caches until the process ends, by design;
+// LeakSanitizer would report them in every sanitizer-build program that plots. Weak, so that a
+// program linking nav::render too (which defines the same suppression) keeps one definition.
+extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
+  return "leak:libfontconfig.so\n";
+}
+#endif
+
 namespace nav::bench {
 namespace {
 
