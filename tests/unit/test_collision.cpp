@@ -395,6 +395,22 @@ void check_case(const Scene& sc, const Motion& m, double max_progress, Stats& st
     fail("steps 1-2 change the answer: all edges give " + std::string(to_string(r_all.status)) +
          " " + std::to_string(r_all.progress));
   }
+  // The fast filters (step 2's boxes, step 3's radius bands, chord points from one sine-cosine
+  // pair) drop only what the plain version drops too: exactly the same answer.
+  nav::collision::QueryOptions plain;
+  plain.fast_filters = false;
+  const CollisionResult r_plain = free_distance_along(sc.world, m, max_progress, plain);
+  if (r_plain.status != r.status || r_plain.progress != r.progress ||
+      r_plain.start_overlap != r.start_overlap || r_plain.contact.kind != r.contact.kind ||
+      r_plain.contact.world_piece != r.contact.world_piece ||
+      r_plain.contact.obstacle_edge != r.contact.obstacle_edge ||
+      r_plain.contact.obstacle_vertex != r.contact.obstacle_vertex ||
+      r_plain.contact.robot_vertex != r.contact.robot_vertex ||
+      r_plain.contact.robot_edge != r.contact.robot_edge) {
+    fail("the fast filters change the answer: plain gives " +
+         std::string(to_string(r_plain.status)) + " " + std::to_string(r_plain.progress) + " " +
+         to_string(r_plain.contact.kind));
+  }
   const double d0 = start_depth(sc.ref, sc.world, m.start);
   if (r.start_overlap) {
     ++st.overlaps;
@@ -831,6 +847,51 @@ TEST(CollisionNamed, PoseAfterFollowsTheWheels) {
   EXPECT_NEAR(p.theta_rad, q.theta_rad, 1e-9);
 }
 
+// The cheap sine-cosine pair (fdlibm's kernels on [-pi/4, pi/4], libm beyond) against libm.
+TEST(CollisionMotion, SinCosAgreesWithLibm) {
+  Rng rng(5);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = i % 4 == 0   ? uniform(rng, -10, 10)
+                     : i % 4 == 1 ? uniform(rng, -1e-6, 1e-6)
+                                  : uniform(rng, -kPi / 4, kPi / 4);
+    double s = 0, c = 0;
+    nav::collision::sin_cos(x, s, c);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+  }
+  EXPECT_LE(worst, 2.3e-16);  // within two ulp of values up to 1
+  double s = 0, c = 0;
+  nav::collision::sin_cos(0.0, s, c);
+  EXPECT_EQ(s, 0.0);
+  EXPECT_EQ(c, 1.0);
+  nav::collision::sin_cos(std::nan(""), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+}
+
+// pose_after from the start heading's (cos, sin) against the plain closed form, on the motions
+// of the random collision cases and on the controller's (wheel speeds, up to 5 m of progress).
+TEST(CollisionMotion, PoseAfterFromTheStartHeadingMatchesTheClosedForm) {
+  Rng rng(11);
+  double worst_mm = 0, worst_rad = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const Pose start{uniform(rng, -100, 3100), uniform(rng, -100, 2100), uniform(rng, -7, 7)};
+    double progress = 0;
+    Motion m = random_motion(rng, start, 260, &progress);
+    if (i % 2 == 0) {
+      m = nav::collision::motion_from_wheel_speeds(start, uniform(rng, -800, 800),
+                                                   uniform(rng, -800, 800), 260);
+      progress = uniform(rng, 0, i % 3 == 0 ? 5000 : 300);
+    }
+    const Pose a = nav::collision::pose_after(m, progress);
+    const Pose b = nav::collision::pose_after(
+        m, progress, {std::cos(start.theta_rad), std::sin(start.theta_rad)});
+    worst_mm = std::max({worst_mm, std::abs(a.x_mm - b.x_mm), std::abs(a.y_mm - b.y_mm)});
+    worst_rad = std::max(worst_rad, std::abs(a.theta_rad - b.theta_rad));
+  }
+  EXPECT_LE(worst_mm, 1e-9);
+  EXPECT_EQ(worst_rad, 0.0);  // the heading is the same sum
+}
+
 TEST(CollisionBundle, EurobotWorldFromBundle) {
   const auto& b = bundle_for("eurobot.yaml");
   const auto w = nav::collision::make_collision_world(b, "default");
@@ -901,6 +962,29 @@ TEST(DwaCommands, AreAdmissibleByTheDenseReference) {
     field.goal = in.target;
     in.field = &field;
     const nav::dwa::CycleResult r = c.cycle(in);
+    // The plain reference arithmetic examines the same samples with the same checks and ranks
+    // them the same to within rounding (a different choice only between tied scores).
+    nav::dwa::ControllerParams plain_params = params;
+    plain_params.fast_paths = false;
+    nav::dwa::Controller plain(w, limits, plain_params);
+    const nav::dwa::CycleResult rp = plain.cycle(in);
+    ASSERT_EQ(c.samples().size(), plain.samples().size()) << "cycle " << i;
+    EXPECT_EQ(r.status, rp.status) << "cycle " << i;
+    EXPECT_EQ(r.stats.checks, rp.stats.checks) << "cycle " << i;
+    for (std::size_t k = 0; k < c.samples().size(); ++k) {
+      const nav::dwa::Sample &f = c.samples()[k], &p = plain.samples()[k];
+      const bool same_score =
+          std::isinf(f.score) ? f.score == p.score : std::abs(f.score - p.score) <= 1e-9;
+      ASSERT_TRUE(f.speeds == p.speeds && f.admissible == p.admissible &&
+                  f.free_progress == p.free_progress && same_score)
+          << "cycle " << i << " sample " << k << ": score " << f.score << " vs " << p.score;
+    }
+    if (r.chosen != rp.chosen) {
+      ASSERT_TRUE(r.chosen >= 0 && rp.chosen >= 0) << "cycle " << i;
+      EXPECT_NEAR(c.samples()[static_cast<std::size_t>(r.chosen)].score,
+                  c.samples()[static_cast<std::size_t>(rp.chosen)].score, 1e-9)
+          << "cycle " << i;
+    }
     const nav::dwa::WheelSpeeds v = r.command;
     if (r.chosen < 0) continue;  // braking: no admissible sample was claimed
     const Motion m = nav::collision::motion_from_wheel_speeds(pose, v.left_mm_s, v.right_mm_s,

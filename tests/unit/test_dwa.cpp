@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "nav/collision/motion.hpp"
 #include "nav/dwa/controller.hpp"
@@ -371,6 +373,74 @@ TEST(Controller, DwaSteersToAGoalInFreeSpace) {
     EXPECT_LT(best, 20.0) << to_string(k);
     EXPECT_EQ(turning, 0) << "heading error 0.46 rad is below the turn-first threshold";
   }
+}
+
+// ControllerParams::fast_paths against the plain reference arithmetic on 1,000 seeded cycles of
+// the Eurobot table (both rankings, every sampler, up to 2,500 samples, an opponent now and
+// then): the same samples with the same collision answers, scores within 1e-9, and a different
+// choice only between tied scores.
+TEST(Controller, FastPathsRankLikeThePlainArithmetic) {
+  std::mt19937_64 rng(4242);
+  const RobotLimits limits = eurobot_limits();
+  int differing_choices = 0, compared = 0;
+  for (int i = 0; i < 1000; ++i) {
+    ControllerParams params;
+    params.ranking = i % 2 == 0 ? Ranking::dwa : Ranking::gdwa_rhc;
+    params.sampler.kind = static_cast<SamplerKind>((i / 2) % 4);
+    const bool radial = params.sampler.kind == SamplerKind::radial ||
+                        params.sampler.kind == SamplerKind::stochastic_radial;
+    params.sampler.resolution = radial && i % 3 == 0 ? 43 : 15;
+    params.sampler.seed = static_cast<std::uint64_t>(i);
+    params.no_reverse = i % 5 == 0;
+    if (i % 10 != 0) params.turn_first_threshold_rad = 1e9;  // mostly the whole window
+    CycleInput in;
+    in.pose = random_free_pose(rng, eurobot());
+    in.measured = random_speeds(rng, limits.wheels.max_speed_mm_s);
+    in.target = {in.pose.x_mm + std::uniform_real_distribution<double>(-800, 800)(rng),
+                 in.pose.y_mm + std::uniform_real_distribution<double>(-800, 800)(rng)};
+    in.stop_at_target = i % 3 == 1;
+    const DistanceToGoal field(in.target);
+    in.field = &field;
+    // An opponent (a square 300 mm across) somewhere near, every fourth cycle.
+    const Vec2 o =
+        in.pose.position() + Vec2{std::uniform_real_distribution<double>(-600, 600)(rng),
+                                  std::uniform_real_distribution<double>(-600, 600)(rng)};
+    const std::vector<Vec2> opponent{o + Vec2{-150, -150}, o + Vec2{150, -150}, o + Vec2{150, 150},
+                                     o + Vec2{-150, 150}};
+    const collision::MovingObstacle moving[] = {{opponent}};
+    if (i % 4 == 3) in.moving = moving;
+    Controller fast(eurobot_world(), limits, params);
+    params.fast_paths = false;
+    Controller plain(eurobot_world(), limits, params);
+    const CycleResult a = fast.cycle(in), b = plain.cycle(in);
+    ASSERT_EQ(fast.samples().size(), plain.samples().size()) << "cycle " << i;
+    EXPECT_EQ(a.status, b.status) << "cycle " << i;
+    EXPECT_EQ(a.stats.checks, b.stats.checks) << "cycle " << i;
+    EXPECT_EQ(a.stats.admissible, b.stats.admissible) << "cycle " << i;
+    for (std::size_t k = 0; k < fast.samples().size(); ++k) {
+      const Sample &f = fast.samples()[k], &p = plain.samples()[k];
+      ASSERT_TRUE(f.speeds == p.speeds && f.admissible == p.admissible &&
+                  f.free_progress == p.free_progress)
+          << "cycle " << i << " sample " << k;
+      if (std::isinf(f.score) || std::isinf(p.score)) {
+        ASSERT_EQ(f.score, p.score) << "cycle " << i << " sample " << k;
+      } else {
+        ASSERT_NEAR(f.score, p.score, 1e-9) << "cycle " << i << " sample " << k;
+      }
+    }
+    compared += !fast.samples().empty();
+    if (a.chosen != b.chosen) {
+      ++differing_choices;
+      ASSERT_TRUE(a.chosen >= 0 && b.chosen >= 0) << "cycle " << i;
+      EXPECT_NEAR(fast.samples()[static_cast<std::size_t>(a.chosen)].score,
+                  fast.samples()[static_cast<std::size_t>(b.chosen)].score, 1e-9)
+          << "cycle " << i;
+    }
+  }
+  EXPECT_GT(compared, 800);
+  std::printf("fast vs plain: %d cycles compared, %d choices differ (ties)\n", compared,
+              differing_choices);
+  EXPECT_LE(differing_choices, 10);  // ties only
 }
 
 TEST(Controller, GdwaPicksTheLowestNfOfTheAdmissibleSamples) {

@@ -31,6 +31,9 @@ constexpr double kParamTol = 1e-12;
 constexpr double kRateTol = 1e-12;
 /// Steps 1 and 2 only drop what is clearly out of reach by this much (rounding of the path).
 constexpr double kFilterMarginMm = 1e-6;
+/// Step 3's radius bands (fast rotations) are widened by this plus 1e-12 of the radius: a pair
+/// they drop misses by far more than the rounding of the exact test (and than kTouchMm).
+constexpr double kBandMarginMm = 1e-6;
 
 /// A convex counter-clockwise polygon as the query sees it: a piece of the world or a moving
 /// obstacle (normals computed when needed).
@@ -72,14 +75,23 @@ struct Query {
   VecBuffer<max_robot_vertices> rv;    // robot vertices, world, at the start
   VecBuffer<max_robot_vertices> rrel;  // rv - C
   VecBuffer<max_robot_vertices> rn;    // outward unit normals of robot edges, world
-  Box robot_box;                       // of rv
+  // Fast rotations: every point of the robot keeps its distance to C. A robot vertex can only
+  // meet an obstacle edge whose distances to C span its own, and an obstacle vertex only a robot
+  // edge whose distances span the vertex's (squared, widened by kBandMarginMm).
+  bool bands = false;
+  double rho2[max_robot_vertices];      // |rrel[j]|^2
+  double edge_lo2[max_robot_vertices];  // band of robot edge j
+  double edge_hi2[max_robot_vertices];
+  Box robot_box;  // of rv
   // The fulcrum's path as chords, each within sag[k] of its arc (steps 1 and 2).
   int chords = 1;
   std::array<Vec2, 5> cp;
   std::array<double, 4> sag{};
+  std::array<Box, 4> reach_box;  // chord k's box grown by its reach (fast step 2)
   Box path_box;
   double reach_mm = 0.0;  // robot circumradius + margin
   bool prefilter = true;
+  bool fast_filters = true;
   double limit_key = 0.0;  // `limit` as an order key (see angle_key)
   // Answer so far: an order key (mm for translations, angle_key for rotations) and, for
   // rotations, the (cos, sin) direction of the best angle, scaled (atan2 only once at the end).
@@ -255,6 +267,16 @@ void record(Query& q, double value, ContactKind kind, const PieceView& pc, int e
   q.contact.point_mm = point;
 }
 
+/// [lo2, hi2]: the squared distances to C that a segment's points take (from its nearest and
+/// farthest squared distances), widened by the band margin.
+void radius_band(double near2, double far2, double& lo2, double& hi2) {
+  const double lo = std::sqrt(near2), hi = std::sqrt(far2);
+  const double d = kBandMarginMm + 1e-12 * hi;
+  const double l = std::max(0.0, lo - d), h = hi + d;
+  lo2 = l * l;
+  hi2 = h * h;
+}
+
 /// Robot vertex j against piece edge i.
 void robot_vertex_vs_edge(Query& q, const PieceView& pc, int i, int j) {
   const Vec2 a = pc.vertex(i), b = pc.next_vertex(i), n = pc.normal(i);
@@ -284,7 +306,9 @@ void obstacle_vertex_vs_robot(Query& q, const PieceView& pc, int i) {
   const Vec2 x = pc.vertex(i);
   const Vec2 p = q.rel(x);
   const int nr = q.nr;
+  const double p2 = norm2(p);
   for (int j = 0; j < nr && q.best > 0; ++j) {
+    if (q.bands && (p2 < q.edge_lo2[j] || p2 > q.edge_hi2[j])) continue;  // out of its band
     const int j1 = j + 1 == nr ? 0 : j + 1;
     const Vec2 a = q.rv[j], b = q.rv[j1], n = q.rn[j];
     bool skip = false;
@@ -415,6 +439,20 @@ bool edge_in_reach(const Query& q, Vec2 a, Vec2 b) {
   return false;
 }
 
+/// The same, with the chords in `chord_mask` only (the others are out of reach of the whole
+/// piece) and a box test first: an edge whose box is apart from a chord's reach box by more than
+/// the filter margin is farther than the reach, which the exact distance would find too.
+bool edge_in_reach_boxed(const Query& q, unsigned chord_mask, Vec2 a, Vec2 b) {
+  const Box edge{{std::min(a.x, b.x), std::min(a.y, b.y)},
+                 {std::max(a.x, b.x), std::max(a.y, b.y)}};
+  for (int k = 0; k < q.chords; ++k) {
+    if ((chord_mask & (1u << k)) == 0 || !edge.intersects(q.reach_box[k])) continue;
+    const double reach = q.reach_mm + q.sag[k];
+    if (segment_distance2(q.cp[k], q.cp[k + 1], a, b) <= reach * reach) return true;
+  }
+  return false;
+}
+
 void check_piece(Query& q, const PieceView& pc) {
   if (q.prefilter && !pc.box.intersects(q.path_box)) return;  // step 1
   if (pc.piece_box.intersects(q.robot_box)) {
@@ -423,14 +461,30 @@ void check_piece(Query& q, const PieceView& pc) {
   }
   if (q.best == 0) return;
   const int c = pc.count;
+  unsigned chord_mask = 0;
+  if (q.prefilter && q.fast_filters) {
+    for (int k = 0; k < q.chords; ++k) {
+      if (pc.piece_box.intersects(q.reach_box[k])) chord_mask |= 1u << k;
+    }
+  }
   const auto kept = [&](int i) {
-    return !q.prefilter || edge_in_reach(q, pc.vertex(i), pc.next_vertex(i));
+    if (!q.prefilter) return true;
+    return q.fast_filters ? edge_in_reach_boxed(q, chord_mask, pc.vertex(i), pc.next_vertex(i))
+                          : edge_in_reach(q, pc.vertex(i), pc.next_vertex(i));
   };
   const bool keep_last = kept(c - 1);
   bool keep_prev = keep_last;
   for (int i = 0; i < c && q.best > 0; ++i) {
     const bool keep = i == c - 1 ? keep_last : kept(i);
-    if (keep) {
+    if (keep && q.bands) {
+      const Vec2 arel = q.rel(pc.vertex(i)), brel = q.rel(pc.next_vertex(i));
+      double lo2 = 0.0, hi2 = 0.0;
+      radius_band(distance2_to_segment({0.0, 0.0}, arel, brel), std::max(norm2(arel), norm2(brel)),
+                  lo2, hi2);
+      for (int j = 0; j < q.nr && q.best > 0; ++j) {
+        if (q.rho2[j] >= lo2 && q.rho2[j] <= hi2) robot_vertex_vs_edge(q, pc, i, j);  // step 3
+      }
+    } else if (keep) {
       for (int j = 0; j < q.nr && q.best > 0; ++j) robot_vertex_vs_edge(q, pc, i, j);  // step 3
     }
     if (keep || keep_prev) obstacle_vertex_vs_robot(q, pc, i);  // step 3, the other way
@@ -487,6 +541,7 @@ CollisionResult free_distance_along(const CollisionWorld& world, const Motion& m
   }
   Query q;
   q.prefilter = options.prefilter;
+  q.fast_filters = options.fast_filters;
   q.F = pose.position();
   q.nr = static_cast<int>(world.robot.size());
   const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
@@ -515,7 +570,9 @@ CollisionResult free_distance_along(const CollisionWorld& world, const Motion& m
       const double half_sin = std::sin(0.25 * step_rad);
       q.cp[0] = q.F;
       for (int i = 1; i <= q.chords; ++i) {
-        q.cp[i] = pose_after(motion, radius_mm * step_rad * i).position();
+        q.cp[i] = options.fast_filters
+                      ? pose_after(motion, radius_mm * step_rad * i, heading).position()
+                      : pose_after(motion, radius_mm * step_rad * i).position();
       }
       for (int i = 0; i < q.chords; ++i) q.sag[i] = 2.0 * radius_mm * half_sin * half_sin;
       break;
@@ -541,7 +598,13 @@ CollisionResult free_distance_along(const CollisionWorld& world, const Motion& m
     q.path_box.add(q.cp[i + 1]);
   }
   double max_sag = 0;
-  for (int i = 0; i < q.chords; ++i) max_sag = std::max(max_sag, q.sag[i]);
+  for (int i = 0; i < q.chords; ++i) {
+    max_sag = std::max(max_sag, q.sag[i]);
+    Box chord;
+    chord.add(q.cp[i]);
+    chord.add(q.cp[i + 1]);
+    q.reach_box[i] = chord.inflated(q.reach_mm + q.sag[i] + kFilterMarginMm);
+  }
   q.path_box = q.path_box.inflated(max_sag);
 
   for (int j = 0; j < q.nr; ++j) {
@@ -556,6 +619,15 @@ CollisionResult free_distance_along(const CollisionWorld& world, const Motion& m
     q.robot_box.add(q.rv[j]);
   }
   q.robot_box = q.robot_box.inflated(kTouchMm);
+  q.bands = q.rotation && options.fast_filters;
+  if (q.bands) {
+    for (int j = 0; j < q.nr; ++j) q.rho2[j] = norm2(q.rrel[j]);
+    for (int j = 0; j < q.nr; ++j) {
+      const int j1 = j + 1 == q.nr ? 0 : j + 1;
+      radius_band(distance2_to_segment({0.0, 0.0}, q.rrel[j], q.rrel[j1]),
+                  std::max(q.rho2[j], q.rho2[j1]), q.edge_lo2[j], q.edge_hi2[j]);
+    }
+  }
 
   for (std::size_t k = 0; k < world.pieces.size(); ++k) {
     const WorldPiece& wp = world.pieces[k];

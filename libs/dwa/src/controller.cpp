@@ -152,6 +152,7 @@ CycleResult Controller::cycle(const CycleInput& input) {
 
   SamplerConfig config = params_.sampler;
   config.lookahead_mm = gdwa ? 0.0 : params_.clearance_lookahead_mm;
+  config.fast_paths = params_.fast_paths;
   Budget budget;
   budget.max_checks = params_.max_checks;
   if (params_.time_budget_s > 0) {
@@ -193,6 +194,9 @@ void Controller::rank_dwa(const CycleInput& input) {
   // Raw terms once per sample into the preallocated scratch, with their ranges over the
   // admissible set.
   Terms lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
+  // Every sample starts from the same pose: its heading's sine and cosine once per cycle.
+  const geometry::Vec2 heading{std::cos(input.pose.theta_rad), std::sin(input.pose.theta_rad)};
+  const bool fast = params_.fast_paths;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Sample& x = s[i];
     if (!x.admissible) continue;
@@ -200,7 +204,8 @@ void Controller::rank_dwa(const CycleInput& input) {
         input.pose, x.speeds.left_mm_s, x.speeds.right_mm_s, limits_.wheel_base_mm);
     // Heading where the robot would come to rest after this cycle and braking on the same arc:
     // judged after one cycle only, momentum makes the robot swing past the target direction.
-    const geometry::Pose p = collision::pose_after(m, x.required_progress);
+    const geometry::Pose p = fast ? collision::pose_after(m, x.required_progress, heading)
+                                  : collision::pose_after(m, x.required_progress);
     const double to_target = fast_atan2(input.target.y - p.y_mm, input.target.x - p.x_mm);
     Terms& t = terms_[i];
     t.heading = 1.0 - std::abs(wrap_angle(to_target - p.theta_rad)) / std::numbers::pi;
@@ -249,6 +254,7 @@ void Controller::rank_dwa(const CycleInput& input) {
 }
 
 void Controller::rank_gdwa(const CycleInput& input) {
+  const geometry::Vec2 heading{std::cos(input.pose.theta_rad), std::sin(input.pose.theta_rad)};
   for (Sample& x : samples_.samples()) {
     if (!x.admissible) {
       x.score = kInf;
@@ -258,7 +264,9 @@ void Controller::rank_gdwa(const CycleInput& input) {
         input.pose, x.speeds.left_mm_s, x.speeds.right_mm_s, limits_.wheel_base_mm);
     const double rate =
         collision::progress_per_s(x.speeds.left_mm_s, x.speeds.right_mm_s, limits_.wheel_base_mm);
-    const geometry::Pose p = collision::pose_after(m, rate * params_.horizon_s);
+    const double progress = rate * params_.horizon_s;
+    const geometry::Pose p = params_.fast_paths ? collision::pose_after(m, progress, heading)
+                                                : collision::pose_after(m, progress);
     const double nf = input.field->value_mm(p.position());
     x.score = std::isfinite(nf) ? nf : kInf;
     if (!std::isfinite(nf)) x.admissible = false;

@@ -257,6 +257,7 @@ Sample check_sample(const SamplingContext& ctx, WheelSpeeds speeds, const Sample
                                : config.lookahead_mm;
   collision::QueryOptions options;
   options.moving = ctx.moving;
+  options.fast_filters = config.fast_paths;
   const collision::CollisionResult r = collision::free_distance_along(
       *ctx.world, motion, std::max(s.required_progress, lookahead), options);
   switch (r.status) {

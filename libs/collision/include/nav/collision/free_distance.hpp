@@ -57,6 +57,10 @@ struct QueryOptions {
   /// Steps 1 and 2 (boxes, then the edges the fulcrum's path comes near). false checks every
   /// edge of every piece exactly: the same answer, slower (reference timing and tests).
   bool prefilter = true;
+  /// Step 2 with box pre-tests (a piece's box, then an edge's, against each chord's reach) before
+  /// the exact segment distance, and the chord points from one sine-cosine pair each. false: the
+  /// plain step 2, the same answer, slower (reference timing and tests).
+  bool fast_filters = true;
 };
 
 struct CollisionResult {

@@ -48,6 +48,13 @@ double heading_change_rad(const Motion& motion, double progress);
 double travel_mm(const Motion& motion, double progress);
 /// The pose after `progress`, in closed form (stable for tiny curvatures: no far-away centre).
 geometry::Pose pose_after(const Motion& motion, double progress);
+/// The same closed form for the many poses of one start (a control cycle's samples, a query's
+/// chord points): `start_heading` is (cos, sin) of motion.start.theta_rad, and each call costs one
+/// sine-cosine pair of half the heading change (a polynomial for |half| <= pi/4) instead of
+/// three libm calls. Agrees with pose_after to within rounding (tests: 1e-9 mm, 1e-12 rad).
+geometry::Pose pose_after(const Motion& motion, double progress, geometry::Vec2 start_heading);
+/// sin and cos of x: fdlibm's kernel polynomials (within 1 ulp) for |x| <= pi/4, libm beyond.
+void sin_cos(double x, double& sin_x, double& cos_x);
 /// Centre of rotation of an arc or a turn in place (the fulcrum); meaningless for straight lines.
 geometry::Vec2 rotation_center(const Motion& motion);
 

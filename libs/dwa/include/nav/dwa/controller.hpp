@@ -70,6 +70,11 @@ struct ControllerParams {
   double turn_first_threshold_rad = 1.2;
   int max_checks = 1 << 30;    ///< collision checks per cycle (0: brake)
   double time_budget_s = 0.0;  ///< deadline per cycle; 0 = none
+  /// The rankings' poses from the start heading's sine and cosine, computed once per cycle
+  /// (collision::pose_after with start_heading), and the samplers' fast collision paths
+  /// (overrides sampler.fast_paths). false: the plain reference arithmetic, the same ranking to
+  /// within rounding, slower (reference timing and tests).
+  bool fast_paths = true;
 };
 
 struct CycleInput {
