@@ -847,14 +847,19 @@ TEST(CollisionNamed, PoseAfterFollowsTheWheels) {
   EXPECT_NEAR(p.theta_rad, q.theta_rad, 1e-9);
 }
 
-// The cheap sine-cosine pair (fdlibm's kernels on [-pi/4, pi/4], libm beyond) against libm.
+// The cheap sine-cosine pair (fdlibm's kernels after a reduction by multiples of pi/2) against
+// libm, near 0, within the kernels' range, at the quadrant boundaries and up to 1e5 rad.
 TEST(CollisionMotion, SinCosAgreesWithLibm) {
   Rng rng(5);
   double worst = 0;
-  for (int i = 0; i < 200000; ++i) {
-    const double x = i % 4 == 0   ? uniform(rng, -10, 10)
-                     : i % 4 == 1 ? uniform(rng, -1e-6, 1e-6)
-                                  : uniform(rng, -kPi / 4, kPi / 4);
+  for (int i = 0; i < 300000; ++i) {
+    const int k = uniform_int(rng, -64, 64);
+    const double x = i % 6 == 0   ? uniform(rng, -10, 10)
+                     : i % 6 == 1 ? uniform(rng, -1e-6, 1e-6)
+                     : i % 6 == 2 ? uniform(rng, -kPi / 4, kPi / 4)
+                     : i % 6 == 3 ? (k + 0.5) * kPi / 2 + uniform(rng, -1e-9, 1e-9)
+                     : i % 6 == 4 ? uniform(rng, -1e5, 1e5)
+                                  : uniform(rng, -2e5, 2e5);
     double s = 0, c = 0;
     nav::collision::sin_cos(x, s, c);
     worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
