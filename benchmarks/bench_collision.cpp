@@ -81,10 +81,24 @@ void three_step(benchmark::State& state) {
   }
 }
 
+// The same check without the fast filters (QueryOptions::fast_filters = false).
+void three_step_plain(benchmark::State& state) {
+  const Setup& s = setup();
+  nav::collision::QueryOptions options;
+  options.fast_filters = false;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Query& q = s.queries[i++ & 4095];
+    benchmark::DoNotOptimize(
+        nav::collision::free_distance_along(s.world, q.motion, q.max_progress, options));
+  }
+}
+
 void all_edges(benchmark::State& state) {
   const Setup& s = setup();
   nav::collision::QueryOptions options;
   options.prefilter = false;
+  options.fast_filters = false;  // step 3 on every pair, as the plain check does it
   std::size_t i = 0;
   for (auto _ : state) {
     const Query& q = s.queries[i++ & 4095];
@@ -111,6 +125,7 @@ void footprint_31(benchmark::State& state) {
 }
 
 BENCHMARK(three_step)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(three_step_plain)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(all_edges)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(footprint_31)->Repetitions(9)->ReportAggregatesOnly(true);
 
@@ -129,7 +144,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const auto it = median_ns_.find(name);
       return it == median_ns_.end() ? -1.0 : it->second;
     };
-    const double t3 = get("three_step"), ta = get("all_edges"), tf = get("footprint_31");
+    const double t3 = get("three_step"), tp = get("three_step_plain"), ta = get("all_edges"),
+                 tf = get("footprint_31");
     if (t3 <= 0) return;
     // How often each outcome occurs in the query set (outside timing).
     const Setup& s = setup();
@@ -141,6 +157,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("\nmedian CPU ns per query (%zu queries, %d of them stopped by a contact)\n",
                 s.queries.size(), contact);
     std::printf("  three-step check        %9.1f\n", t3);
+    std::printf("  without fast filters    %9.1f   %.2fx the three-step time\n", tp, tp / t3);
     std::printf("  all edges, exact        %9.1f   %.1fx the three-step time\n", ta, ta / t3);
     std::printf("  footprint, 31 poses     %9.1f   %.1fx the three-step time\n", tf, tf / t3);
   }
