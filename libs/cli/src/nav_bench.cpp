@@ -69,6 +69,7 @@ void collision(const BenchOptions& o, const map::Bundle& bundle, Report& r, std:
       }));
   collision::QueryOptions all_edges;
   all_edges.prefilter = false;
+  all_edges.fast_filters = false;  // step 3 on every pair: the plain check
   r.results.push_back(
       bench::measure("all-edges", measure_options(o, err, plan), [&](std::int64_t k) {
         const auto& q = queries[static_cast<std::size_t>(k) % kQueries];

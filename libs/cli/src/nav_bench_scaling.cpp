@@ -83,6 +83,7 @@ CollisionCosts collision_costs(const Sweeper& sw, const map::Bundle& bundle) {
   });
   collision::QueryOptions all;
   all.prefilter = false;
+  all.fast_filters = false;  // step 3 on every pair: the plain check
   c.all_edges = bench::measure("all-edges", sw.options(16, 1.5), [&](std::int64_t k) {
     const auto& q = queries[static_cast<std::size_t>(k) % nq];
     bench::do_not_optimize(collision::free_distance_along(world, q.motion, q.max_progress, all));

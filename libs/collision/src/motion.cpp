@@ -7,29 +7,6 @@ namespace nav::collision {
 using geometry::Pose;
 using geometry::Vec2;
 
-Motion motion_from_wheel_speeds(const Pose& start, double v_left_mm_s, double v_right_mm_s,
-                                double wheel_base_mm) {
-  Motion m;
-  m.start = start;
-  const double sum = v_right_mm_s + v_left_mm_s;
-  const double diff = v_right_mm_s - v_left_mm_s;
-  if (sum == 0 && diff == 0) return m;
-  if (sum == 0) {
-    m.kind = Motion::Kind::turn_in_place;
-    m.direction = diff > 0 ? 1.0 : -1.0;
-    return m;
-  }
-  m.direction = sum > 0 ? 1.0 : -1.0;
-  if (diff == 0) {
-    m.kind = Motion::Kind::straight;
-    return m;
-  }
-  m.kind = Motion::Kind::arc;
-  // 1/R = (v_r - v_l) / ((W/2)(v_r + v_l)), without forming R (which overflows as diff -> 0).
-  m.curvature_per_mm = diff / (0.5 * wheel_base_mm * sum);
-  return m;
-}
-
 Motion straight_motion(const Pose& start, bool backward) {
   Motion m;
   m.kind = Motion::Kind::straight;
