@@ -95,3 +95,17 @@ add_test(NAME nav_bench_scaling_quick_writes_csv_and_png
 add_test(NAME nav_bench_binary_bad_usage_exits_2
   COMMAND sh -c "rc=0; $<TARGET_FILE:nav-bench> collision maps/eurobot.yaml --iterations x 2>/dev/null || rc=$?; test $rc -eq 2 || exit 1; rc=0; $<TARGET_FILE:nav-bench> nosuch 2>/dev/null || rc=$?; test $rc -eq 2"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The soak (docs/testing.md): seeded closed-loop runs on the bundled maps and random tables,
+# noise and latency on, an opponent on half of them; scripts/soak.sh runs the full 1,000.
+# ctest runs a short version.
+add_executable(nav-soak soak/nav_soak.cpp)
+target_link_libraries(nav-soak PRIVATE nav::run nav::map_offline nav::planning nav::geometry_exact)
+target_include_directories(nav-soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_options(nav-soak PRIVATE ${NAV_WARNINGS})
+add_test(NAME soak_short COMMAND nav-soak --runs 40 --seed 1 --tables 4
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(soak_short PROPERTIES TIMEOUT 300)
+# Fault injection on the bus (FaultyBus), nav-run's loop against simulated ODrive axes in
+# simulated time (docs/testing.md).
+nav_test(test_can_faults SOURCES unit/test_can_faults.cpp
+  DEPS nav::run nav::can nav::sim nav::map_offline nav::planning nav::geometry_exact)

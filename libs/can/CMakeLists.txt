@@ -5,7 +5,7 @@ nav_library(can
   SOURCES
     src/frame.cpp src/loopback.cpp src/slcan.cpp src/cannelloni.cpp src/socketcan.cpp
     src/candump_log.cpp src/bus_spec.cpp src/wheel_drives.cpp src/drive_config.cpp
-    src/odrive.cpp src/odrive_sim.cpp src/cia402.cpp src/supervisor.cpp src/lossy_bus.cpp
+    src/odrive.cpp src/odrive_sim.cpp src/cia402.cpp src/supervisor.cpp src/lossy_bus.cpp src/faulty_bus.cpp
     src/mapped.cpp src/drive_session.cpp
     src/cia402_sim.cpp
   DEPS nav::core

@@ -2,6 +2,7 @@
 // own entry point (--bus sim), then an independent contact check of the logged true poses:
 // exact polygon intersection (exact orientation predicates) of the true robot outline against
 // every obstacle polygon of the map and the table's edges — not the controller's collision code.
+// (tests/support/true_contact.hpp, shared with the soak and the fault-injection tests.)
 // Prints a table: scenario, outcome, time to goal, path length / shortest, minimum clearance.
 
 #include <unistd.h>
@@ -19,48 +20,13 @@
 
 #include "nav/cli/nav_map.hpp"
 #include "nav/cli/nav_run.hpp"
-#include "nav/geometry/exact.hpp"
-#include "nav/geometry/polygon.hpp"
 #include "nav/map/load.hpp"
 #include "test_support.hpp"
+#include "true_contact.hpp"
 
 namespace fs = std::filesystem;
-using nav::geometry::Polygon;
-using nav::geometry::Vec2;
-namespace exact = nav::geometry::exact;
 
 namespace {
-
-// Closed point-in-polygon by the winding number with exact orientation tests.
-bool inside_or_on(const Polygon& poly, Vec2 p) {
-  int winding = 0;
-  const std::size_t n = poly.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = poly[i], b = poly[(i + 1) % n];
-    if (exact::orientation(a, b, p) == 0 && std::min(a.x, b.x) <= p.x &&
-        p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y)) {
-      return true;  // on the boundary
-    }
-    if (a.y <= p.y) {
-      if (b.y > p.y && exact::orientation(a, b, p) > 0) ++winding;
-    } else if (b.y <= p.y && exact::orientation(a, b, p) < 0) {
-      --winding;
-    }
-  }
-  return winding != 0;
-}
-
-// Closed polygons meet (touching counts).
-bool meet(const Polygon& r, const Polygon& o) {
-  for (std::size_t i = 0; i < r.size(); ++i) {
-    for (std::size_t j = 0; j < o.size(); ++j) {
-      if (exact::segments_intersect(r[i], r[(i + 1) % r.size()], o[j], o[(j + 1) % o.size()])) {
-        return true;
-      }
-    }
-  }
-  return inside_or_on(o, r[0]) || inside_or_on(r, o[0]);
-}
 
 struct Row {
   std::string name, outcome;
@@ -68,47 +34,6 @@ struct Row {
   double time_s = NAN, path_mm = NAN, ratio = NAN, clearance_mm = NAN;
   int contacts = 0, poses = 0;
 };
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  return out;
-}
-
-// Contacts of the true robot along a log: logged pose -> robot outline (shape column) ->
-// exact test against each obstacle and the table edges.
-int count_contacts(const nav::map::Map& m, const std::string& log_path, int& poses) {
-  std::ifstream in(log_path);
-  std::string line;
-  std::getline(in, line);
-  int contacts = 0;
-  poses = 0;
-  while (std::getline(in, line)) {
-    const auto c = split_csv(line);
-    if (c.size() < 9) continue;
-    const nav::geometry::Pose pose{std::stod(c[1]), std::stod(c[2]), std::stod(c[3])};
-    const nav::map::RobotShape* shape = m.robot.find_shape(c[8]);
-    if (shape == nullptr) continue;
-    Polygon robot;
-    for (Vec2 v : shape->polygon) robot.push_back(nav::geometry::to_world(pose, v));
-    ++poses;
-    bool touching = false;
-    for (Vec2 v : robot) {
-      touching =
-          touching || !(v.x > 0 && v.x < m.table.width_mm && v.y > 0 && v.y < m.table.height_mm);
-    }
-    for (const nav::map::Obstacle& o : m.obstacles) touching = touching || meet(robot, o.polygon);
-    if (c.size() >= 16 && c[14] != "nan") {  // the opponent, a disc (its 16-gon outline)
-      const Vec2 centre{std::stod(c[14]), std::stod(c[15])};
-      touching = touching || nav::geometry::distance_to_boundary(robot, centre) <= 150.0 ||
-                 nav::geometry::locate(robot, centre) != nav::geometry::Side::outside;
-    }
-    contacts += touching;
-  }
-  return contacts;
-}
 
 }  // namespace
 
@@ -168,8 +93,13 @@ TEST(Scenarios, EveryRunEndsAsExpectedWithoutContact) {
     row.ratio = number_after("mm (");
     row.clearance_mm = number_after("min clearance ");
     ASSERT_TRUE(fs::exists(log)) << "no log written: " << said;
-    row.contacts = count_contacts(maps[map_file], log, row.poses);
-    EXPECT_EQ(row.contacts, 0) << row.contacts << " logged poses touch an obstacle";
+    std::ifstream log_in(log);
+    const nav::test::ContactSummary contacts =
+        nav::test::check_log_contacts(maps[map_file], log_in);
+    row.contacts = contacts.contacts;
+    row.poses = contacts.poses;
+    EXPECT_EQ(row.contacts, 0) << row.contacts << " logged poses touch something, first "
+                               << contacts.first_what << " at t " << contacts.first_t_s << " s";
     EXPECT_GT(row.poses, 0);
     row.ok = (expect_reached ? rc == 0 : rc == 1) && row.contacts == 0;
     rows.push_back(row);

@@ -45,3 +45,8 @@ scenarios:
   - {name: start-5mm-inside-obstacle, map: eurobot, args: [--start, "1315,200,0", --goal, target, --params, tests/scenarios/params/start-inside.yaml]}
   # No path: the goal is walled in. Exit 1, a clear message, the robot does not move.
   - {name: no-path-enclosed-goal, map: tests/scenarios/maps/enclosed, expect: failed, message: "no path from (500, 1000) to the goal at (2200, 1000)", args: [--start, "500,1000,0", --goal, inside]}
+  # Found by the soak (docs/testing.md): a turn on the spot blocked by a parked opponent ...
+  - {name: turn-blocked-by-opponent-dwa, map: eurobot, noisy: true, args: [--start, "600,1000,-90", --goal, "600,1300,90", --ranking, dwa, --opponent, tests/scenarios/opponent-parked-close.yaml]}
+  - {name: turn-blocked-by-opponent-gdwa, map: eurobot, noisy: true, args: [--start, "600,1000,-90", --goal, "600,1300,90", --ranking, gdwa-rhc, --opponent, tests/scenarios/opponent-parked-close.yaml]}
+  # ... and no path with an opponent on the table is reported at once, not at the time limit.
+  - {name: no-path-with-opponent, map: tests/scenarios/maps/enclosed, expect: failed, message: "no path from (500, 1000) to the goal at (2200, 1000)", args: [--start, "500,1000,0", --goal, inside, --opponent, tests/scenarios/opponent-patrol-enclosed.yaml, --time-limit-s, "5"]}

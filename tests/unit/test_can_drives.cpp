@@ -505,6 +505,47 @@ TEST(DriveSupervisor, StaleOdometryStopsAndLatches) {
   EXPECT_EQ(d.reason, StopReason::stale_odometry);
 }
 
+TEST(DriveSupervisor, ImplausibleOdometryStops) {
+  // Top speed 800 mm/s: in 10 ms between stamps a wheel may move 1.5 x 800 x (0.01 + 0.1) + 10
+  // = 142 mm; a speed beyond 1200 mm/s or a non-finite value is implausible too.
+  const auto run = [](auto&& spoil) {
+    SupervisorRig rig;
+    rig.limits.max_wheel_speed_mm_s = 800.0;
+    DriveSupervisor s(rig.limits);
+    rig.start(s);
+    for (int i = 0; i < 5; ++i) {  // plausible travel: 8 mm per 10 ms on both wheels
+      rig.fresh();
+      for (WheelFeedback& w : rig.fb.wheels) {
+        w.position_mm += 8.0;
+        w.velocity_mm_s = 800.0;
+      }
+      EXPECT_EQ(rig.step(s).mode, SupervisorMode::running);
+    }
+    rig.fresh();
+    spoil(rig.fb.wheels[1]);
+    return rig.step(s);
+  };
+  SupervisorDecision d = run([](WheelFeedback& w) { w.position_mm += 141.0; });
+  EXPECT_EQ(d.mode, SupervisorMode::running) << "a jump within the allowance";
+  d = run([](WheelFeedback& w) { w.position_mm -= 1500.0; });  // a rebooted drive counts from 0
+  EXPECT_EQ(d.mode, SupervisorMode::stopped);
+  EXPECT_EQ(d.reason, StopReason::implausible_odometry);
+  EXPECT_EQ(d.wheel, 1);
+  EXPECT_FALSE(d.integrate_pose);
+  EXPECT_EQ(d.action, DriveAction::send_zero);
+  d = run([](WheelFeedback& w) { w.velocity_mm_s = 1300.0; });
+  EXPECT_EQ(d.reason, StopReason::implausible_odometry);
+  d = run([](WheelFeedback& w) { w.position_mm = std::numeric_limits<double>::quiet_NaN(); });
+  EXPECT_EQ(d.reason, StopReason::implausible_odometry);
+  // Without a top speed there is no check.
+  SupervisorRig rig;
+  DriveSupervisor s(rig.limits);
+  rig.start(s);
+  rig.fresh();
+  rig.fb.wheels[0].position_mm += 5000.0;
+  EXPECT_EQ(rig.step(s).mode, SupervisorMode::running);
+}
+
 TEST(DriveSupervisor, EachFailureHasItsReason) {
   struct Case {
     const char* name;

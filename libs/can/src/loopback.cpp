@@ -63,13 +63,14 @@ class Channel {
 
 class LoopbackEnd final : public Bus {
  public:
-  LoopbackEnd(std::shared_ptr<Channel> rx, std::shared_ptr<Channel> tx, std::string name)
-      : rx_(std::move(rx)), tx_(std::move(tx)), name_(std::move(name)) {}
+  LoopbackEnd(std::shared_ptr<Channel> rx, std::shared_ptr<Channel> tx, std::string name,
+              std::function<MonoTime()> clock)
+      : rx_(std::move(rx)), tx_(std::move(tx)), name_(std::move(name)), clock_(std::move(clock)) {}
 
   SendStatus try_send(const CanFrame& frame) noexcept override {
     if (!is_valid(frame)) return SendStatus::invalid;
     CanFrame f = frame;
-    f.time = MonoClock::now();
+    f.time = clock_ ? clock_() : MonoClock::now();
     return tx_->push(f) ? SendStatus::ok : SendStatus::would_block;
   }
 
@@ -90,6 +91,7 @@ class LoopbackEnd final : public Bus {
   std::shared_ptr<Channel> rx_;
   std::shared_ptr<Channel> tx_;
   std::string name_;
+  std::function<MonoTime()> clock_;
 };
 
 }  // namespace
@@ -98,8 +100,8 @@ std::pair<std::unique_ptr<Bus>, std::unique_ptr<Bus>> make_loopback_pair(
     const LoopbackOptions& options) {
   auto a_to_b = std::make_shared<Channel>(options.capacity);
   auto b_to_a = std::make_shared<Channel>(options.capacity);
-  return {std::make_unique<LoopbackEnd>(b_to_a, a_to_b, "sim0"),
-          std::make_unique<LoopbackEnd>(a_to_b, b_to_a, "sim1")};
+  return {std::make_unique<LoopbackEnd>(b_to_a, a_to_b, "sim0", options.clock),
+          std::make_unique<LoopbackEnd>(a_to_b, b_to_a, "sim1", options.clock)};
 }
 
 }  // namespace nav::can

@@ -1,5 +1,7 @@
 #include "nav/can/odrive_sim.hpp"
 
+#include <cmath>
+
 namespace nav::can::odrive {
 
 bool SimulatedAxis::handle(const CanFrame& f, MonoTime now, Bus& bus) noexcept {
@@ -15,7 +17,8 @@ bool SimulatedAxis::handle(const CanFrame& f, MonoTime now, Bus& bus) noexcept {
           options_.node, {static_cast<float>(pos_rev_), static_cast<float>(vel_rev_s_)}));
     }
   } else if (decode_set_input_vel(f, vel, torque)) {
-    setpoint_rev_s_ = vel;
+    // A non-finite setpoint (a corrupted frame) is ignored rather than passed to the motor.
+    if (std::isfinite(vel)) setpoint_rev_s_ = vel;
     last_setpoint_ = now;
   } else if (decode_set_axis_state(f, requested)) {
     // Like the firmware: closed loop is refused while an error is latched.

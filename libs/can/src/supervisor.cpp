@@ -1,5 +1,8 @@
 #include "nav/can/supervisor.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace nav::can {
 
 const char* to_string(SupervisorMode mode) {
@@ -44,6 +47,8 @@ const char* to_string(StopReason reason) {
       return "enable timeout";
     case StopReason::shutdown:
       return "shutdown";
+    case StopReason::implausible_odometry:
+      return "implausible odometry";
   }
   return "?";
 }
@@ -132,6 +137,30 @@ StopReason DriveSupervisor::check(const SupervisorInput& in, bool require_enable
   return StopReason::none;
 }
 
+int DriveSupervisor::implausible_wheel(const DrivesFeedback& fb) noexcept {
+  int bad = -1;
+  const double v_max = limits_.max_wheel_speed_mm_s;
+  for (int i = 0; i < 2; ++i) {
+    const WheelFeedback& w = fb.wheels[i];
+    LastOdometry& last = last_odometry_[i];
+    if (!w.has_odometry) continue;
+    if (last.seen && w.odometry_time == last.time && w.position_mm == last.position_mm) continue;
+    if (!std::isfinite(w.position_mm) || !std::isfinite(w.velocity_mm_s) ||
+        std::abs(w.velocity_mm_s) > 1.5 * v_max) {
+      if (bad < 0) bad = i;
+    } else if (last.seen) {
+      const double dt_s = std::max(0.0, seconds(w.odometry_time - last.time));
+      // A late frame is stamped when it arrives but carries an older position: allow 0.1 s.
+      if (std::abs(w.position_mm - last.position_mm) > 1.5 * v_max * (dt_s + 0.1) + 10.0 &&
+          bad < 0) {
+        bad = i;
+      }
+    }
+    last = {true, w.position_mm, w.odometry_time};
+  }
+  return bad;
+}
+
 SupervisorDecision DriveSupervisor::step(const SupervisorInput& in) noexcept {
   // The previous cycle's send result; the very first step has sent nothing yet.
   if (!first_step_ && mode_ != SupervisorMode::done) {
@@ -145,6 +174,11 @@ SupervisorDecision DriveSupervisor::step(const SupervisorInput& in) noexcept {
     mode_ = SupervisorMode::shutting_down;
     cycles_in_mode_ = 0;
   }
+
+  // Odometry plausibility, tracked in every mode (the first running cycle compares with what
+  // was seen while enabling) and enforced while running, when the pose integrates.
+  const bool plausibility = limits_.max_wheel_speed_mm_s > 0.0 && in.feedback != nullptr;
+  const int bad_wheel = plausibility ? implausible_wheel(*in.feedback) : -1;
 
   int wheel = -1;
   switch (mode_) {
@@ -180,6 +214,7 @@ SupervisorDecision DriveSupervisor::step(const SupervisorInput& in) noexcept {
     case SupervisorMode::running: {
       const StopReason r = check(in, true, true, wheel);
       if (r != StopReason::none) return stop(r, wheel);
+      if (plausibility && bad_wheel >= 0) return stop(StopReason::implausible_odometry, bad_wheel);
       return decide(DriveAction::send_setpoints, true);
     }
     case SupervisorMode::stopped:

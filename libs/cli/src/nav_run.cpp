@@ -25,22 +25,10 @@
 #include "nav/run/realtime_clock.hpp"
 #include "nav/run/replay_clock.hpp"
 #include "nav/run/runner.hpp"
-#include "nav/sim/robot_model.hpp"
-#include "nav/sim/sim_drives.hpp"
+#include "nav/run/simulated.hpp"
 
 namespace nav::cli {
 namespace {
-
-// Simulated time: each cycle advances the robot model by one period.
-class SimClock final : public run::CycleClock {
- public:
-  explicit SimClock(sim::RobotModel& model) : model_(model) {}
-  can::MonoTime now() override { return sim::model_time(model_); }
-  void next_cycle(double cycle_s) override { model_.advance(cycle_s); }
-
- private:
-  sim::RobotModel& model_;
-};
 
 geometry::Pose parse_pose(const std::string& text, const char* what) {
   double x = 0, y = 0, deg = 0;
@@ -111,39 +99,13 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
 
   // The robot: the built-in simulation in simulated time, or drives on a CAN bus in real time
   // (then the log's pose is the estimate: there is no truth to show).
-  std::unique_ptr<sim::RobotModel> model;
-  std::unique_ptr<sim::SimDrives> sim_drives;
-  std::unique_ptr<SimClock> sim_clock;
   std::unique_ptr<can::Bus> bus;
   can::RecordingBus* recording = nullptr;
   std::unique_ptr<can::WheelDrives> can_drives;
   std::unique_ptr<run::RealtimeClock> real_clock;
   std::unique_ptr<run::ReplayClock> replay_clock;
   can::LogReplayBus* replay = nullptr;
-  if (simulated) {
-    sim::RobotModelParams model_params;
-    model_params.wheel_base_mm = bundle.map.robot.wheel_base_mm;
-    model_params.max_wheel_speed_mm_s = bundle.map.robot.max_wheel_speed_mm_s;
-    model_params.max_wheel_accel_mm_s2 = bundle.map.robot.max_wheel_accel_mm_s2;
-    model_params.latency_s = params.sim_latency_s;
-    model_params.ticks_per_mm = params.sim_ticks_per_mm;
-    model_params.slip_stddev = params.sim_slip_stddev;
-    model_params.seed = params.seed;
-    // The simulated robot may truly stand elsewhere than it believes (dead-reckoning error at
-    // start, sim.start_error in the parameters).
-    const geometry::Pose true_start{setup.start.x_mm + params.sim_start_error.x_mm,
-                                    setup.start.y_mm + params.sim_start_error.y_mm,
-                                    setup.start.theta_rad + params.sim_start_error.theta_rad};
-    model = std::make_unique<sim::RobotModel>(model_params, true_start);
-    sim_drives = std::make_unique<sim::SimDrives>(*model);
-    sim_clock = std::make_unique<SimClock>(*model);
-    setup.drives = sim_drives.get();
-    setup.clock = sim_clock.get();
-    setup.truth = model.get();
-    // Simulated feedback is fresh every cycle; stale limits in cycles of the map's period.
-    setup.supervisor.odometry_stale_s = 3.0 * bundle.map.robot.cycle_s;
-    setup.supervisor.heartbeat_stale_s = 10.0 * bundle.map.robot.cycle_s;
-  } else {
+  if (!simulated) {
     bus = can::open_bus(spec);
     replay = dynamic_cast<can::LogReplayBus*>(bus.get());
     if (!o.can_log.empty()) {
@@ -174,7 +136,7 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
     if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
     setup.log = &log;
   }
-  const run::RunReport r = run::run_mission(setup);
+  const run::RunReport r = simulated ? run::run_simulated(setup) : run::run_mission(setup);
   if (recording != nullptr) recording->flush();
   if (log.is_open()) {
     log.close();

@@ -313,7 +313,11 @@ CycleResult Controller::turn_first(const CycleInput& input, const SamplingContex
           samples_.push(check_sample(context, {-omega * half_base, omega * half_base}, config));
       ++result.stats.checks;
       ++result.stats.examined;
-      if (s.admissible) {
+      // A turn that has to stop short of the heading (a corner, an opponent within the sweep)
+      // is no turn first: taking its first sliver every cycle turns the robot back and forth
+      // on the spot for ever. Then the whole window is ranked instead.
+      const bool turns_through = s.free_progress >= std::min(e, config.lookahead_rad) - 1e-9;
+      if (s.admissible && turns_through) {
         ++result.stats.admissible;
         result.chosen = static_cast<int>(samples_.size() - 1);
         result.command = s.speeds;

@@ -203,8 +203,9 @@ OpponentScript load_opponent_file(const std::string& path) {
   const auto top = r.mapping(root, "the opponent file", {"opponent"});
   const Reader::Entry& o =
       r.require(top, "opponent", "the opponent file", root, "the opponent's script");
-  const auto e = r.mapping(o.value, "opponent",
-                           {"radius_mm", "speed_mm_s", "start_s", "loop", "waypoints"}, &o.key);
+  const auto e =
+      r.mapping(o.value, "opponent",
+                {"radius_mm", "speed_mm_s", "start_s", "loop", "give_way_mm", "waypoints"}, &o.key);
   OpponentScript s;
   if (const YAML::Node* v = value(e, "radius_mm"))
     s.radius_mm = r.positive(*v, "opponent.radius_mm");
@@ -212,6 +213,8 @@ OpponentScript load_opponent_file(const std::string& path) {
     s.speed_mm_s = r.non_negative(*v, "opponent.speed_mm_s");
   if (const YAML::Node* v = value(e, "start_s")) s.start_s = r.non_negative(*v, "opponent.start_s");
   if (const YAML::Node* v = value(e, "loop")) s.loop = r.boolean(*v, "opponent.loop");
+  if (const YAML::Node* v = value(e, "give_way_mm"))
+    s.give_way_mm = r.non_negative(*v, "opponent.give_way_mm");
   const Reader::Entry& w = r.require(e, "waypoints", "opponent", o.value, "[[x_mm, y_mm], ...]");
   if (!w.value.IsSequence() || w.value.size() == 0)
     r.fail(w.value, "opponent.waypoints must be a non-empty list of [x_mm, y_mm]");
@@ -233,6 +236,7 @@ geometry::Vec2 OpponentScript::position_at(double t_s) const {
   if (total <= 0) return waypoints.front();
   if (loop) {
     travel = std::fmod(travel, total);
+    if (travel < 0) travel += total;  // a script run backwards (an opponent turning back)
   } else if (travel >= total) {
     return waypoints.back();
   }

@@ -251,7 +251,13 @@ RunReport run_mission(const RunSetup& setup) {
   dwa::Controller controller(shapes.at(setup.mission.legs.front().shape).world, limits,
                              params.controller);
   const dwa::ControllerParams base_params = params.controller;
-  can::DriveSupervisor supervisor(setup.supervisor);
+  // Odometry faster than the robot's wheels can go is a fault (a rebooted drive counting from
+  // zero, a corrupted frame), unless the caller set its own limit.
+  can::SupervisorLimits supervisor_limits = setup.supervisor;
+  if (supervisor_limits.max_wheel_speed_mm_s <= 0.0) {
+    supervisor_limits.max_wheel_speed_mm_s = robot.max_wheel_speed_mm_s;
+  }
+  can::DriveSupervisor supervisor(supervisor_limits);
   Odometry odometry(robot.wheel_base_mm, setup.start);
   GridField field;
   std::vector<Vec2> waypoints;
@@ -282,6 +288,8 @@ RunReport run_mission(const RunSetup& setup) {
   double stall_check_s = 0.0, stall_until_s = -1.0;
   Vec2 stall_anchor = setup.start.position();
   int stopped_cycles = 0;
+  double opponent_t = 0.0, opponent_seen_t = 0.0;  // the opponent's script time, our time then
+  double opponent_direction = 1.0, opponent_waiting_s = 0.0;
 
   const auto finish = [&](RunOutcome outcome, const std::string& message) {
     if (finished) return;
@@ -315,7 +323,30 @@ RunReport run_mission(const RunSetup& setup) {
     const bool has_opponent = setup.opponent != nullptr;
     Vec2 opponent_at{NAN, NAN};
     if (has_opponent) {
-      opponent_at = setup.opponent->position_at(t);
+      // The opponent's own clock follows ours, except while it gives way to the robot; after
+      // giving way for 2 s it turns back along its route (the two would wait for each other).
+      const double dt = t - opponent_seen_t;
+      opponent_seen_t = t;
+      if (opponent_direction < 0.0 && opponent_t - dt <= setup.opponent->start_s) {
+        opponent_direction = 1.0;  // back at the start of its route: forwards again
+      }
+      const double next_t = opponent_t + opponent_direction * dt;
+      bool advance = true;
+      if (setup.opponent->give_way_mm > 0.0) {
+        const Vec2 robot_at =
+            setup.truth != nullptr ? setup.truth->true_pose().position() : est.position();
+        const double d_next = geometry::distance(setup.opponent->position_at(next_t), robot_at);
+        advance = d_next >= setup.opponent->give_way_mm ||
+                  d_next >= geometry::distance(setup.opponent->position_at(opponent_t), robot_at);
+      }
+      if (advance) {
+        opponent_t = next_t;
+        opponent_waiting_s = 0.0;
+      } else if ((opponent_waiting_s += dt) >= 2.0) {
+        opponent_direction = -opponent_direction;
+        opponent_waiting_s = 0.0;
+      }
+      opponent_at = setup.opponent->position_at(opponent_t);
       disc_polygon(opponent_at, setup.opponent->radius_mm, opponent_polygon);
       opponent_disc.center = opponent_at;
       opponent_disc.radius_mm = setup.opponent->radius_mm;
@@ -406,7 +437,15 @@ RunReport run_mission(const RunSetup& setup) {
             last_plan_s = t;
             need_plan = false;
             if (!path) {
-              if (!has_opponent) {
+              // With an opponent on the table it may be the one in the way (wait for it to
+              // move); when even the static obstacles leave no path, say so now rather than
+              // at the time limit.
+              bool blocked_for_good = !has_opponent;
+              if (has_opponent) {
+                shape.planner->clear_moving_obstacles();
+                blocked_for_good = !shape.planner->plan(est.position(), goal);
+              }
+              if (blocked_for_good) {
                 char text[160];
                 std::snprintf(
                     text, sizeof text,

@@ -35,13 +35,25 @@ class SimulatedAxis {
     return state_ == AxisState::closed_loop_control ? setpoint_rev_s_ : 0.0;
   }
   void set_measured(double pos_rev, double vel_rev_s) noexcept {
-    pos_rev_ = pos_rev;
+    pos_rev_ = pos_rev - boot_pos_rev_;  // the encoder counts from where the drive booted
     vel_rev_s_ = vel_rev_s;
+    raw_pos_rev_ = pos_rev;
   }
   /// Injects an axis error (fault tests); the axis goes IDLE like a real ODrive.
   void raise_error(std::uint32_t axis_error) noexcept {
     axis_error_ |= axis_error;
     state_ = AxisState::idle;
+  }
+
+  /// A reset (brown-out, firmware watchdog): IDLE, errors cleared, setpoint 0, the encoder
+  /// position counts from zero again, and a heartbeat goes out on the next update().
+  void reboot() noexcept {
+    state_ = AxisState::idle;
+    axis_error_ = 0;
+    setpoint_rev_s_ = 0.0;
+    boot_pos_rev_ = raw_pos_rev_;
+    pos_rev_ = 0.0;
+    started_ = false;
   }
 
   AxisState state() const noexcept { return state_; }
@@ -55,6 +67,8 @@ class SimulatedAxis {
   double setpoint_rev_s_ = 0.0;
   double pos_rev_ = 0.0;
   double vel_rev_s_ = 0.0;
+  double raw_pos_rev_ = 0.0;
+  double boot_pos_rev_ = 0.0;
   bool started_ = false;
   MonoTime last_setpoint_{};
   MonoTime next_heartbeat_{};

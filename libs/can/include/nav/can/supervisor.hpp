@@ -40,6 +40,9 @@ enum class StopReason : int {
   enable_failed = 8,    ///< a drive refused to enable
   enable_timeout = 9,   ///< the drives did not reach closed loop in time
   shutdown = 10,        ///< requested (SIGINT/SIGTERM, end of run)
+  /// A wheel's odometry jumped further than the wheel can travel, reported a speed beyond its
+  /// limit, or was not finite (a drive that rebooted and counts from zero, a corrupted frame).
+  implausible_odometry = 11,
 };
 const char* to_string(StopReason reason);
 
@@ -60,6 +63,11 @@ struct SupervisorLimits {
   int startup_zero_cycles = 2;
   int shutdown_zero_cycles = 2;
   double enable_timeout_s = 2.0;
+  /// > 0: the wheels' top speed (mm/s). Odometry is implausible when a wheel's position moves
+  /// further than 1.5 x this speed for the time between its stamps plus 0.1 s (late frames
+  /// carry older positions), plus 10 mm, or its speed exceeds 1.5 x this, or either is not
+  /// finite. 0: no plausibility check.
+  double max_wheel_speed_mm_s = 0.0;
 };
 
 /// Limits from a drive configuration: staleness = stale_periods × the feedback's period.
@@ -110,6 +118,16 @@ class DriveSupervisor {
   bool shutdown_requested_ = false;
   bool first_step_ = true;
   MonoTime enable_start_{};
+  /// The odometry seen at the previous step, per wheel (plausibility of the next).
+  struct LastOdometry {
+    bool seen = false;
+    double position_mm = 0.0;
+    MonoTime time{};
+  };
+  std::array<LastOdometry, 2> last_odometry_{};
+  /// The first wheel whose odometry changed implausibly since the last step, or -1; updates
+  /// last_odometry_.
+  int implausible_wheel(const DrivesFeedback& feedback) noexcept;
 };
 
 }  // namespace nav::can

@@ -39,10 +39,16 @@ struct OpponentScript {
   double radius_mm = 150.0;
   double start_s = 0.0;  ///< it waits at the first waypoint until then
   bool loop = false;
+  /// > 0: the opponent gives way like a robot with its own avoidance: it stands still while
+  /// its next step would bring its centre closer to the robot's fulcrum and nearer than this
+  /// (mm; the true pose in simulation), and after 2 s of that turns back along its route.
+  /// 0: it follows its script whatever the robot does.
+  double give_way_mm = 0.0;
   geometry::Vec2 position_at(double t_s) const;
 };
 
-/// opponent: {radius_mm: R, speed_mm_s: V, start_s: T, loop: B, waypoints: [[x, y], ...]}
+/// opponent: {radius_mm: R, speed_mm_s: V, start_s: T, loop: B, give_way_mm: D,
+///            waypoints: [[x, y], ...]}
 OpponentScript load_opponent_file(const std::string& path);
 
 }  // namespace nav::run

@@ -1,0 +1,54 @@
+#include "nav/run/simulated.hpp"
+
+#include "nav/sim/sim_drives.hpp"
+
+namespace nav::run {
+namespace {
+
+// Simulated time: each cycle advances the robot model by one period.
+class SimClock final : public CycleClock {
+ public:
+  explicit SimClock(sim::RobotModel& model) : model_(model) {}
+  can::MonoTime now() override { return sim::model_time(model_); }
+  void next_cycle(double cycle_s) override { model_.advance(cycle_s); }
+
+ private:
+  sim::RobotModel& model_;
+};
+
+}  // namespace
+
+sim::RobotModelParams simulated_robot_params(const map::Bundle& bundle, const RunParams& params) {
+  sim::RobotModelParams p;
+  p.wheel_base_mm = bundle.map.robot.wheel_base_mm;
+  p.max_wheel_speed_mm_s = bundle.map.robot.max_wheel_speed_mm_s;
+  p.max_wheel_accel_mm_s2 = bundle.map.robot.max_wheel_accel_mm_s2;
+  p.latency_s = params.sim_latency_s;
+  p.ticks_per_mm = params.sim_ticks_per_mm;
+  p.slip_stddev = params.sim_slip_stddev;
+  p.seed = params.seed;
+  return p;
+}
+
+RunReport run_simulated(RunSetup setup) {
+  const RunParams& params = setup.params;
+  // The simulated robot may truly stand elsewhere than it believes (dead-reckoning error at
+  // start, sim.start_error in the parameters).
+  const geometry::Pose true_start{setup.start.x_mm + params.sim_start_error.x_mm,
+                                  setup.start.y_mm + params.sim_start_error.y_mm,
+                                  setup.start.theta_rad + params.sim_start_error.theta_rad};
+  sim::RobotModel model(simulated_robot_params(*setup.bundle, params), true_start);
+  sim::SimDrives drives(model);
+  SimClock clock(model);
+  setup.drives = &drives;
+  setup.clock = &clock;
+  setup.truth = &model;
+  // Simulated feedback is fresh every cycle; stale limits in cycles of the map's period.
+  const double cycle_s = setup.bundle->map.robot.cycle_s;
+  setup.supervisor = can::SupervisorLimits{};
+  setup.supervisor.odometry_stale_s = 3.0 * cycle_s;
+  setup.supervisor.heartbeat_stale_s = 10.0 * cycle_s;
+  return run_mission(setup);
+}
+
+}  // namespace nav::run

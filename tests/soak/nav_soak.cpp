@@ -1,0 +1,498 @@
+// nav-soak: seeded closed-loop runs on the bundled maps and on random tables, noise and latency
+// on, an opponent on half of them, through the same loop nav-run --bus sim drives
+// (nav::run::run_simulated). Each run's true poses are checked for contact independently of the
+// controller (tests/support/true_contact.hpp). Prints every run that did not reach its goal with
+// why, and a summary; exit 0 when there was no contact, every miss is explained and at least
+// --min-reached-pct of the goals with a path were reached.
+//
+//   nav-soak --runs 1000 --seed 1            (scripts/soak.sh)
+//   nav-soak --runs 1000 --seed 1 --only 417 --log-dir /tmp/soak   (one run again, with its log)
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nav/core/error.hpp"
+#include "nav/geometry/box.hpp"
+#include "nav/map/build.hpp"
+#include "nav/map/load.hpp"
+#include "nav/planning/artefacts.hpp"
+#include "nav/planning/path_planner.hpp"
+#include "nav/run/simulated.hpp"
+#include "random_polygons.hpp"
+#include "true_contact.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nav::geometry::Polygon;
+using nav::geometry::Pose;
+using nav::geometry::Vec2;
+using Rng = std::mt19937_64;
+constexpr double kPi = std::numbers::pi;
+
+struct Options {
+  int runs = 1000;
+  std::uint64_t seed = 1;
+  int only = -1;  ///< run only this index (same draws as in the full soak)
+  std::string log_dir;
+  std::string maps_dir = "maps";
+  double time_limit_s = 40.0;
+  double min_reached_pct = 98.0;
+  int tables = 0;  ///< random tables in the pool (0: one per 10 runs, at least 2)
+  bool verbose = false;
+  bool rude_opponents = false;  ///< opponents that never give way (to measure why they must)
+};
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64: independent streams per run
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+// One table the runs drive on: the bundle (graphs, no NF grids: goals are coordinates, nav-run
+// computes their NF at start-up within a corridor) and what the sampling needs.
+struct World {
+  std::string name;
+  nav::map::Bundle bundle;
+  std::unique_ptr<nav::planning::TangentGraph> graph;
+  double radius_mm = 0.0;  ///< default shape's circumcircle
+};
+
+std::unique_ptr<World> make_world(const std::string& name, nav::map::Map map,
+                                  const std::string& source, const std::string& bytes) {
+  auto w = std::make_unique<World>();
+  w->name = name;
+  map.goals.clear();  // no NF grids to build: the soak's goals are coordinates
+  w->bundle = nav::map::build_bundle(map, source, bytes);
+  nav::planning::add_planning_artefacts(w->bundle);
+  w->graph = std::make_unique<nav::planning::TangentGraph>(
+      nav::planning::load_tangent_graph(w->bundle, "default"));
+  w->radius_mm = w->bundle.find_shape("default")->radius_mm;
+  return w;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A random table: the Eurobot robot, 4-9 obstacles (star-shaped polygons, often concave, and
+// discs) anywhere inside the table, touching or overlapping each other or the edges.
+std::string random_table_yaml(Rng& rng, int index) {
+  std::ostringstream y;
+  y << "format: tablenav-map/1\nname: random-" << index << "\n"
+    << "table: {width_mm: 3000, height_mm: 2000}\n"
+    << "robot:\n  wheel_base_mm: 260\n  max_wheel_speed_mm_s: 800\n"
+    << "  max_wheel_accel_mm_s2: 1500\n  cycle_s: 0.02\n"
+    << "  shapes:\n    default: [[-100, -140], [140, -140], [140, 140], [-100, 140]]\n"
+    << "obstacles:\n";
+  const int count = nav::test::uniform_int(rng, 4, 9);
+  for (int k = 0; k < count; ++k) {
+    if (nav::test::uniform(rng, 0, 1) < 0.3) {
+      const double r = std::round(nav::test::uniform(rng, 40, 150));
+      const double cx = std::round(nav::test::uniform(rng, r, 3000 - r));
+      const double cy = std::round(nav::test::uniform(rng, r, 2000 - r));
+      y << "  - {name: disc" << k << ", circle: {center: [" << cx << ", " << cy
+        << "], radius_mm: " << r << "}}\n";
+      continue;
+    }
+    nav::test::StarOptions so;
+    so.n = nav::test::uniform_int(rng, 3, 9);
+    so.r_min_mm = 60;
+    so.r_max_mm = nav::test::uniform(rng, 120, 380);
+    so.lattice_step = 5;
+    const Polygon star = nav::test::random_star(rng, so);
+    nav::geometry::Box box;
+    for (Vec2 v : star) box.add(v);
+    // Anywhere the whole polygon fits (it may touch an edge).
+    const double dx = std::round(nav::test::uniform(rng, -box.min.x, 3000 - box.max.x));
+    const double dy = std::round(nav::test::uniform(rng, -box.min.y, 2000 - box.max.y));
+    y << "  - {name: block" << k << ", polygon: [";
+    for (std::size_t i = 0; i < star.size(); ++i) {
+      y << (i ? ", " : "") << "[" << star[i].x + dx << ", " << star[i].y + dy << "]";
+    }
+    y << "]}\n";
+  }
+  return y.str();
+}
+
+// Distance from p to the nearest obstacle or table edge (negative inside an obstacle).
+double clearance_mm(const nav::map::Map& m, Vec2 p) {
+  double best = std::min({p.x, p.y, m.table.width_mm - p.x, m.table.height_mm - p.y});
+  for (const nav::map::Obstacle& o : m.obstacles) {
+    const double d = nav::geometry::distance_to_boundary(o.polygon, p);
+    if (nav::geometry::locate(o.polygon, p) != nav::geometry::Side::outside) return -d;
+    best = std::min(best, d);
+  }
+  return best;
+}
+
+// A point where the robot can stand and turn on the spot: its circumcircle, grown by the
+// controller's safety margin and some slack, clear of every obstacle.
+std::optional<Vec2> free_point(Rng& rng, const World& w, double clearance) {
+  const nav::map::Map& m = w.bundle.map;
+  for (int attempt = 0; attempt < 2000; ++attempt) {
+    const Vec2 p{nav::test::uniform(rng, 0, m.table.width_mm),
+                 nav::test::uniform(rng, 0, m.table.height_mm)};
+    if (clearance_mm(m, p) >= clearance) return p;
+  }
+  return std::nullopt;
+}
+
+struct Run {
+  int index = 0;
+  std::uint64_t seed = 0;
+  const World* world = nullptr;
+  Pose start, goal;
+  nav::dwa::Ranking ranking = nav::dwa::Ranking::dwa;
+  nav::dwa::SamplerKind sampler = nav::dwa::SamplerKind::grid;
+  std::optional<nav::run::OpponentScript> opponent;
+  bool path_exists = false;
+  double shortest_mm = 0.0;
+};
+
+// An opponent patrolling the table at its own pace through 2-3 waypoints and back (a disc of
+// 150 mm), never closer to the robot's start or goal than it takes to pass the robot there, and
+// never through an obstacle; it waits at its first waypoint until start_s. It gives way (stands
+// while its next step would come closer than 100 mm beyond touching the robot's circumcircle):
+// the controller takes opponents as obstacles standing where they are each cycle, it does not
+// predict their motion, so an opponent that does not give way can drive into a robot that
+// stopped for it (docs/testing.md has the numbers).
+std::optional<nav::run::OpponentScript> random_opponent(Rng& rng, const World& w, const Run& r) {
+  nav::run::OpponentScript o;
+  o.radius_mm = 150.0;
+  o.speed_mm_s = nav::test::uniform(rng, 150, 350);
+  o.start_s = nav::test::uniform(rng, 0.0, 2.0);
+  o.loop = true;
+  o.give_way_mm = o.radius_mm + w.radius_mm + 100.0;
+  const double keep_off = o.radius_mm + w.radius_mm + 150.0;
+  const auto ok = [&](Vec2 p) {
+    return clearance_mm(w.bundle.map, p) >= o.radius_mm + 10.0 &&
+           nav::geometry::distance(p, r.start.position()) >= keep_off &&
+           nav::geometry::distance(p, r.goal.position()) >= keep_off;
+  };
+  const int legs = nav::test::uniform_int(rng, 2, 3);
+  for (int attempt = 0; attempt < 200 && static_cast<int>(o.waypoints.size()) <= legs; ++attempt) {
+    const Vec2 p{nav::test::uniform(rng, 0, 3000), nav::test::uniform(rng, 0, 2000)};
+    if (!ok(p)) continue;
+    const auto clear = [&](Vec2 a, Vec2 b) {
+      const int steps = static_cast<int>(nav::geometry::distance(a, b) / 20.0) + 1;
+      for (int k = 1; k <= steps; ++k) {
+        if (!ok(a + (b - a) * (double(k) / steps))) return false;
+      }
+      return true;
+    };
+    if (!o.waypoints.empty() && !clear(o.waypoints.back(), p)) continue;
+    const bool last = static_cast<int>(o.waypoints.size()) == legs;
+    if (last && !clear(p, o.waypoints.front())) continue;  // and back to the first
+    o.waypoints.push_back(p);
+  }
+  if (o.waypoints.size() < 2) return std::nullopt;
+  return o;
+}
+
+struct Outcome {
+  nav::run::RunReport report;
+  nav::test::ContactSummary contacts;
+  double final_error_mm = NAN;
+  std::string explanation;  ///< why the goal was not reached ("" when reached)
+  bool explained = true;
+  /// Share of the cycles the robot waited because the planner found no path past the opponent.
+  double waiting_share = 0.0;
+  bool blocked_by_opponent = false;
+};
+
+nav::run::RunParams soak_params(const Run& r, const Options& o) {
+  nav::run::RunParams p;
+  // Noise and latency as tests/scenarios/params/noisy.yaml: 40 ms command latency the controller
+  // knows, 0.05 mm encoder ticks, 0.5 % wheel slip.
+  p.sim_latency_s = 0.04;
+  p.latency_compensation_s = 0.04;
+  p.sim_ticks_per_mm = 20.0;
+  p.sim_slip_stddev = 0.005;
+  p.seed = r.seed;
+  p.controller.ranking = r.ranking;
+  p.controller.sampler.kind = r.sampler;
+  p.controller.sampler.seed = r.seed;
+  p.time_limit_s = o.time_limit_s;
+  return p;
+}
+
+Outcome execute(const Run& r, const Options& o) {
+  nav::run::RunSetup setup;
+  setup.bundle = &r.world->bundle;
+  nav::run::Leg leg;
+  leg.goal = r.goal;
+  setup.mission.legs.push_back(leg);
+  setup.start = r.start;
+  setup.params = soak_params(r, o);
+  if (r.opponent) setup.opponent = &*r.opponent;
+  std::stringstream log;
+  setup.log = &log;
+  Outcome out;
+  out.report = nav::run::run_simulated(setup);
+  if (!o.log_dir.empty()) {
+    fs::create_directories(o.log_dir);
+    std::ofstream(fs::path(o.log_dir) / ("run-" + std::to_string(r.index) + ".csv")) << log.str();
+  }
+  log.seekg(0);
+  out.contacts = nav::test::check_log_contacts(r.world->bundle.map, log);
+  // Where the robot truly ended: the last logged pose; how long it waited for a path.
+  const std::string text = log.str();
+  {
+    std::istringstream rows(text);
+    std::string line;
+    std::getline(rows, line);
+    int n = 0, waiting = 0;
+    while (std::getline(rows, line)) {
+      ++n;
+      waiting += line.find(",waiting-for-path,") != std::string::npos;
+    }
+    out.waiting_share = n > 0 ? double(waiting) / n : 0.0;
+  }
+  const std::size_t last = text.rfind('\n', text.size() - 2);
+  if (last != std::string::npos) {
+    const auto c = nav::test::split_csv(text.substr(last + 1));
+    if (c.size() > 3) {
+      out.final_error_mm =
+          nav::geometry::distance({std::stod(c[1]), std::stod(c[2])}, r.goal.position());
+    }
+  }
+
+  using nav::run::RunOutcome;
+  const RunOutcome got = out.report.outcome;
+  if (got == RunOutcome::reached) {
+    out.explained = r.path_exists;  // reached a goal the planner said had no path: a planner bug
+    if (!r.path_exists) out.explanation = "reached, but the tangent graph said no path";
+  } else if (!r.path_exists) {
+    out.explanation = "no path (tangent graph, before the run)";
+    out.explained = got == RunOutcome::no_path || got == RunOutcome::timed_out;
+  } else if (got == RunOutcome::timed_out) {
+    char b[160];
+    if (r.opponent && out.waiting_share >= 0.5) {
+      // The planner found no way past the opponent for most of the run: it patrols across the
+      // only passage (or stands in it). No path existed most of the time.
+      out.blocked_by_opponent = true;
+      std::snprintf(b, sizeof b, "time limit: the opponent blocked every path %.0f %% of the time",
+                    100.0 * out.waiting_share);
+    } else {
+      std::snprintf(b, sizeof b, "time limit%s (waited for a path %.0f %% of the time)",
+                    r.opponent ? ", opponent on the table" : "", 100.0 * out.waiting_share);
+    }
+    out.explanation = b;
+  } else if (got == RunOutcome::no_path && r.opponent) {
+    out.explanation = "no path at the time (opponent)";
+  } else {
+    out.explanation = std::string("UNEXPLAINED ") + nav::run::to_string(got);
+    out.explained = false;
+  }
+  if (out.contacts.contacts > 0 || got == RunOutcome::collision) out.explained = false;
+  return out;
+}
+
+std::string pose_text(const Pose& p) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.0f,%.0f,%.0f", p.x_mm, p.y_mm, p.theta_rad * 180.0 / kPi);
+  return b;
+}
+
+int usage(const char* why) {
+  std::fprintf(stderr,
+               "nav-soak: %s\nusage: nav-soak [--runs N] [--seed S] [--only I] [--log-dir DIR]\n"
+               "  [--maps DIR] [--time-limit-s T] [--min-reached-pct P] [--tables K] "
+               "[--verbose]\n  [--rude-opponents]\n",
+               why);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> const char* {
+      if (i + 1 >= argc) std::exit(usage(("missing value for " + a).c_str()));
+      return argv[++i];
+    };
+    if (a == "--runs") {
+      o.runs = std::atoi(value());
+    } else if (a == "--seed") {
+      o.seed = std::strtoull(value(), nullptr, 10);
+    } else if (a == "--only") {
+      o.only = std::atoi(value());
+    } else if (a == "--log-dir") {
+      o.log_dir = value();
+    } else if (a == "--maps") {
+      o.maps_dir = value();
+    } else if (a == "--time-limit-s") {
+      o.time_limit_s = std::atof(value());
+    } else if (a == "--min-reached-pct") {
+      o.min_reached_pct = std::atof(value());
+    } else if (a == "--tables") {
+      o.tables = std::atoi(value());
+    } else if (a == "--rude-opponents") {
+      o.rude_opponents = true;
+    } else if (a == "--verbose") {
+      o.verbose = true;
+    } else {
+      return usage(("unknown argument " + a).c_str());
+    }
+  }
+  if (o.runs <= 0 || o.time_limit_s <= 0) return usage("--runs and --time-limit-s must be > 0");
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  // The worlds: every bundled map, and a pool of random tables.
+  std::vector<std::unique_ptr<World>> bundled, random_tables;
+  try {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(o.maps_dir)) {
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      bundled.push_back(make_world(f.stem().string(), nav::map::load_map_file(f.string()),
+                                   f.string(), read_file(f.string())));
+    }
+    const int tables = o.tables > 0 ? o.tables : std::max(2, o.runs / 10);
+    Rng table_rng(mix(o.seed ^ 0x7AB1E5ULL));
+    for (int k = 0; k < tables; ++k) {
+      const std::string yaml = random_table_yaml(table_rng, k);
+      const std::string name = "random-" + std::to_string(k);
+      random_tables.push_back(
+          make_world(name, nav::map::load_map_string(yaml, name + ".yaml"), name + ".yaml", yaml));
+    }
+  } catch (const nav::Error& e) {
+    std::fprintf(stderr, "nav-soak: error: %s\n", e.what());
+    return 2;
+  }
+  if (bundled.empty()) return usage(("no maps in " + o.maps_dir).c_str());
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::printf(
+      "nav-soak: %d runs, seed %llu, %zu bundled maps, %zu random tables (built in %.1f s)\n",
+      o.runs, static_cast<unsigned long long>(o.seed), bundled.size(), random_tables.size(),
+      setup_s);
+
+  int done = 0, with_path = 0, reached = 0, no_path = 0, timeouts = 0, contact_runs = 0;
+  int contact_poses = 0, unexplained = 0, opponent_runs = 0, other_misses = 0, blocked = 0;
+  double slowest_ms = 0.0, sim_s = 0.0;
+  int slowest_run = -1;
+  long long cycles = 0;
+  constexpr nav::dwa::SamplerKind kSamplers[] = {
+      nav::dwa::SamplerKind::grid, nav::dwa::SamplerKind::radial,
+      nav::dwa::SamplerKind::stochastic_grid, nav::dwa::SamplerKind::stochastic_radial};
+
+  for (int i = 0; i < o.runs; ++i) {
+    if (o.only >= 0 && i != o.only) continue;
+    Run r;
+    r.index = i;
+    r.seed = mix(o.seed * 1000003ULL + static_cast<std::uint64_t>(i));
+    Rng rng(r.seed);
+    // Half on the bundled maps, half on random tables; both rankings, every sampler.
+    const bool on_random = (i % 2) == 1;
+    r.world = on_random ? random_tables[(i / 2) % random_tables.size()].get()
+                        : bundled[(i / 2) % bundled.size()].get();
+    r.ranking = ((i / 4) % 2) == 0 ? nav::dwa::Ranking::dwa : nav::dwa::Ranking::gdwa_rhc;
+    r.sampler = kSamplers[(i / 8) % 4];
+    const double clearance = r.world->radius_mm + 30.0;
+    const std::optional<Vec2> s = free_point(rng, *r.world, clearance);
+    std::optional<Vec2> g;
+    for (int attempt = 0; attempt < 50 && s; ++attempt) {
+      g = free_point(rng, *r.world, clearance);
+      if (g && nav::geometry::distance(*s, *g) >= 400.0) break;
+      g.reset();
+    }
+    if (!s || !g) {
+      std::printf("run %d (%s): no free start/goal pair found; skipped\n", i,
+                  r.world->name.c_str());
+      continue;
+    }
+    r.start = {s->x, s->y, nav::test::uniform(rng, -kPi, kPi)};
+    r.goal = {g->x, g->y, nav::test::uniform(rng, -kPi, kPi)};
+    if (((i / 2) % 2) == 1) {
+      r.opponent = random_opponent(rng, *r.world, r);
+      if (r.opponent && o.rude_opponents) r.opponent->give_way_mm = 0.0;
+    }
+    {
+      nav::planning::PathPlanner planner(*r.world->graph, r.world->radius_mm);
+      const nav::planning::PathResult path = planner.plan(r.start.position(), r.goal.position());
+      r.path_exists = static_cast<bool>(path);
+      r.shortest_mm = path.length_mm;
+    }
+
+    Outcome out;
+    try {
+      out = execute(r, o);
+    } catch (const nav::Error& e) {
+      out.explanation = std::string("UNEXPLAINED set-up error: ") + e.what();
+      out.explained = false;
+    }
+    ++done;
+    opponent_runs += r.opponent ? 1 : 0;
+    const bool ok = out.report.outcome == nav::run::RunOutcome::reached;
+    blocked += out.blocked_by_opponent;
+    with_path += r.path_exists && !out.blocked_by_opponent;
+    reached += r.path_exists && ok;
+    no_path += !r.path_exists;
+    timeouts += r.path_exists && !out.blocked_by_opponent &&
+                out.report.outcome == nav::run::RunOutcome::timed_out;
+    other_misses += r.path_exists && !ok && out.report.outcome != nav::run::RunOutcome::timed_out;
+    contact_runs += out.contacts.contacts > 0;
+    contact_poses += out.contacts.contacts;
+    unexplained += !out.explained;
+    cycles += out.report.cycles;
+    sim_s += out.report.time_s;
+    if (out.report.worst_cycle_ms > slowest_ms) {
+      slowest_ms = out.report.worst_cycle_ms;
+      slowest_run = i;
+    }
+    if (!ok || out.contacts.contacts > 0 || !out.explained || o.verbose) {
+      std::printf(
+          "run %d (%s, %s/%s%s): start %s goal %s: %s: %s | shortest %.0f mm | %.1f s | %.0f mm "
+          "from the goal | %s",
+          i, r.world->name.c_str(), nav::dwa::to_string(r.ranking), nav::dwa::to_string(r.sampler),
+          r.opponent ? ", opponent" : "", pose_text(r.start).c_str(), pose_text(r.goal).c_str(),
+          nav::run::to_string(out.report.outcome), out.report.message.c_str(), r.shortest_mm,
+          out.report.time_s, out.final_error_mm,
+          out.explanation.empty() ? "ok" : out.explanation.c_str());
+      if (out.contacts.contacts > 0) {
+        std::printf(" | CONTACT with %s at t %.2f s, pose %s (%d poses)",
+                    out.contacts.first_what.c_str(), out.contacts.first_t_s,
+                    pose_text(out.contacts.first_pose).c_str(), out.contacts.contacts);
+      }
+      std::printf("\n");
+    }
+    std::fflush(stdout);
+  }
+
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double pct = with_path > 0 ? 100.0 * reached / with_path : 100.0;
+  std::printf(
+      "summary: %d runs (%d with an opponent) | %d with a path, %d reached (%.2f %%) | "
+      "%d no path | %d blocked by the opponent | %d timed out | %d other misses | "
+      "contacts %d (%d runs) | unexplained %d | slowest cycle %.2f ms (run %d) | "
+      "%lld cycles, %.0f s simulated, %.0f s wall\n",
+      done, opponent_runs, with_path, reached, pct, no_path, blocked, timeouts, other_misses,
+      contact_poses, contact_runs, unexplained, slowest_ms, slowest_run, cycles, sim_s, wall_s);
+  const bool pass = contact_runs == 0 && unexplained == 0 && pct >= o.min_reached_pct;
+  std::printf("%s\n", pass ? "PASS" : "FAIL");
+  return pass ? 0 : 1;
+}

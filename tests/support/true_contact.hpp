@@ -1,0 +1,119 @@
+#pragma once
+// The independent contact check of closed-loop runs (scenario suite, soak, fault injection):
+// the logged true pose -> the robot outline of the logged shape -> exact polygon intersection
+// (exact orientation predicates, nav::geometry_exact) against every obstacle polygon of the map,
+// the table's edges and the opponent's disc. Not the controller's collision code.
+
+#include <cmath>
+#include <istream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nav/geometry/exact.hpp"
+#include "nav/geometry/polygon.hpp"
+#include "nav/map/map.hpp"
+
+namespace nav::test {
+
+/// Closed point-in-polygon by the winding number with exact orientation tests.
+inline bool inside_or_on(const geometry::Polygon& poly, geometry::Vec2 p) {
+  namespace exact = geometry::exact;
+  int winding = 0;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const geometry::Vec2 a = poly[i], b = poly[(i + 1) % n];
+    if (exact::orientation(a, b, p) == 0 && std::min(a.x, b.x) <= p.x &&
+        p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y)) {
+      return true;  // on the boundary
+    }
+    if (a.y <= p.y) {
+      if (b.y > p.y && exact::orientation(a, b, p) > 0) ++winding;
+    } else if (b.y <= p.y && exact::orientation(a, b, p) < 0) {
+      --winding;
+    }
+  }
+  return winding != 0;
+}
+
+/// Closed polygons meet (touching counts).
+inline bool polygons_meet(const geometry::Polygon& r, const geometry::Polygon& o) {
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    for (std::size_t j = 0; j < o.size(); ++j) {
+      if (geometry::exact::segments_intersect(r[i], r[(i + 1) % r.size()], o[j],
+                                              o[(j + 1) % o.size()])) {
+        return true;
+      }
+    }
+  }
+  return inside_or_on(o, r[0]) || inside_or_on(r, o[0]);
+}
+
+/// What the true robot touches at one pose: "" for nothing, else the obstacle's name,
+/// "table edge" or "opponent". The opponent is a disc of opponent_radius_mm (NaN centre: none).
+inline std::string touched_at(const map::Map& m, const std::string& shape_name,
+                              const geometry::Pose& pose, geometry::Vec2 opponent = {NAN, NAN},
+                              double opponent_radius_mm = 150.0) {
+  const map::RobotShape* shape = m.robot.find_shape(shape_name);
+  if (shape == nullptr) return "unknown shape '" + shape_name + "'";
+  geometry::Polygon robot;
+  for (geometry::Vec2 v : shape->polygon) robot.push_back(geometry::to_world(pose, v));
+  for (geometry::Vec2 v : robot) {
+    if (!(v.x > 0 && v.x < m.table.width_mm && v.y > 0 && v.y < m.table.height_mm)) {
+      return "table edge";
+    }
+  }
+  for (const map::Obstacle& o : m.obstacles) {
+    if (polygons_meet(robot, o.polygon)) return o.name;
+  }
+  if (std::isfinite(opponent.x) && std::isfinite(opponent.y) &&
+      (geometry::distance_to_boundary(robot, opponent) <= opponent_radius_mm ||
+       geometry::locate(robot, opponent) != geometry::Side::outside)) {
+    return "opponent";
+  }
+  return "";
+}
+
+inline std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+struct ContactSummary {
+  int poses = 0;     ///< logged poses checked
+  int contacts = 0;  ///< of them, poses where the robot touches something
+  double first_t_s = NAN;
+  std::string first_what;  ///< what it touched first
+  geometry::Pose first_pose{NAN, NAN, NAN};
+};
+
+/// Checks every pose of a trajectory log (nav-run's CSV: t, x, y, theta, ..., shape in column 9,
+/// the opponent's centre in columns 15-16).
+inline ContactSummary check_log_contacts(const map::Map& m, std::istream& log,
+                                         double opponent_radius_mm = 150.0) {
+  ContactSummary s;
+  std::string line;
+  std::getline(log, line);  // header
+  while (std::getline(log, line)) {
+    const std::vector<std::string> c = split_csv(line);
+    if (c.size() < 9) continue;
+    const geometry::Pose pose{std::stod(c[1]), std::stod(c[2]), std::stod(c[3])};
+    geometry::Vec2 opponent{NAN, NAN};
+    if (c.size() >= 16 && c[14] != "nan") opponent = {std::stod(c[14]), std::stod(c[15])};
+    if (m.robot.find_shape(c[8]) == nullptr) continue;
+    ++s.poses;
+    const std::string what = touched_at(m, c[8], pose, opponent, opponent_radius_mm);
+    if (what.empty()) continue;
+    if (s.contacts++ == 0) {
+      s.first_t_s = std::stod(c[0]);
+      s.first_what = what;
+      s.first_pose = pose;
+    }
+  }
+  return s;
+}
+
+}  // namespace nav::test
