@@ -102,7 +102,13 @@ add_executable(nav-soak soak/nav_soak.cpp)
 target_link_libraries(nav-soak PRIVATE nav::run nav::map_offline nav::planning nav::geometry_exact)
 target_include_directories(nav-soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_options(nav-soak PRIVATE ${NAV_WARNINGS})
-add_test(NAME soak_short COMMAND nav-soak --runs 40 --seed 1 --tables 4
+# 40 runs (a few seconds); 10 under the sanitizers, which run it about ten times slower.
+if(NAV_SANITIZE)
+  set(NAV_SOAK_SHORT_RUNS 10)
+else()
+  set(NAV_SOAK_SHORT_RUNS 40)
+endif()
+add_test(NAME soak_short COMMAND nav-soak --runs ${NAV_SOAK_SHORT_RUNS} --seed 1 --tables 4
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(soak_short PROPERTIES TIMEOUT 300)
 # Fault injection on the bus (FaultyBus), nav-run's loop against simulated ODrive axes in

@@ -54,6 +54,9 @@ struct Options {
   int tables = 0;  ///< random tables in the pool (0: one per 10 runs, at least 2)
   bool verbose = false;
   bool rude_opponents = false;  ///< opponents that never give way (to measure why they must)
+  /// The controller's safety margin (nav-run's default is 10 mm, for a table crossing at 0.5 %
+  /// slip; the soak's paths run up to 4.5 m, where the dead-reckoning error reaches 35 mm).
+  double margin_mm = 25.0;
 };
 
 std::uint64_t mix(std::uint64_t x) {  // splitmix64: independent streams per run
@@ -143,8 +146,7 @@ double clearance_mm(const nav::map::Map& m, Vec2 p) {
   return best;
 }
 
-// A point where the robot can stand and turn on the spot: its circumcircle, grown by the
-// controller's safety margin and some slack, clear of every obstacle.
+// A point at least `clearance` from every obstacle and the table's edges.
 std::optional<Vec2> free_point(Rng& rng, const World& w, double clearance) {
   const nav::map::Map& m = w.bundle.map;
   for (int attempt = 0; attempt < 2000; ++attempt) {
@@ -216,6 +218,7 @@ struct Outcome {
   /// Share of the cycles the robot waited because the planner found no path past the opponent.
   double waiting_share = 0.0;
   bool blocked_by_opponent = false;
+  double drift_mm = 0.0;  ///< largest distance between the estimated and the true position
 };
 
 nav::run::RunParams soak_params(const Run& r, const Options& o) {
@@ -231,6 +234,7 @@ nav::run::RunParams soak_params(const Run& r, const Options& o) {
   p.controller.sampler.kind = r.sampler;
   p.controller.sampler.seed = r.seed;
   p.time_limit_s = o.time_limit_s;
+  p.safety_margin_mm = o.margin_mm;
   return p;
 }
 
@@ -263,6 +267,13 @@ Outcome execute(const Run& r, const Options& o) {
     while (std::getline(rows, line)) {
       ++n;
       waiting += line.find(",waiting-for-path,") != std::string::npos;
+      const auto c = nav::test::split_csv(line);
+      // Dead-reckoning error while the pose integrates: estimate (est_x, est_y) against the
+      // truth (after a stop the estimate freezes while the robot brakes).
+      if (c.size() > 12 && c[12] != "stopped" && c[12] != "shutting_down" && c[12] != "done") {
+        out.drift_mm = std::max(out.drift_mm, std::hypot(std::stod(c[9]) - std::stod(c[1]),
+                                                         std::stod(c[10]) - std::stod(c[2])));
+      }
     }
     out.waiting_share = n > 0 ? double(waiting) / n : 0.0;
   }
@@ -316,7 +327,7 @@ int usage(const char* why) {
   std::fprintf(stderr,
                "nav-soak: %s\nusage: nav-soak [--runs N] [--seed S] [--only I] [--log-dir DIR]\n"
                "  [--maps DIR] [--time-limit-s T] [--min-reached-pct P] [--tables K] "
-               "[--verbose]\n  [--rude-opponents]\n",
+               "[--verbose]\n  [--rude-opponents] [--margin-mm M]\n",
                why);
   return 2;
 }
@@ -347,6 +358,8 @@ int main(int argc, char** argv) {
       o.min_reached_pct = std::atof(value());
     } else if (a == "--tables") {
       o.tables = std::atoi(value());
+    } else if (a == "--margin-mm") {
+      o.margin_mm = std::atof(value());
     } else if (a == "--rude-opponents") {
       o.rude_opponents = true;
     } else if (a == "--verbose") {
@@ -395,6 +408,7 @@ int main(int argc, char** argv) {
   double slowest_ms = 0.0, sim_s = 0.0;
   int slowest_run = -1;
   long long cycles = 0;
+  std::vector<double> drifts;
   constexpr nav::dwa::SamplerKind kSamplers[] = {
       nav::dwa::SamplerKind::grid, nav::dwa::SamplerKind::radial,
       nav::dwa::SamplerKind::stochastic_grid, nav::dwa::SamplerKind::stochastic_radial};
@@ -405,13 +419,20 @@ int main(int argc, char** argv) {
     r.index = i;
     r.seed = mix(o.seed * 1000003ULL + static_cast<std::uint64_t>(i));
     Rng rng(r.seed);
-    // Half on the bundled maps, half on random tables; both rankings, every sampler.
-    const bool on_random = (i % 2) == 1;
-    r.world = on_random ? random_tables[(i / 2) % random_tables.size()].get()
-                        : bundled[(i / 2) % bundled.size()].get();
-    r.ranking = ((i / 4) % 2) == 0 ? nav::dwa::Ranking::dwa : nav::dwa::Ranking::gdwa_rhc;
-    r.sampler = kSamplers[(i / 8) % 4];
-    const double clearance = r.world->radius_mm + 30.0;
+    // An opponent on every other run, half of each on the bundled maps and half on random
+    // tables; the map, the ranking and the sampler drawn independently of those.
+    const bool with_opponent = (i % 2) == 1;
+    const bool on_random = ((i / 2) % 2) == 1;
+    const auto pick = [&](std::size_t n) {
+      return static_cast<std::size_t>(nav::test::uniform_int(rng, 0, static_cast<int>(n) - 1));
+    };
+    r.world = on_random ? random_tables[pick(random_tables.size())].get()
+                        : bundled[pick(bundled.size())].get();
+    r.ranking = pick(2) == 0 ? nav::dwa::Ranking::dwa : nav::dwa::Ranking::gdwa_rhc;
+    r.sampler = kSamplers[pick(4)];
+    // Start and goal where the robot can turn on the spot: the circumcircle of the controller's
+    // outline (grown by the margin, up to sqrt(2) x at a square corner) and 20 mm to spare.
+    const double clearance = r.world->radius_mm + 1.5 * o.margin_mm + 20.0;
     const std::optional<Vec2> s = free_point(rng, *r.world, clearance);
     std::optional<Vec2> g;
     for (int attempt = 0; attempt < 50 && s; ++attempt) {
@@ -426,7 +447,7 @@ int main(int argc, char** argv) {
     }
     r.start = {s->x, s->y, nav::test::uniform(rng, -kPi, kPi)};
     r.goal = {g->x, g->y, nav::test::uniform(rng, -kPi, kPi)};
-    if (((i / 2) % 2) == 1) {
+    if (with_opponent) {
       r.opponent = random_opponent(rng, *r.world, r);
       if (r.opponent && o.rude_opponents) r.opponent->give_way_mm = 0.0;
     }
@@ -458,6 +479,7 @@ int main(int argc, char** argv) {
     contact_poses += out.contacts.contacts;
     unexplained += !out.explained;
     cycles += out.report.cycles;
+    drifts.push_back(out.drift_mm);
     sim_s += out.report.time_s;
     if (out.report.worst_cycle_ms > slowest_ms) {
       slowest_ms = out.report.worst_cycle_ms;
@@ -466,11 +488,11 @@ int main(int argc, char** argv) {
     if (!ok || out.contacts.contacts > 0 || !out.explained || o.verbose) {
       std::printf(
           "run %d (%s, %s/%s%s): start %s goal %s: %s: %s | shortest %.0f mm | %.1f s | %.0f mm "
-          "from the goal | %s",
+          "from the goal | drift %.0f mm | %s",
           i, r.world->name.c_str(), nav::dwa::to_string(r.ranking), nav::dwa::to_string(r.sampler),
           r.opponent ? ", opponent" : "", pose_text(r.start).c_str(), pose_text(r.goal).c_str(),
           nav::run::to_string(out.report.outcome), out.report.message.c_str(), r.shortest_mm,
-          out.report.time_s, out.final_error_mm,
+          out.report.time_s, out.final_error_mm, out.drift_mm,
           out.explanation.empty() ? "ok" : out.explanation.c_str());
       if (out.contacts.contacts > 0) {
         std::printf(" | CONTACT with %s at t %.2f s, pose %s (%d poses)",
@@ -492,6 +514,13 @@ int main(int argc, char** argv) {
       "%lld cycles, %.0f s simulated, %.0f s wall\n",
       done, opponent_runs, with_path, reached, pct, no_path, blocked, timeouts, other_misses,
       contact_poses, contact_runs, unexplained, slowest_ms, slowest_run, cycles, sim_s, wall_s);
+  if (!drifts.empty()) {
+    std::sort(drifts.begin(), drifts.end());
+    std::printf(
+        "dead reckoning: largest estimate error per run: median %.1f mm, 99th percentile "
+        "%.1f mm, max %.1f mm (safety margin %.0f mm)\n",
+        drifts[drifts.size() / 2], drifts[drifts.size() * 99 / 100], drifts.back(), o.margin_mm);
+  }
   const bool pass = contact_runs == 0 && unexplained == 0 && pct >= o.min_reached_pct;
   std::printf("%s\n", pass ? "PASS" : "FAIL");
   return pass ? 0 : 1;

@@ -262,8 +262,11 @@ RunReport run_mission(const RunSetup& setup) {
   GridField field;
   std::vector<Vec2> waypoints;
   waypoints.reserve(4096);
-  std::array<Vec2, kOpponentSides> opponent_polygon{};
-  collision::MovingObstacle opponent_obstacle{opponent_polygon};
+  // The opponent as it is (true clearance) and as the controller checks it: grown by how far
+  // it can come at its present speed while the robot stops (the check takes it as standing).
+  std::array<Vec2, kOpponentSides> opponent_polygon{}, opponent_grown{};
+  collision::MovingObstacle opponent_obstacle{opponent_grown};
+  Vec2 opponent_last{NAN, NAN};
   planning::MovingObstacle opponent_disc;
 
   if (setup.log != nullptr) *setup.log << log_header() << "\n";
@@ -348,6 +351,16 @@ RunReport run_mission(const RunSetup& setup) {
       }
       opponent_at = setup.opponent->position_at(opponent_t);
       disc_polygon(opponent_at, setup.opponent->radius_mm, opponent_polygon);
+      const double opponent_speed_mm_s = dt > 0.0 && std::isfinite(opponent_last.x)
+                                             ? geometry::distance(opponent_at, opponent_last) / dt
+                                             : 0.0;
+      opponent_last = opponent_at;
+      const double robot_speed_mm_s =
+          std::max(std::abs(fb.wheels[0].velocity_mm_s), std::abs(fb.wheels[1].velocity_mm_s));
+      const double stop_s = robot_speed_mm_s / limits.wheels.max_accel_mm_s2 + cycle_s +
+                            std::max(0.0, params.latency_compensation_s);
+      disc_polygon(opponent_at, setup.opponent->radius_mm + opponent_speed_mm_s * stop_s,
+                   opponent_grown);
       opponent_disc.center = opponent_at;
       opponent_disc.radius_mm = setup.opponent->radius_mm;
     }
