@@ -54,9 +54,10 @@ struct Options {
   int tables = 0;  ///< random tables in the pool (0: one per 10 runs, at least 2)
   bool verbose = false;
   bool rude_opponents = false;  ///< opponents that never give way (to measure why they must)
-  /// The controller's safety margin (nav-run's default is 10 mm, for a table crossing at 0.5 %
-  /// slip; the soak's paths run up to 4.5 m, where the dead-reckoning error reaches 35 mm).
-  double margin_mm = 25.0;
+  /// The controller's safety margin. nav-run's default, 10 mm, is for a table crossing at 0.5 %
+  /// slip; the soak's paths run up to 4.5 m, where the dead-reckoning error reaches 35-45 mm
+  /// (docs/testing.md: contacts at 10 and 25 mm).
+  double margin_mm = 40.0;
 };
 
 std::uint64_t mix(std::uint64_t x) {  // splitmix64: independent streams per run

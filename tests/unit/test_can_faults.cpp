@@ -14,6 +14,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -209,7 +210,7 @@ struct FaultRun {
     run::RunSetup setup;
     setup.bundle = &eurobot();
     run::Leg leg;
-    leg.goal = {2600, 500, M_PI};
+    leg.goal = {2600, 500, std::numbers::pi};
     setup.mission.legs.push_back(leg);
     setup.start = start;
     setup.params.controller.ranking = dwa::Ranking::dwa;
