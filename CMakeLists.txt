@@ -14,6 +14,7 @@ option(BUILD_TESTING "Build the test suite" ON)
 option(BUILD_BENCHMARKS "Build the Google Benchmark kernels" OFF)
 option(NAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NAV_LONG_TESTS "Run the randomized tests at their full (opt-in) counts" OFF)
+option(NAV_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/NavTarget.cmake)
@@ -25,6 +26,16 @@ find_package(CGAL REQUIRED)   # offline only: linked by nav::geometry_exact, nev
 
 if(NAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(NAV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NAV_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every library is instrumented for coverage and the sanitizers; only the harnesses link the
+  # libFuzzer driver (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -53,6 +64,9 @@ if(BUILD_TESTING)
 endif()
 if(BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(NAV_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Installed package: find_package(tablenav) gives the nav:: targets.

@@ -3,7 +3,11 @@
 # libs/<name>/include, installed and exported.
 # -Wno-restrict: g++ 12 at -O3 reports false -Wrestrict overlaps inside std::string's operator+
 # (GCC bug 105651, fixed in 13); the warning is silenced, nothing in our code relies on it.
-set(NAV_WARNINGS -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
+# clang (the fuzz build) has no -Wrestrict.
+set(NAV_WARNINGS -Wall -Wextra -Werror -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND NAV_WARNINGS -Wno-restrict)
+endif()
 
 function(nav_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})

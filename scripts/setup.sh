@@ -16,6 +16,7 @@ packages=(
   libbenchmark-dev
   can-utils                                          # log2long etc. for log-format tests
   python3-jsonschema                                 # tests: nav-bench --json against its schema
+  clang-14 libclang-rt-14-dev                        # libFuzzer harnesses (scripts/fuzz.sh)
 )
 
 missing=()
