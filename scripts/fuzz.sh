@@ -35,7 +35,11 @@ do_build() {
 run_one() {
   local name=$1 log=$2; shift 2
   mkdir -p "$build/corpus/$name" "$build/artifacts"
-  ${nice_cmd[@]+"${nice_cmd[@]}"} "$build/fuzz/fuzz_$name" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+  local limits=(-timeout=10 -rss_limit_mb=2048)
+  # nav-render may legitimately draw a 16384 x 16384 px picture (1 GB, seconds of CPU; more on
+  # a busy machine): the command-line harness gets room for that.
+  [ "$name" != cli ] || limits=(-timeout=300 -rss_limit_mb=4096)
+  ${nice_cmd[@]+"${nice_cmd[@]}"} "$build/fuzz/fuzz_$name" -print_final_stats=1 "${limits[@]}" \
     -artifact_prefix="$build/artifacts/$name-" "$@" "$build/corpus/$name" "fuzz/corpus/$name" \
     >"$log" 2>&1
 }
@@ -45,6 +49,11 @@ summary() {
   local name=$1 log=$2 rc=$3 execs secs result
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   secs=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log" | tail -1)
+  if [ -z "$secs" ]; then  # stopped early (crash, interrupt): from the average rate
+    local rate
+    rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+    [ -z "$execs" ] || [ -z "$rate" ] || [ "$rate" -eq 0 ] || secs=$(( execs / rate ))
+  fi
   if [ "$rc" -eq 0 ]; then result=ok; else
     result=$(grep -m1 -oE 'ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer): [a-z-]+|runtime error' "$log" ||
              echo "failed (exit $rc)")

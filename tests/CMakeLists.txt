@@ -115,3 +115,6 @@ set_tests_properties(soak_short PROPERTIES TIMEOUT 300)
 # simulated time (docs/testing.md).
 nav_test(test_can_faults SOURCES unit/test_can_faults.cpp
   DEPS nav::run nav::can nav::sim nav::map_offline nav::planning nav::geometry_exact)
+# Inputs the fuzzers found (fuzz/, docs/testing.md), as plain regression tests.
+nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
+  DEPS nav::planning nav::map_offline nav::cli nav::can)

@@ -46,7 +46,8 @@ bool parse_candump_line(std::string_view line, LogRecord& out, const char** reas
   while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
     us = us * 10 + (line[i] - '0');
     ++i;
-    ++digits;
+    // Stop at the seventh: an endless fraction would overflow `us`.
+    if (++digits > 6) return fail("timestamp must have six fractional digits");
   }
   if (digits != 6) return fail("timestamp must have six fractional digits");
   if (i >= line.size() || line[i] != ')') return fail("expected ')' after the timestamp");

@@ -1,5 +1,8 @@
 #include "nav/planning/artefacts.hpp"
 
+#include <cmath>
+#include <cstdio>
+
 #include "nav/core/error.hpp"
 #include "nav/planning/nav_function.hpp"
 #include "nav/planning/path_planner.hpp"
@@ -32,6 +35,16 @@ TangentGraph load_tangent_graph(const map::Bundle& bundle, const std::string& sh
 void add_planning_artefacts(map::Bundle& bundle, const PlanningBuildOptions& options) {
   if (!(options.resolution_mm > 0.0)) throw Error("the NF resolution must be positive");
   if (!(options.corridor_mm >= 0.0)) throw Error("the corridor width must be >= 0");
+  const double columns = std::ceil(bundle.map.table.width_mm / options.resolution_mm);
+  const double rows = std::ceil(bundle.map.table.height_mm / options.resolution_mm);
+  if (!(columns * rows <= kMaxNavGridCells)) {
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "an NF grid at %g mm would have %.4g x %.4g cells, more than the %.0f allowed: "
+                  "give a coarser resolution",
+                  options.resolution_mm, columns, rows, kMaxNavGridCells);
+    throw Error(what);
+  }
   bundle.graphs.clear();
   bundle.nav_grids.clear();
   const auto pieces = obstacle_pieces(bundle);

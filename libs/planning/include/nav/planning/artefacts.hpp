@@ -13,8 +13,12 @@
 
 namespace nav::planning {
 
+/// Cells of one NF grid at most (4096 x 4096: a 4 m table at 1 mm), so that a resolution too
+/// fine for the table is a clear error rather than gigabytes of memory.
+inline constexpr double kMaxNavGridCells = 4096.0 * 4096.0;
+
 struct PlanningBuildOptions {
-  double resolution_mm = 10.0;
+  double resolution_mm = 10.0;  ///< NF cell size; nav::Error beyond kMaxNavGridCells cells
   /// > 0: each goal's NF only within this width around the tangent-graph paths to it from every
   /// other named goal; 0: the whole table.
   double corridor_mm = 0.0;
