@@ -84,3 +84,18 @@ TEST(FuzzRegressions, CandumpTimestampWithAnEndlessFraction) {
   }
   fs::remove(log);
 }
+
+// An interface name with a NUL (or any control byte) was accepted, and LogWriter then wrote a
+// different line back (the name cut at the NUL).
+TEST(FuzzRegressions, CandumpInterfaceNameWithANul) {
+  can::LogRecord r;
+  const char* reason = nullptr;
+  const std::string line(
+      "(1700000000.400000) \xff\xff"
+      "c\x05\0an0 1FFFFFFF#11.22.33",
+      46);
+  EXPECT_FALSE(can::parse_candump_line(line, r, &reason));
+  EXPECT_STREQ(reason, "interface name must be printable ASCII");
+  EXPECT_TRUE(can::parse_candump_line("(1700000000.400000) vcan0 1FFFFFFF#11.22.33", r, &reason));
+  EXPECT_EQ(r.interface, "vcan0");
+}

@@ -58,6 +58,11 @@ bool parse_candump_line(std::string_view line, LogRecord& out, const char** reas
   while (i < line.size() && !is_space(line[i])) ++i;
   if (i == iface_begin) return fail("missing interface name");
   std::string_view iface = line.substr(iface_begin, i - iface_begin);
+  // Interface names are printable (Linux: up to 15 characters): a NUL or control byte is a
+  // corrupt line, and would not survive being written back.
+  for (const char c : iface) {
+    if (c < '!' || c > '~') return fail("interface name must be printable ASCII");
+  }
   while (i < line.size() && is_space(line[i])) ++i;
   const std::size_t frame_begin = i;
   while (i < line.size() && !is_space(line[i])) ++i;
