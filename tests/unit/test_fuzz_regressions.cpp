@@ -13,6 +13,7 @@
 #include "nav/cli/nav_map.hpp"
 #include "nav/core/error.hpp"
 #include "nav/map/build.hpp"
+#include "nav/map/bundle.hpp"
 #include "nav/map/load.hpp"
 #include "nav/planning/planning.hpp"
 #include "test_support.hpp"
@@ -98,4 +99,27 @@ TEST(FuzzRegressions, CandumpInterfaceNameWithANul) {
   EXPECT_STREQ(reason, "interface name must be printable ASCII");
   EXPECT_TRUE(can::parse_candump_line("(1700000000.400000) vcan0 1FFFFFFF#11.22.33", r, &reason));
   EXPECT_EQ(r.interface, "vcan0");
+}
+
+// A number too large for a double ("6e7968") made nlohmann::json throw out_of_range, not
+// parse_error: it escaped read_bundle as a foreign exception instead of a nav::Error.
+TEST(FuzzRegressions, BundleJsonNumberOverflowIsANavError) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "tablenav-fuzz-regress-overflow";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream out(dir / "manifest.json");
+    out << R"({"format": "tablenav-bundle/1", "files": [{"path": "map.json", "bytes": 6e7968}]})";
+  }
+  try {
+    (void)map::read_bundle(dir.string());
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "manifest.json").string() +
+                  ": error: not valid JSON ([json.exception.out_of_range.406] number overflow "
+                  "parsing '6e7968'): the file is truncated or altered; rebuild it with nav-map "
+                  "build");
+  }
+  fs::remove_all(dir);
 }

@@ -374,6 +374,10 @@ json parse_json(const fs::path& file, const std::string& bytes) {
   } catch (const json::parse_error& e) {
     bundle_error(file, "not valid JSON at byte " + std::to_string(e.byte) +
                            ": the file is truncated or altered" + kRebuild);
+  } catch (const json::exception& e) {
+    // The parser throws out_of_range (not parse_error) for a number too large for a double.
+    bundle_error(file, std::string("not valid JSON (") + e.what() +
+                           "): the file is truncated or altered" + kRebuild);
   }
 }
 
