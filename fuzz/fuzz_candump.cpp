@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const char* reason = nullptr;
     if (nav::can::parse_candump_line(text.substr(from, to - from), record, &reason)) {
       if (!nav::can::is_valid(record.frame)) std::abort();
-      if (record.interface.size() < 64) {
+      if (record.interface.size() <= 16) {  // LogWriter writes at most 16 characters
         char line[160];
         const std::size_t n =
             nav::can::LogWriter::format_line(record.wall_us, record.interface, record.frame, line);

@@ -10,6 +10,10 @@
 #include <string>
 
 #include "nav/can/candump_log.hpp"
+#include "nav/can/drive_config.hpp"
+#include "nav/can/drive_session.hpp"
+#include "nav/can/loopback.hpp"
+#include "nav/can/odrive.hpp"
 #include "nav/cli/nav_map.hpp"
 #include "nav/core/error.hpp"
 #include "nav/map/build.hpp"
@@ -122,4 +126,28 @@ TEST(FuzzRegressions, BundleJsonNumberOverflowIsANavError) {
                   "build");
   }
   fs::remove_all(dir);
+}
+
+// ODrive encoder estimates are float32: a NaN or infinite one became the wheel's position and
+// speed, and would have poisoned the odometry. Such a frame is now no measurement at all.
+TEST(FuzzRegressions, OdriveNonFiniteEncoderEstimatesAreNotOdometry) {
+  can::CanFrame nan_pos = can::make_frame(0x009, {0xFF, 0xFF, 0xFF, 0xFF, 0, 0, 0x80, 0x3F});
+  can::CanFrame inf_vel = can::make_frame(0x009, {0, 0, 0x80, 0x3F, 0, 0, 0x80, 0x7F});
+  can::odrive::EncoderEstimates est;
+  EXPECT_FALSE(can::odrive::decode_encoder_estimates(nan_pos, est));
+  EXPECT_FALSE(can::odrive::decode_encoder_estimates(inf_vel, est));
+
+  auto [host, drive] = can::make_loopback_pair();
+  const can::DriveConfig config =
+      can::load_drive_config_file(test::source_path("config/drives-odrive.yaml"));
+  auto drives = can::make_wheel_drives(*host, config);
+  ASSERT_EQ(drive->try_send(nan_pos), can::SendStatus::ok);
+  ASSERT_EQ(drive->try_send(inf_vel), can::SendStatus::ok);
+  drives->poll(can::Duration{0});
+  EXPECT_FALSE(drives->feedback()[can::Wheel::left].has_odometry);
+  // A finite estimate still counts.
+  ASSERT_EQ(drive->try_send(can::make_frame(0x009, {0, 0, 0x80, 0x3F, 0, 0, 0, 0x40})),
+            can::SendStatus::ok);
+  drives->poll(can::Duration{0});
+  EXPECT_TRUE(drives->feedback()[can::Wheel::left].has_odometry);
 }

@@ -77,8 +77,10 @@ bool decode_heartbeat(const CanFrame& f, Heartbeat& out) {
 
 bool decode_encoder_estimates(const CanFrame& f, EncoderEstimates& out) {
   if (!is(f, Command::get_encoder_estimates, 8)) return false;
-  out.pos_rev = get_f32(f, 0);
-  out.vel_rev_s = get_f32(f, 4);
+  const float pos_rev = get_f32(f, 0), vel_rev_s = get_f32(f, 4);
+  if (!std::isfinite(pos_rev) || !std::isfinite(vel_rev_s)) return false;
+  out.pos_rev = pos_rev;
+  out.vel_rev_s = vel_rev_s;
   return true;
 }
 

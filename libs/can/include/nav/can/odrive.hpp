@@ -63,6 +63,7 @@ struct EncoderEstimates {
 
 // Drive → host. Return false for a frame of another command, node, or a short payload.
 bool decode_heartbeat(const CanFrame& frame, Heartbeat& out);
+/// Also false when either float is NaN or infinite: not a measurement (the odometry goes stale).
 bool decode_encoder_estimates(const CanFrame& frame, EncoderEstimates& out);
 CanFrame heartbeat_frame(int node, const Heartbeat& hb);
 CanFrame encoder_estimates_frame(int node, const EncoderEstimates& est);
