@@ -103,6 +103,22 @@ dwa::RobotLimits robot_limits(const map::Robot& r) {
   return {r.wheel_base_mm, {r.max_wheel_speed_mm_s, r.max_wheel_accel_mm_s2}, r.cycle_s};
 }
 
+CycleCounts mean_cycle_counts(dwa::Controller& controller,
+                              const std::vector<dwa::CycleInput>& inputs) {
+  CycleCounts c;
+  for (const auto& in : inputs) {
+    const dwa::CycleResult r = controller.cycle(in);
+    c.samples += r.stats.examined;
+    c.collision_checks += r.stats.checks;
+    c.admissible += r.stats.admissible;
+  }
+  const double n = static_cast<double>(inputs.size());
+  c.samples /= n;
+  c.collision_checks /= n;
+  c.admissible /= n;
+  return c;
+}
+
 dwa::ControllerParams sampling_params(dwa::SamplerKind kind, int resolution) {
   dwa::ControllerParams p;
   p.sampler.kind = kind;

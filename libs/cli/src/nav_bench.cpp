@@ -220,18 +220,11 @@ void cycle(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
           bench::do_not_optimize(
               controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
         }));
-    double samples = 0, checks = 0, admissible = 0;
-    for (const auto& in : inputs) {
-      const dwa::CycleResult c = controller.cycle(in);
-      samples += c.stats.examined;
-      checks += c.stats.checks;
-      admissible += c.stats.admissible;
-    }
-    const double n = static_cast<double>(inputs.size());
+    const bench::CycleCounts c = bench::mean_cycle_counts(controller, inputs);
     const std::string key = dwa::to_string(ranking);
-    r.counts.push_back({key + ".samples", samples / n});
-    r.counts.push_back({key + ".collision_checks", checks / n});
-    r.counts.push_back({key + ".admissible", admissible / n});
+    r.counts.push_back({key + ".samples", c.samples});
+    r.counts.push_back({key + ".collision_checks", c.collision_checks});
+    r.counts.push_back({key + ".admissible", c.admissible});
     r.counts.push_back(
         {key + ".p99_share_of_cycle", r.results.back().p99_ns / (limits.cycle_s * 1e9)});
   }

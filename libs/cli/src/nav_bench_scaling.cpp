@@ -242,19 +242,12 @@ int run_scaling(const ScalingOptions& o, std::ostream& out, std::ostream& err) {
                 bench::do_not_optimize(
                     controller.cycle(inputs[static_cast<std::size_t>(k) % inputs.size()]));
               });
-          double samples = 0, checks = 0, admissible = 0;
-          for (const auto& in : inputs) {
-            const dwa::CycleResult r = controller.cycle(in);
-            samples += r.stats.examined;
-            checks += r.stats.checks;
-            admissible += r.stats.admissible;
-          }
-          const double count = static_cast<double>(inputs.size());
+          const bench::CycleCounts c = bench::mean_cycle_counts(controller, inputs);
           csv += std::string(dwa::to_string(kind)) + "," + std::to_string(n) + "," +
-                 num(samples / count) + "," + num(checks / count) + "," + num(admissible / count) +
-                 "," + num(t.median_ns) + "," + num(t.p90_ns) + "," + num(t.p99_ns) + "," +
+                 num(c.samples) + "," + num(c.collision_checks) + "," + num(c.admissible) + "," +
+                 num(t.median_ns) + "," + num(t.p90_ns) + "," + num(t.p99_ns) + "," +
                  num(t.max_ns) + "\n";
-          s.x.push_back(samples / count);
+          s.x.push_back(c.samples);
           s.y.push_back(t.p99_ns);
         }
         series.push_back(std::move(s));

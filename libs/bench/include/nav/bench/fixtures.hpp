@@ -46,6 +46,13 @@ dwa::RobotLimits robot_limits(const map::Robot& robot);
 /// Parameters that make the controller sample every cycle (turn-in-place-first off).
 dwa::ControllerParams sampling_params(dwa::SamplerKind kind, int resolution);
 
+/// What a controller's cycles count on average over `inputs` (one untimed cycle each).
+struct CycleCounts {
+  double samples = 0, collision_checks = 0, admissible = 0;
+};
+CycleCounts mean_cycle_counts(dwa::Controller& controller,
+                              const std::vector<dwa::CycleInput>& inputs);
+
 /// A map of the given table and robot with `obstacles` seeded random convex obstacles (hulls of
 /// 3-8 random points in discs of radius 15-45 mm, like game elements), inside the table, free
 /// to overlap; no goals.
