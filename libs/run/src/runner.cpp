@@ -50,6 +50,10 @@ using geometry::Pose;
 using geometry::Vec2;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kOpponentSides = 16;
+// A planned path longer than this share of the NF's value (plus the slack) goes round the
+// opponent: the NF's geodesic distance errs by a few per cent, an opponent's detour by more.
+constexpr double kDetourRatio = 1.05;
+constexpr double kDetourSlack_mm = 100.0;
 
 // The NF grid as the controller's navigation function (bilinear reads).
 struct GridField final : dwa::NavigationField {
@@ -281,6 +285,9 @@ RunReport run_mission(const RunSetup& setup) {
   std::size_t leg_index = 0;
   std::size_t target = 1;
   bool need_plan = true, recovering = false, shortest_recorded = false;
+  // The NF knows only the walls: when the opponent makes the planned path longer than the NF's
+  // way, the NF leads into the opponent, so the DWA ranking follows the path instead.
+  bool opponent_detour = false;
   double last_plan_s = -kInf, leg_start_s = 0.0;
   can::SendStatus last_send = can::SendStatus::ok;
   can::EnableStatus enable_status = can::EnableStatus::in_progress;
@@ -470,6 +477,12 @@ RunReport run_mission(const RunSetup& setup) {
             } else {
               waypoints.assign(path.waypoints.begin(), path.waypoints.end());
               target = 1;
+              opponent_detour = false;
+              if (has_opponent && leg_grid[leg_index] != nullptr) {
+                const double nf_mm = planning::nav_value(*leg_grid[leg_index], est.position());
+                opponent_detour =
+                    std::isfinite(nf_mm) && path.length_mm > kDetourRatio * nf_mm + kDetourSlack_mm;
+              }
               // Recovery only when the robot outline itself overlaps an obstacle (dead
               // reckoning drifted): near one, the fulcrum inside an expanded polygon is normal
               // for a polygonal robot, and the path's first leg already leads out.
@@ -516,7 +529,7 @@ RunReport run_mission(const RunSetup& setup) {
             in.stop_at_target = false;
           } else if (cp.ranking == dwa::Ranking::gdwa_rhc &&
                      (to_goal <= params.final_approach_mm || leg_grid[leg_index] == nullptr ||
-                      t < stall_until_s ||
+                      t < stall_until_s || opponent_detour ||
                       !std::isfinite(planning::nav_value(*leg_grid[leg_index], est.position())))) {
             // DWA ranking along the path where the NF cannot lead: its cells are blocked closer
             // to obstacles than the circumcircle clearance (the polygonal robot may go nearer,
