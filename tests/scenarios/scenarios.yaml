@@ -50,5 +50,8 @@ scenarios:
   - {name: turn-blocked-by-opponent-gdwa, map: eurobot, noisy: true, args: [--start, "600,1000,-90", --goal, "600,1300,90", --ranking, gdwa-rhc, --opponent, tests/scenarios/opponent-parked-close.yaml]}
   # ... an opponent on the NF's way, which GDWA/RHC must go round by the planned path ...
   - {name: opponent-on-nf-route-gdwa, map: u-trap, noisy: true, args: [--start, "2600,900,180", --goal, "500,700,180", --ranking, gdwa-rhc, --opponent, tests/scenarios/opponent-parked-below-trap.yaml, --time-limit-s, "30"]}
+  # ... a robot wedged below the stage with its 40 mm grown outline overlapping (slip ate into the
+  # margin), between the stage and a pillar, that froze until the time limit ...
+  - {name: wedged-in-margin-gdwa, map: eurobot, args: [--start, "1932,1516,64", --goal, "422,981,101", --ranking, gdwa-rhc, --sampling, stochastic-radial, --seed, "4", --params, tests/scenarios/params/soak.yaml, --time-limit-s, "30"]}
   # ... and no path with an opponent on the table is reported at once, not at the time limit.
   - {name: no-path-with-opponent, map: tests/scenarios/maps/enclosed, expect: failed, message: "no path from (500, 1000) to the goal at (2200, 1000)", args: [--start, "500,1000,0", --goal, inside, --opponent, tests/scenarios/opponent-patrol-enclosed.yaml, --time-limit-s, "5"]}

@@ -1,6 +1,7 @@
 #include "nav/run/runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +9,9 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <ostream>
+#include <vector>
 
 #include "nav/collision/free_distance.hpp"
 #include "nav/collision/world.hpp"
@@ -62,10 +65,26 @@ struct GridField final : dwa::NavigationField {
   double resolution_mm() const override { return grid->resolution_mm; }
 };
 
+// The safety margin is a buffer against what the controller does not model (slip, latency).
+// Once that has eaten into it, the grown outline overlaps an obstacle and only motions that do
+// not deepen the overlap stay admissible; wedged between two obstacles nothing useful is left
+// and the robot freezes (found by the soak). A robot that stalls so plans with this share of the
+// margin for the stall watch's few seconds.
+constexpr double kStalledMarginShare = 0.5;
+
 // Everything the loop needs for one robot shape, built at set-up.
 struct ShapeRuntime {
   collision::CollisionWorld world;  ///< the controller's: outline grown by the safety margin
+  /// Outline grown by kStalledMarginShare of the margin (when the margin is > 0).
+  std::optional<collision::CollisionWorld> stalled;
   collision::CollisionWorld exact;  ///< the real outline (true-pose clearance in simulation)
+
+  /// The world to plan with at `pose`: the margin's unless the robot stalled with the grown
+  /// outline overlapping an obstacle there.
+  const collision::CollisionWorld& world_at(const Pose& pose, bool stalled_now) const {
+    if (!stalled_now || !stalled || !collision::footprint_touches(world, pose)) return world;
+    return *stalled;
+  }
   planning::TangentGraph graph;
   std::unique_ptr<planning::PathPlanner> planner;
   double radius_mm = 0.0;
@@ -210,6 +229,9 @@ RunReport run_mission(const RunSetup& setup) {
     if (geometry == nullptr) throw Error("the bundle has no robot shape '" + leg.shape + "'");
     ShapeRuntime& s = shapes[leg.shape];
     s.world = margin_world(bundle, leg.shape, params.safety_margin_mm);
+    if (params.safety_margin_mm > 0) {
+      s.stalled = margin_world(bundle, leg.shape, kStalledMarginShare * params.safety_margin_mm);
+    }
     s.exact = collision::make_collision_world(bundle, leg.shape);
     s.graph = planning::load_tangent_graph(bundle, leg.shape);
     s.radius_mm = geometry->radius_mm;
@@ -389,7 +411,7 @@ RunReport run_mission(const RunSetup& setup) {
 
     if (decision.mode == can::SupervisorMode::running && !finished && leg != nullptr) {
       ShapeRuntime& shape = shapes.at(leg->shape);
-      controller.set_world(shape.world);
+      controller.set_world(shape.world_at(est, t < stall_until_s));
       dwa::ControllerParams& cp = controller.params();
       cp = base_params;
       cp.no_reverse = base_params.no_reverse || leg->no_reverse;
