@@ -500,6 +500,38 @@ TEST(Controller, TurnsInPlaceFirstWhenFacingAway) {
   EXPECT_GE(err, -1e-9) << "overshot the desired heading";
 }
 
+// In the table's corner, 190 mm from both edges, facing away: a turn on the spot is free for
+// about 119 degrees counter-clockwise (then a front corner, 198 mm out, meets the right edge) and
+// 29 degrees clockwise (the top edge). The target is 170 degrees clockwise. Neither way reaches
+// the heading, so there is no turn first: taking the free 119 degrees (more than a quarter turn,
+// the old test) left the robot facing a wall in a corridor it could no longer turn in, until the
+// time limit (found by the soak).
+TEST(Controller, NoTurnFirstThatCannotReachTheHeading) {
+  const RobotLimits limits = eurobot_limits();
+  const Pose pose{3000 - 190, 2000 - 190, std::numbers::pi};
+  const auto free_turn = [&](double sign) {
+    const collision::Motion m =
+        collision::motion_from_wheel_speeds(pose, -sign * 100, sign * 100, limits.wheel_base_mm);
+    return collision::free_distance_along(empty_table().world, m, 2 * std::numbers::pi).progress;
+  };
+  const double deg = std::numbers::pi / 180;
+  ASSERT_NEAR(free_turn(1.0), 118.7 * deg, 0.5 * deg);  // counter-clockwise, the long way
+  ASSERT_NEAR(free_turn(-1.0), 28.7 * deg, 0.5 * deg);  // clockwise, the short way
+  ControllerParams params;
+  Controller c(empty_table().world, limits, params);
+  CycleInput in;
+  in.pose = pose;
+  in.target = pose.position() + Vec2{1000 * std::cos(10 * deg), 1000 * std::sin(10 * deg)};
+  const CycleResult r = c.cycle(in);
+  EXPECT_NE(r.status, CycleStatus::turning_in_place);
+  ASSERT_GE(r.chosen, 0);  // the whole window, ranked
+
+  // Where the turn can go through (the middle of the table), it is still taken first.
+  in.pose = {1500, 1000, std::numbers::pi};
+  in.target = in.pose.position() + Vec2{1000 * std::cos(10 * deg), 1000 * std::sin(10 * deg)};
+  EXPECT_EQ(c.cycle(in).status, CycleStatus::turning_in_place);
+}
+
 TEST(Controller, BrakesAlongTheArcWhenNothingIsAdmissibleOrNoBudget) {
   ControllerParams params;
   params.max_checks = 0;

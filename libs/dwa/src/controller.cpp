@@ -302,6 +302,7 @@ CycleResult Controller::turn_first(const CycleInput& input, const SamplingContex
     const double e = way > 0 ? std::abs(heading_error_rad)
                              : 2.0 * std::numbers::pi - std::abs(heading_error_rad);
     const double sign = (heading_error_rad >= 0 ? 1.0 : -1.0) * way;
+    config.lookahead_rad = e;  // the check looks as far as the turn must go
     const double stoppable = alpha * (-t + std::sqrt(t * t + 2.0 * e / alpha));
     const double want = std::clamp(sign * stoppable, lo, hi);
     for (int k = 0; k < tries && !samples_.full(); ++k) {
@@ -316,7 +317,7 @@ CycleResult Controller::turn_first(const CycleInput& input, const SamplingContex
       // A turn that has to stop short of the heading (a corner, an opponent within the sweep)
       // is no turn first: taking its first sliver every cycle turns the robot back and forth
       // on the spot for ever. Then the whole window is ranked instead.
-      const bool turns_through = s.free_progress >= std::min(e, config.lookahead_rad) - 1e-9;
+      const bool turns_through = s.free_progress >= e - 1e-9;
       if (s.admissible && turns_through) {
         ++result.stats.admissible;
         result.chosen = static_cast<int>(samples_.size() - 1);
