@@ -53,10 +53,11 @@ using geometry::Pose;
 using geometry::Vec2;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kOpponentSides = 16;
-// A planned path longer than this share of the NF's value (plus the slack) goes round the
-// opponent: the NF's geodesic distance errs by a few per cent, an opponent's detour by more.
-constexpr double kDetourRatio = 1.05;
-constexpr double kDetourSlack_mm = 100.0;
+// The NF's value and the planned path's length agree within this share (plus the slack) when
+// they take the same way: the NF's geodesic distance errs by a few per cent, another way round
+// an obstacle differs by more.
+constexpr double kSameWayRatio = 1.05;
+constexpr double kSameWaySlack_mm = 100.0;
 
 // The NF grid as the controller's navigation function (bilinear reads).
 struct GridField final : dwa::NavigationField {
@@ -307,9 +308,12 @@ RunReport run_mission(const RunSetup& setup) {
   std::size_t leg_index = 0;
   std::size_t target = 1;
   bool need_plan = true, recovering = false, shortest_recorded = false;
-  // The NF knows only the walls: when the opponent makes the planned path longer than the NF's
-  // way, the NF leads into the opponent, so the DWA ranking follows the path instead.
-  bool opponent_detour = false;
+  // The NF knows only the walls, and only within its corridor round the path planned at the
+  // start. With an opponent the planned path may go another way: longer (round the opponent;
+  // the NF would lead into it) or shorter (the NF, outside its corridor, knows only the way it
+  // was computed along and leads back to it). Then the DWA ranking follows the path: following
+  // the NF there swung the robot between the two ways until the time limit (found by the soak).
+  bool nf_other_way = false;
   double last_plan_s = -kInf, leg_start_s = 0.0;
   can::SendStatus last_send = can::SendStatus::ok;
   can::EnableStatus enable_status = can::EnableStatus::in_progress;
@@ -499,11 +503,12 @@ RunReport run_mission(const RunSetup& setup) {
             } else {
               waypoints.assign(path.waypoints.begin(), path.waypoints.end());
               target = 1;
-              opponent_detour = false;
+              nf_other_way = false;
               if (has_opponent && leg_grid[leg_index] != nullptr) {
                 const double nf_mm = planning::nav_value(*leg_grid[leg_index], est.position());
-                opponent_detour =
-                    std::isfinite(nf_mm) && path.length_mm > kDetourRatio * nf_mm + kDetourSlack_mm;
+                nf_other_way = std::isfinite(nf_mm) &&
+                               (path.length_mm > kSameWayRatio * nf_mm + kSameWaySlack_mm ||
+                                nf_mm > kSameWayRatio * path.length_mm + kSameWaySlack_mm);
               }
               // Recovery only when the robot outline itself overlaps an obstacle (dead
               // reckoning drifted): near one, the fulcrum inside an expanded polygon is normal
@@ -551,7 +556,7 @@ RunReport run_mission(const RunSetup& setup) {
             in.stop_at_target = false;
           } else if (cp.ranking == dwa::Ranking::gdwa_rhc &&
                      (to_goal <= params.final_approach_mm || leg_grid[leg_index] == nullptr ||
-                      t < stall_until_s || opponent_detour ||
+                      t < stall_until_s || nf_other_way ||
                       !std::isfinite(planning::nav_value(*leg_grid[leg_index], est.position())))) {
             // DWA ranking along the path where the NF cannot lead: its cells are blocked closer
             // to obstacles than the circumcircle clearance (the polygonal robot may go nearer,
