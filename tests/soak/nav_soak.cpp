@@ -210,6 +210,44 @@ std::optional<nav::run::OpponentScript> random_opponent(Rng& rng, const World& w
   return o;
 }
 
+// Whether the opponent's route crosses every way from start to goal: no path avoids the whole
+// strip its disc sweeps (one capsule per leg of the loop, vertices on the disc's radius, so the
+// strip is if anything slightly thin). Independent of the controller: a run counts as blocked by
+// the opponent only when this holds, not merely because the robot waited.
+bool route_cuts_every_path(const World& w, const nav::run::OpponentScript& o, Vec2 start,
+                           Vec2 goal) {
+  constexpr int kArcSteps = 12;  // per half circle
+  std::vector<Polygon> capsules;
+  const std::size_t n = o.waypoints.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = o.waypoints[i], b = o.waypoints[(i + 1) % n];
+    if (!o.loop && i + 1 == n) break;  // not back to the first
+    if (a == b) continue;              // the neighbouring legs' capsules cover the point
+    const double heading = std::atan2(b.y - a.y, b.x - a.x);
+    Polygon c;
+    for (int k = 0; k <= kArcSteps; ++k) {  // round b, then round a: counter-clockwise
+      const double t = heading - kPi / 2 + kPi * k / kArcSteps;
+      c.push_back(b + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
+    }
+    for (int k = 0; k <= kArcSteps; ++k) {
+      const double t = heading + kPi / 2 + kPi * k / kArcSteps;
+      c.push_back(a + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
+    }
+    capsules.push_back(std::move(c));
+  }
+  if (capsules.empty()) return false;
+  std::vector<nav::planning::MovingObstacle> obstacles;
+  for (const Polygon& c : capsules) obstacles.push_back({c.front(), 0.0, c});
+  nav::planning::PlannerOptions options;
+  options.max_moving_obstacles = static_cast<int>(obstacles.size());
+  options.max_moving_vertices = 4 * (kArcSteps + 1);
+  nav::planning::PathPlanner planner(*w.graph, w.radius_mm, options);
+  if (!planner.set_moving_obstacles(obstacles)) {
+    throw nav::Error("nav-soak: the opponent's route does not fit the planner");
+  }
+  return !planner.plan(start, goal);
+}
+
 struct Outcome {
   nav::run::RunReport report;
   nav::test::ContactSummary contacts;
@@ -297,9 +335,11 @@ Outcome execute(const Run& r, const Options& o) {
     out.explained = got == RunOutcome::no_path || got == RunOutcome::timed_out;
   } else if (got == RunOutcome::timed_out) {
     char b[160];
-    if (r.opponent && out.waiting_share >= 0.5) {
-      // The planner found no way past the opponent for most of the run: it patrols across the
-      // only passage (or stands in it). No path existed most of the time.
+    if (r.opponent && out.waiting_share >= 0.5 &&
+        route_cuts_every_path(*r.world, *r.opponent, r.start.position(), r.goal.position())) {
+      // The planner found no way past the opponent for most of the run, and the opponent's
+      // route crosses every way: it patrols across the only passage. No path existed most of
+      // the time.
       out.blocked_by_opponent = true;
       std::snprintf(b, sizeof b, "time limit: the opponent blocked every path %.0f %% of the time",
                     100.0 * out.waiting_share);
@@ -406,6 +446,7 @@ int main(int argc, char** argv) {
 
   int done = 0, with_path = 0, reached = 0, no_path = 0, timeouts = 0, contact_runs = 0;
   int contact_poses = 0, unexplained = 0, opponent_runs = 0, other_misses = 0, blocked = 0;
+  int route_cuts = 0, route_cuts_reached = 0;  // opponent runs whose route crosses every way
   double slowest_ms = 0.0, sim_s = 0.0;
   int slowest_run = -1;
   long long cycles = 0;
@@ -470,6 +511,11 @@ int main(int argc, char** argv) {
     opponent_runs += r.opponent ? 1 : 0;
     const bool ok = out.report.outcome == nav::run::RunOutcome::reached;
     blocked += out.blocked_by_opponent;
+    if (r.opponent && r.path_exists &&
+        route_cuts_every_path(*r.world, *r.opponent, r.start.position(), r.goal.position())) {
+      ++route_cuts;
+      route_cuts_reached += ok;
+    }
     with_path += r.path_exists && !out.blocked_by_opponent;
     reached += r.path_exists && ok;
     no_path += !r.path_exists;
@@ -515,6 +561,10 @@ int main(int argc, char** argv) {
       "%lld cycles, %.0f s simulated, %.0f s wall\n",
       done, opponent_runs, with_path, reached, pct, no_path, blocked, timeouts, other_misses,
       contact_poses, contact_runs, unexplained, slowest_ms, slowest_run, cycles, sim_s, wall_s);
+  std::printf(
+      "opponent routes crossing every way from start to goal: %d runs, %d of them reached (the "
+      "robot got through while the way was free)\n",
+      route_cuts, route_cuts_reached);
   if (!drifts.empty()) {
     std::sort(drifts.begin(), drifts.end());
     std::printf(
