@@ -25,6 +25,7 @@ do_build() {
   [ -z "${FUZZ_NO_BUILD:-}" ] || return 0  # harnesses already built (FUZZ_NO_BUILD=1)
   if [ ! -f "$build/build.ninja" ]; then
     cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
       -DCMAKE_CXX_COMPILER="${FUZZ_CXX:-clang++-14}" -DNAV_FUZZ=ON -DBUILD_TESTING=OFF \
       >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
   fi
