@@ -101,6 +101,7 @@ add_test(NAME nav_bench_binary_bad_usage_exits_2
 add_executable(nav-soak soak/nav_soak.cpp)
 target_link_libraries(nav-soak PRIVATE nav::run nav::map_offline nav::planning nav::geometry_exact)
 target_include_directories(nav-soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(nav-soak PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(nav-soak PRIVATE ${NAV_WARNINGS})
 # 40 runs (a few seconds); 10 under the sanitizers, which run it about ten times slower.
 if(NAV_SANITIZE)

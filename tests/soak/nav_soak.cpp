@@ -32,6 +32,7 @@
 #include "nav/planning/path_planner.hpp"
 #include "nav/run/simulated.hpp"
 #include "random_polygons.hpp"
+#include "test_support.hpp"
 #include "true_contact.hpp"
 
 namespace {
@@ -87,13 +88,6 @@ std::unique_ptr<World> make_world(const std::string& name, nav::map::Map map,
       nav::planning::load_tangent_graph(w->bundle, "default"));
   w->radius_mm = w->bundle.find_shape("default")->radius_mm;
   return w;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // A random table: the Eurobot robot, 4-9 obstacles (star-shaped polygons, often concave, and
@@ -168,6 +162,7 @@ struct Run {
   std::optional<nav::run::OpponentScript> opponent;
   bool path_exists = false;
   double shortest_mm = 0.0;
+  bool route_cuts_every_path = false;  ///< the opponent's route crosses every way (below)
 };
 
 // An opponent patrolling the table at its own pace through 2-3 waypoints and back (a disc of
@@ -335,8 +330,7 @@ Outcome execute(const Run& r, const Options& o) {
     out.explained = got == RunOutcome::no_path || got == RunOutcome::timed_out;
   } else if (got == RunOutcome::timed_out) {
     char b[160];
-    if (r.opponent && out.waiting_share >= 0.5 &&
-        route_cuts_every_path(*r.world, *r.opponent, r.start.position(), r.goal.position())) {
+    if (r.opponent && out.waiting_share >= 0.5 && r.route_cuts_every_path) {
       // The planner found no way past the opponent for most of the run, and the opponent's
       // route crosses every way: it patrols across the only passage. No path existed most of
       // the time.
@@ -422,7 +416,7 @@ int main(int argc, char** argv) {
     std::sort(files.begin(), files.end());
     for (const fs::path& f : files) {
       bundled.push_back(make_world(f.stem().string(), nav::map::load_map_file(f.string()),
-                                   f.string(), read_file(f.string())));
+                                   f.string(), nav::test::read_file(f)));
     }
     const int tables = o.tables > 0 ? o.tables : std::max(2, o.runs / 10);
     Rng table_rng(mix(o.seed ^ 0x7AB1E5ULL));
@@ -502,6 +496,9 @@ int main(int argc, char** argv) {
 
     Outcome out;
     try {
+      r.route_cuts_every_path =
+          r.opponent && r.path_exists &&
+          route_cuts_every_path(*r.world, *r.opponent, r.start.position(), r.goal.position());
       out = execute(r, o);
     } catch (const nav::Error& e) {
       out.explanation = std::string("UNEXPLAINED set-up error: ") + e.what();
@@ -511,11 +508,8 @@ int main(int argc, char** argv) {
     opponent_runs += r.opponent ? 1 : 0;
     const bool ok = out.report.outcome == nav::run::RunOutcome::reached;
     blocked += out.blocked_by_opponent;
-    if (r.opponent && r.path_exists &&
-        route_cuts_every_path(*r.world, *r.opponent, r.start.position(), r.goal.position())) {
-      ++route_cuts;
-      route_cuts_reached += ok;
-    }
+    route_cuts += r.route_cuts_every_path;
+    route_cuts_reached += r.route_cuts_every_path && ok;
     with_path += r.path_exists && !out.blocked_by_opponent;
     reached += r.path_exists && ok;
     no_path += !r.path_exists;
