@@ -249,4 +249,28 @@ geometry::Vec2 OpponentScript::position_at(double t_s) const {
   return waypoints.back();
 }
 
+OpponentPlayer::Step OpponentPlayer::step(double t_s, geometry::Vec2 robot) {
+  constexpr double kTurnBackAfter_s = 2.0;
+  const double dt = t_s - last_t_s_;
+  last_t_s_ = t_s;
+  if (direction_ < 0.0 && script_t_s_ - dt <= script_->start_s) {
+    direction_ = 1.0;  // back at the start of its route: forwards again
+  }
+  const double next_t = script_t_s_ + direction_ * dt;
+  bool advance = true;
+  if (script_->give_way_mm > 0.0) {
+    const double d_next = geometry::distance(script_->position_at(next_t), robot);
+    advance = d_next >= script_->give_way_mm ||
+              d_next >= geometry::distance(script_->position_at(script_t_s_), robot);
+  }
+  if (advance) {
+    script_t_s_ = next_t;
+    waiting_s_ = 0.0;
+  } else if ((waiting_s_ += dt) >= kTurnBackAfter_s) {
+    direction_ = -direction_;
+    waiting_s_ = 0.0;
+  }
+  return {script_->position_at(script_t_s_), dt};
+}
+
 }  // namespace nav::run

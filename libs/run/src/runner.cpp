@@ -324,8 +324,8 @@ RunReport run_mission(const RunSetup& setup) {
   double stall_check_s = 0.0, stall_until_s = -1.0;
   Vec2 stall_anchor = setup.start.position();
   int stopped_cycles = 0;
-  double opponent_t = 0.0, opponent_seen_t = 0.0;  // the opponent's script time, our time then
-  double opponent_direction = 1.0, opponent_waiting_s = 0.0;
+  std::optional<OpponentPlayer> opponent_player;
+  if (setup.opponent != nullptr) opponent_player.emplace(*setup.opponent);
 
   const auto finish = [&](RunOutcome outcome, const std::string& message) {
     if (finished) return;
@@ -359,30 +359,11 @@ RunReport run_mission(const RunSetup& setup) {
     const bool has_opponent = setup.opponent != nullptr;
     Vec2 opponent_at{NAN, NAN};
     if (has_opponent) {
-      // The opponent's own clock follows ours, except while it gives way to the robot; after
-      // giving way for 2 s it turns back along its route (the two would wait for each other).
-      const double dt = t - opponent_seen_t;
-      opponent_seen_t = t;
-      if (opponent_direction < 0.0 && opponent_t - dt <= setup.opponent->start_s) {
-        opponent_direction = 1.0;  // back at the start of its route: forwards again
-      }
-      const double next_t = opponent_t + opponent_direction * dt;
-      bool advance = true;
-      if (setup.opponent->give_way_mm > 0.0) {
-        const Vec2 robot_at =
-            setup.truth != nullptr ? setup.truth->true_pose().position() : est.position();
-        const double d_next = geometry::distance(setup.opponent->position_at(next_t), robot_at);
-        advance = d_next >= setup.opponent->give_way_mm ||
-                  d_next >= geometry::distance(setup.opponent->position_at(opponent_t), robot_at);
-      }
-      if (advance) {
-        opponent_t = next_t;
-        opponent_waiting_s = 0.0;
-      } else if ((opponent_waiting_s += dt) >= 2.0) {
-        opponent_direction = -opponent_direction;
-        opponent_waiting_s = 0.0;
-      }
-      opponent_at = setup.opponent->position_at(opponent_t);
+      const Vec2 robot_at =
+          setup.truth != nullptr ? setup.truth->true_pose().position() : est.position();
+      const OpponentPlayer::Step step = opponent_player->step(t, robot_at);
+      const double dt = step.dt_s;
+      opponent_at = step.position;
       disc_polygon(opponent_at, setup.opponent->radius_mm, opponent_polygon);
       const double opponent_speed_mm_s = dt > 0.0 && std::isfinite(opponent_last.x)
                                              ? geometry::distance(opponent_at, opponent_last) / dt

@@ -47,6 +47,25 @@ struct OpponentScript {
   geometry::Vec2 position_at(double t_s) const;
 };
 
+/// Plays an OpponentScript cycle by cycle against the robot: the script's clock follows the
+/// caller's, except while the opponent gives way (give_way_mm); after 2 s of giving way it runs
+/// the script backwards, turning back along its route (the two would wait for each other), and
+/// forwards again once back at its start. No allocation.
+class OpponentPlayer {
+ public:
+  explicit OpponentPlayer(const OpponentScript& script) : script_(&script) {}
+  struct Step {
+    geometry::Vec2 position;  ///< the opponent's centre now
+    double dt_s = 0.0;        ///< time since the previous step (0 at the first)
+  };
+  /// The opponent at t_s (not before the previous step's), the robot's fulcrum at robot.
+  Step step(double t_s, geometry::Vec2 robot);
+
+ private:
+  const OpponentScript* script_;
+  double script_t_s_ = 0.0, last_t_s_ = 0.0, direction_ = 1.0, waiting_s_ = 0.0;
+};
+
 /// opponent: {radius_mm: R, speed_mm_s: V, start_s: T, loop: B, give_way_mm: D,
 ///            waypoints: [[x, y], ...]}
 OpponentScript load_opponent_file(const std::string& path);
