@@ -17,6 +17,7 @@
 #include <new>
 #include <numbers>
 
+#include "drive_configs.hpp"
 #include "free_port.hpp"
 #include "nav/can/candump_log.hpp"
 #include "nav/can/cannelloni.hpp"
@@ -318,18 +319,9 @@ TEST(CanLoop, CyclesDoNotAllocate) {
 
 namespace {
 
-const char* kCiaYaml = R"(format: tablenav-drives/1
-protocol: cia402
-wheel: {diameter_mm: 100, gear_ratio: 10}
-left: {node: 3, sign: -1}
-right: {node: 4}
-cia402: {velocity_units_per_rev_s: 60, position_units_per_rev: 4096, pdo_period_s: 0.01,
-         heartbeat_period_s: 0.05, sdo_timeout_s: 0.05}
-)";
-
 struct CiaLoop {
   UdpPair udp;
-  DriveConfig config = load_drive_config_string(kCiaYaml, "cia.yaml");
+  DriveConfig config = load_drive_config_string(nav::test::kCia402DrivesYaml, "cia.yaml");
   std::unique_ptr<WheelDrives> drives = make_wheel_drives(*udp.host, config);
   DriveSession session{*drives, supervisor_limits(config)};
   std::array<cia402::SimulatedDrive, 2> sims{cia402::SimulatedDrive({3, 0.1}),

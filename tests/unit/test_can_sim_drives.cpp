@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "drive_configs.hpp"
 #include "nav/can/cia402.hpp"
 #include "nav/can/cia402_sim.hpp"
 #include "nav/can/drive_session.hpp"
@@ -52,21 +53,12 @@ class TapBus final : public Bus {
   Bus& inner_;
 };
 
-const char* kCiaYaml = R"(format: tablenav-drives/1
-protocol: cia402
-wheel: {diameter_mm: 100, gear_ratio: 10}
-left: {node: 3, sign: -1}
-right: {node: 4}
-cia402: {velocity_units_per_rev_s: 60, position_units_per_rev: 4096, pdo_period_s: 0.01,
-         heartbeat_period_s: 0.05, sdo_timeout_s: 0.05}
-)";
-
 // Host drives and two simulated drives on a simulated clock: 1 ms steps, a host cycle every
 // 20 ms (zero + enable until enabled, then the commanded speed), an ideal motor.
 struct CiaRig {
   std::pair<std::unique_ptr<Bus>, std::unique_ptr<Bus>> buses = make_loopback_pair();
   TapBus drive_bus{*buses.second};
-  DriveConfig config = load_drive_config_string(kCiaYaml, "cia.yaml");
+  DriveConfig config = load_drive_config_string(nav::test::kCia402DrivesYaml, "cia.yaml");
   cia402::Cia402Drives host{*buses.first, config};
   std::array<cia402::SimulatedDrive, 2> drives;
   std::array<double, 2> pos{0, 0};
