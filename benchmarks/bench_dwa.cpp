@@ -22,26 +22,20 @@
 #include "nav/bench/measure.hpp"
 #include "nav/collision/world.hpp"
 #include "nav/dwa/controller.hpp"
-#include "nav/planning/artefacts.hpp"
-#include "nav/planning/nav_function.hpp"
+#include "nav/dwa/grid_field.hpp"
+#include "nav/planning/goal_nav_function.hpp"
 
 using namespace nav;
 using namespace nav::dwa;
 
 namespace {
 
-// The NF grid as the controller's navigation function (bilinear reads), as nav-run uses it.
-struct GridField final : NavigationField {
-  map::NavGrid grid;
-  double value_mm(geometry::Vec2 p) const override { return planning::nav_value(grid, p); }
-  double resolution_mm() const override { return grid.resolution_mm; }
-};
-
 struct Scene {
   map::Bundle bundle;
   collision::CollisionWorld world;
   RobotLimits limits;
-  GridField field;  ///< NF of the goal `target`, for gdwa-rhc
+  map::NavGrid grid;  ///< NF of the goal `target`, for gdwa-rhc
+  GridField field;
   std::vector<CycleInput> inputs;
 };
 
@@ -51,10 +45,8 @@ const Scene& scene() {
     sc.bundle = bench::load_bundle_or_map(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
     sc.world = collision::make_collision_world(sc.bundle, "default");
     sc.limits = bench::robot_limits(sc.bundle.map.robot);
-    const planning::FreeMask mask = planning::make_free_mask(
-        sc.bundle.map.table.width_mm, sc.bundle.map.table.height_mm,
-        planning::obstacle_pieces(sc.bundle), sc.world.robot_radius_mm, 10.0);
-    sc.field.grid = planning::compute_nav_function(mask, {2600, 500});
+    sc.grid = planning::goal_nav_function(sc.bundle, "default", {2600, 500});
+    sc.field.grid = &sc.grid;
     sc.inputs = bench::random_cycle_inputs(sc.bundle, "default", 512, 2024);
     for (CycleInput& in : sc.inputs) in.field = &sc.field;
     return sc;

@@ -6,8 +6,9 @@
 
 #include "fuzz_support.hpp"
 #include "nav/can/drive_config.hpp"
-#include "nav/can/drive_session.hpp"
-#include "nav/can/supervisor.hpp"
+#include "nav/can/wheel_drives.hpp"
+#include "nav/drive/drive_session.hpp"
+#include "nav/drive/supervisor.hpp"
 
 namespace {
 class NullBus final : public nav::can::Bus {

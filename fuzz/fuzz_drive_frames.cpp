@@ -12,14 +12,16 @@
 #include "fuzz_support.hpp"
 #include "nav/can/cia402.hpp"
 #include "nav/can/drive_config.hpp"
-#include "nav/can/drive_session.hpp"
 #include "nav/can/mapped.hpp"
 #include "nav/can/odrive.hpp"
+#include "nav/can/wheel_drives.hpp"
+#include "nav/drive/drive_session.hpp"
 #include "nav/yamlio/reader.hpp"
 
 namespace {
 
 using namespace nav::can;
+using namespace nav::drive;
 
 // Received frames come from the input; sent frames are checked and dropped.
 class FuzzBus final : public Bus {
@@ -112,7 +114,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const int which = data[0] % 3;
   FuzzBus bus;
-  std::unique_ptr<WheelDrives> drives = make_wheel_drives(bus, config(which));
+  std::unique_ptr<BusWheelDrives> drives = make_wheel_drives(bus, config(which));
   MonoTime now{};
   for (std::size_t at = 1; at + 15 <= size; at += 15) {
     const std::uint8_t* r = data + at;

@@ -4,12 +4,12 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "nav/render/render.hpp"
+#include "nav/trajectory/log.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   nav::fuzz::expect_only_nav_errors([&] {
-    const nav::render::Trajectory t = nav::render::parse_trajectory_csv(text, "trajectory.csv");
+    const nav::trajectory::Trajectory t = nav::trajectory::parse_csv(text, "trajectory.csv");
     if (t.rows.empty()) std::abort();  // documented: no rows is an error
   });
   return 0;

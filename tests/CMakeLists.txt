@@ -59,10 +59,10 @@ add_test(NAME nav_render_binary_is_deterministic
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The closed-loop scenario suite (nav-run --bus sim on the bundled maps, independent contact check).
 nav_test(test_scenarios SOURCES scenarios/scenario_test.cpp
-  DEPS nav::cli nav::cli_run nav::map_offline nav::geometry_exact yaml-cpp)
+  DEPS nav::cli nav::cli_run nav::trajectory nav::map_offline nav::geometry_exact yaml-cpp)
 # nav-run against nav-sim as processes (UDP on 127.0.0.1, SLCAN over a pty): real time, so run
 # alone (RUN_SERIAL) to keep a busy machine from starving the two processes.
-nav_test(test_can_e2e SOURCES unit/test_can_e2e.cpp DEPS nav::can nav::map_offline CGAL::CGAL)
+nav_test(test_can_e2e SOURCES unit/test_can_e2e.cpp DEPS nav::can nav::trajectory nav::map_offline CGAL::CGAL)
 target_compile_definitions(test_can_e2e PRIVATE NAV_RUN_BIN="$<TARGET_FILE:nav-run>"
   NAV_SIM_BIN="$<TARGET_FILE:nav-sim>" NAV_MAP_BIN="$<TARGET_FILE:nav-map>")
 add_dependencies(test_can_e2e nav-run nav-sim nav-map)
@@ -119,3 +119,7 @@ nav_test(test_can_faults SOURCES unit/test_can_faults.cpp
 # Inputs the fuzzers found (fuzz/, docs/testing.md), as plain regression tests.
 nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
   DEPS nav::planning nav::map_offline nav::cli nav::can)
+
+# The run loop's parts and the loop's allocation-free cycles; the simulated robot.
+nav_test(test_run SOURCES unit/test_run.cpp DEPS nav::run nav::map_offline nav::geometry_exact)
+nav_test(test_sim SOURCES unit/test_sim.cpp DEPS nav::sim)

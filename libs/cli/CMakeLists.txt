@@ -34,6 +34,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml
 nav_library(cli_bench
   SOURCES src/nav_bench.cpp src/nav_bench_main.cpp src/nav_bench_report.cpp
           src/nav_bench_scaling.cpp
-  DEPS nav::core
-  PRIVATE_DEPS nav::bench nav::map nav::map_offline nav::planning nav::collision nav::dwa
+  DEPS nav::core nav::collision
+  PRIVATE_DEPS nav::bench nav::map nav::map_offline nav::planning nav::dwa
                nav::geometry nav::geometry_exact CLI11::CLI11 nlohmann_json::nlohmann_json)

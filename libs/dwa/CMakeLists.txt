@@ -2,4 +2,4 @@
 # doubles, no allocation per cycle, no CGAL).
 nav_library(dwa
   SOURCES src/sampler.cpp src/controller.cpp
-  DEPS nav::collision nav::geometry)
+  DEPS nav::collision nav::planning nav::geometry)

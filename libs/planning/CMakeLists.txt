@@ -7,4 +7,5 @@ nav_library(planning
           src/path_planner.cpp
           src/nav_function.cpp
           src/artefacts.cpp
+          src/goal_nav_function.cpp
   DEPS nav::map nav::geometry nav::core)

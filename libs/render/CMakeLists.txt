@@ -5,7 +5,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET GLOBAL libpng)
 nav_library(render
   SOURCES src/render.cpp src/canvas.cpp src/registry.cpp src/layers_map.cpp src/png_writer.cpp
-          src/layers_planning.cpp src/layers_run.cpp src/trajectory_csv.cpp
+          src/layers_planning.cpp src/layers_run.cpp
           src/view_collision.cpp src/view_samples.cpp
-  DEPS nav::map nav::geometry nav::core nav::planning nav::collision nav::dwa
+  DEPS nav::map nav::geometry nav::core nav::planning nav::collision nav::dwa nav::trajectory
   PRIVATE_DEPS PkgConfig::CAIRO PkgConfig::LIBPNG)

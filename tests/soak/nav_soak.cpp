@@ -31,6 +31,7 @@
 #include "nav/planning/artefacts.hpp"
 #include "nav/planning/path_planner.hpp"
 #include "nav/run/simulated.hpp"
+#include "nav/trajectory/log.hpp"
 #include "random_polygons.hpp"
 #include "test_support.hpp"
 #include "true_contact.hpp"
@@ -292,33 +293,20 @@ Outcome execute(const Run& r, const Options& o) {
   log.seekg(0);
   out.contacts = nav::test::check_log_contacts(r.world->bundle.map, log);
   // Where the robot truly ended: the last logged pose; how long it waited for a path.
-  const std::string text = log.str();
-  {
-    std::istringstream rows(text);
-    std::string line;
-    std::getline(rows, line);
-    int n = 0, waiting = 0;
-    while (std::getline(rows, line)) {
-      ++n;
-      waiting += line.find(",waiting-for-path,") != std::string::npos;
-      const auto c = nav::test::split_csv(line);
-      // Dead-reckoning error while the pose integrates: estimate (est_x, est_y) against the
-      // truth (after a stop the estimate freezes while the robot brakes).
-      if (c.size() > 12 && c[12] != "stopped" && c[12] != "shutting_down" && c[12] != "done") {
-        out.drift_mm = std::max(out.drift_mm, std::hypot(std::stod(c[9]) - std::stod(c[1]),
-                                                         std::stod(c[10]) - std::stod(c[2])));
-      }
-    }
-    out.waiting_share = n > 0 ? double(waiting) / n : 0.0;
-  }
-  const std::size_t last = text.rfind('\n', text.size() - 2);
-  if (last != std::string::npos) {
-    const auto c = nav::test::split_csv(text.substr(last + 1));
-    if (c.size() > 3) {
-      out.final_error_mm =
-          nav::geometry::distance({std::stod(c[1]), std::stod(c[2])}, r.goal.position());
+  const nav::trajectory::Trajectory rows = nav::trajectory::parse_csv(log.str(), "run.csv");
+  int waiting = 0;
+  for (const nav::trajectory::Row& row : rows.rows) {
+    waiting += row.status == "waiting-for-path";
+    // Dead-reckoning error while the pose integrates: estimate against the truth (after a stop
+    // the estimate freezes while the robot brakes).
+    if (row.est && row.status != "stopped" && row.status != "shutting_down" &&
+        row.status != "done") {
+      out.drift_mm =
+          std::max(out.drift_mm, nav::geometry::distance(row.est->position(), row.pose.position()));
     }
   }
+  out.waiting_share = double(waiting) / static_cast<double>(rows.rows.size());
+  out.final_error_mm = nav::geometry::distance(rows.rows.back().pose.position(), r.goal.position());
 
   using nav::run::RunOutcome;
   const RunOutcome got = out.report.outcome;

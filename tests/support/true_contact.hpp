@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <istream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "nav/geometry/exact.hpp"
 #include "nav/geometry/polygon.hpp"
 #include "nav/map/map.hpp"
+#include "nav/trajectory/log.hpp"
 
 namespace nav::test {
 
@@ -74,14 +76,6 @@ inline std::string touched_at(const map::Map& m, const std::string& shape_name,
   return "";
 }
 
-inline std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  return out;
-}
-
 struct ContactSummary {
   int poses = 0;     ///< logged poses checked
   int contacts = 0;  ///< of them, poses where the robot touches something
@@ -90,27 +84,23 @@ struct ContactSummary {
   geometry::Pose first_pose{NAN, NAN, NAN};
 };
 
-/// Checks every pose of a trajectory log (nav-run's CSV: t, x, y, theta, ..., shape in column 9,
-/// the opponent's centre in columns 15-16).
+/// Checks every logged pose of a trajectory log (read with nav::trajectory::parse_csv: the
+/// true pose, the shape, the opponent's true centre); rows whose shape the map lacks (nav-sim's
+/// logs have none) are skipped.
 inline ContactSummary check_log_contacts(const map::Map& m, std::istream& log,
                                          double opponent_radius_mm = 150.0) {
   ContactSummary s;
-  std::string line;
-  std::getline(log, line);  // header
-  while (std::getline(log, line)) {
-    const std::vector<std::string> c = split_csv(line);
-    if (c.size() < 9) continue;
-    const geometry::Pose pose{std::stod(c[1]), std::stod(c[2]), std::stod(c[3])};
-    geometry::Vec2 opponent{NAN, NAN};
-    if (c.size() >= 16 && c[14] != "nan") opponent = {std::stod(c[14]), std::stod(c[15])};
-    if (m.robot.find_shape(c[8]) == nullptr) continue;
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  for (const trajectory::Row& r : trajectory::parse_csv(text, "trajectory log").rows) {
+    if (m.robot.find_shape(r.shape) == nullptr) continue;
     ++s.poses;
-    const std::string what = touched_at(m, c[8], pose, opponent, opponent_radius_mm);
+    const geometry::Vec2 opponent = r.opponent.value_or(geometry::Vec2{NAN, NAN});
+    const std::string what = touched_at(m, r.shape, r.pose, opponent, opponent_radius_mm);
     if (what.empty()) continue;
     if (s.contacts++ == 0) {
-      s.first_t_s = std::stod(c[0]);
+      s.first_t_s = r.t_s;
       s.first_what = what;
-      s.first_pose = pose;
+      s.first_pose = r.pose;
     }
   }
   return s;

@@ -15,10 +15,11 @@
 #include "nav/can/loopback.hpp"
 #include "nav/can/mapped.hpp"
 #include "nav/can/odrive.hpp"
-#include "nav/can/supervisor.hpp"
 #include "nav/core/error.hpp"
+#include "nav/drive/supervisor.hpp"
 
 using namespace nav::can;
+using namespace nav::drive;
 using namespace std::chrono_literals;
 
 namespace {
@@ -798,7 +799,7 @@ TEST(MappedDrives, ConfigErrors) {
 // sends must count as the host's, and none of the drives' frames may.
 TEST(WheelDrives, EachProtocolTellsItsOwnFrames) {
   const MonoTime now = MonoClock::now();
-  const auto exercise = [&](WheelDrives& drives, Bus& drive_end) {
+  const auto exercise = [&](BusWheelDrives& drives, Bus& drive_end) {
     drives.send_velocity(120.0, -80.0);
     for (int i = 0; i < 40; ++i) drives.enable(now + std::chrono::milliseconds(25 * i));
     drives.idle();

@@ -33,6 +33,7 @@
 #include "nav/can/candump_log.hpp"
 #include "nav/geometry/vec2.hpp"
 #include "nav/map/load.hpp"
+#include "nav/trajectory/log.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -172,16 +173,10 @@ struct Row {
 
 std::vector<Row> read_log(const std::string& path) {
   std::vector<Row> rows;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) f.push_back(c);
-    if (f.size() < 13) continue;
-    rows.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[3]),
-                    std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7]), f[12]});
+  for (const nav::trajectory::Row& r : nav::trajectory::read_csv(path).rows) {
+    rows.push_back({r.t_s, r.pose.x_mm, r.pose.y_mm, r.pose.theta_rad, r.v_left_mm_s,
+                    r.v_right_mm_s, r.cmd_left_mm_s.value_or(NAN), r.cmd_right_mm_s.value_or(NAN),
+                    r.status});
   }
   return rows;
 }

@@ -28,8 +28,9 @@
 #include "nav/map/load.hpp"
 #include "nav/planning/artefacts.hpp"
 #include "nav/run/runner.hpp"
+#include "nav/sim/model_drives.hpp"
 #include "nav/sim/robot_model.hpp"
-#include "nav/sim/sim_drives.hpp"
+#include "nav/trajectory/log.hpp"
 #include "test_support.hpp"
 #include "true_contact.hpp"
 
@@ -91,15 +92,11 @@ struct Row {
 
 std::vector<Row> parse_log(const std::string& text) {
   std::vector<Row> rows;
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const auto c = test::split_csv(line);
-    if (c.size() < 13) continue;
-    rows.push_back({std::stod(c[0]), std::stod(c[1]), std::stod(c[2]), std::stod(c[3]),
-                    std::stod(c[4]), std::stod(c[5]), std::stod(c[6]), std::stod(c[7]),
-                    std::stod(c[9]), std::stod(c[10]), std::stod(c[11]), c[12]});
+  for (const trajectory::Row& r : trajectory::parse_csv(text, "run.csv").rows) {
+    const geometry::Pose e = r.est.value_or(geometry::Pose{NAN, NAN, NAN});
+    rows.push_back({r.t_s, r.pose.x_mm, r.pose.y_mm, r.pose.theta_rad, r.v_left_mm_s,
+                    r.v_right_mm_s, r.cmd_left_mm_s.value_or(NAN), r.cmd_right_mm_s.value_or(NAN),
+                    e.x_mm, e.y_mm, e.theta_rad, r.status});
   }
   return rows;
 }
@@ -189,7 +186,7 @@ struct FaultRun {
   CanSimRobot robot{config, start};
   can::FaultyBus faulty;
   SpyBus spy;
-  std::unique_ptr<can::WheelDrives> drives;
+  std::unique_ptr<can::BusWheelDrives> drives;
   run::RunReport report;
   std::string log;
   std::vector<Row> rows;

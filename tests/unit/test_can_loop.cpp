@@ -23,14 +23,16 @@
 #include "nav/can/cannelloni.hpp"
 #include "nav/can/cia402.hpp"
 #include "nav/can/cia402_sim.hpp"
-#include "nav/can/drive_session.hpp"
 #include "nav/can/lossy_bus.hpp"
 #include "nav/can/odrive.hpp"
 #include "nav/can/odrive_sim.hpp"
 #include "nav/can/slcan.hpp"
-#include "nav/can/supervisor.hpp"
+#include "nav/can/wheel_drives.hpp"
+#include "nav/drive/drive_session.hpp"
+#include "nav/drive/supervisor.hpp"
 
 using namespace nav::can;
+using namespace nav::drive;
 using namespace std::chrono_literals;
 
 // Counts heap allocations while `g_counting` is set: the per-cycle paths must not allocate.
@@ -67,8 +69,8 @@ struct Loop {
   Bus& host_bus;
   Bus& sim_bus;
   DriveConfig config;
-  std::unique_ptr<WheelDrives> drives_owner;
-  WheelDrives& drives;
+  std::unique_ptr<BusWheelDrives> drives_owner;
+  BusWheelDrives& drives;
   DriveSession session;
   std::array<odrive::SimulatedAxis, 2> axes;
   std::array<double, 2> pos_rev{0, 0};
@@ -322,7 +324,7 @@ namespace {
 struct CiaLoop {
   UdpPair udp;
   DriveConfig config = load_drive_config_string(nav::test::kCia402DrivesYaml, "cia.yaml");
-  std::unique_ptr<WheelDrives> drives = make_wheel_drives(*udp.host, config);
+  std::unique_ptr<BusWheelDrives> drives = make_wheel_drives(*udp.host, config);
   DriveSession session{*drives, supervisor_limits(config)};
   std::array<cia402::SimulatedDrive, 2> sims{cia402::SimulatedDrive({3, 0.1}),
                                              cia402::SimulatedDrive({4, 0.1})};

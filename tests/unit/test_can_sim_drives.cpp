@@ -18,11 +18,13 @@
 #include "drive_configs.hpp"
 #include "nav/can/cia402.hpp"
 #include "nav/can/cia402_sim.hpp"
-#include "nav/can/drive_session.hpp"
 #include "nav/can/loopback.hpp"
 #include "nav/can/mapped.hpp"
+#include "nav/can/wheel_drives.hpp"
+#include "nav/drive/drive_session.hpp"
 
 using namespace nav::can;
+using namespace nav::drive;
 using namespace std::chrono_literals;
 
 namespace {

@@ -11,11 +11,12 @@
 
 #include "nav/can/candump_log.hpp"
 #include "nav/can/drive_config.hpp"
-#include "nav/can/drive_session.hpp"
 #include "nav/can/loopback.hpp"
 #include "nav/can/odrive.hpp"
+#include "nav/can/wheel_drives.hpp"
 #include "nav/cli/nav_map.hpp"
 #include "nav/core/error.hpp"
+#include "nav/drive/drive_session.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/map/load.hpp"

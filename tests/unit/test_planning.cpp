@@ -12,6 +12,7 @@
 #include <new>
 #include <random>
 
+#include "nav/planning/goal_nav_function.hpp"
 #include "nav/planning/planning.hpp"
 #include "planning_oracle.hpp"
 #include "test_support.hpp"
@@ -321,12 +322,7 @@ TEST(NavFunction, MatchesExactGeodesicsOnRandomTables) {
     while (polygons.point_inside_any(goal))
       goal = random_point(rng, table.width_mm, table.height_mm);
     const auto graph = planning::build_tangent_graph(table.circumscribed);
-    const auto d = planning::node_distances(graph, goal);
-    std::vector<planning::KnownDistance> known;
-    for (int k = 0; k < graph.node_count(); ++k) {
-      known.push_back(
-          {graph.nodes[static_cast<std::size_t>(k)].position, d[static_cast<std::size_t>(k)]});
-    }
+    const std::vector<planning::KnownDistance> known = planning::graph_seeds(graph, goal);
     planning::NavFunctionOptions options;
     options.known = known;
     const auto grid = planning::compute_nav_function(mask, goal, options);

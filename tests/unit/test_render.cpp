@@ -765,8 +765,10 @@ TEST_P(RenderMap, SamplesViewDrawsEveryExaminedSample) {
   EXPECT_EQ(scan_svg(svg).error, "");
   ASSERT_EQ(info.panels.size(), 4u);
 
-  // The same cycle, independently: world, limits, the next waypoint towards the goal.
-  const collision::CollisionWorld world = collision::make_collision_world(b, "default");
+  // The same cycle, independently: the world nav-run checks (grown by its default margin),
+  // limits, the waypoint towards the goal as nav-run switches it.
+  const collision::CollisionWorld world =
+      collision::make_collision_world(b, "default", collision::kDefaultSafetyMargin_mm);
   const planning::TangentGraph graph = planning::load_tangent_graph(b, "default");
   planning::PathPlanner planner(graph, b.find_shape("default")->radius_mm);
   const planning::PathResult path = planner.plan(pose.position(), goal.pose.position());
@@ -783,8 +785,13 @@ TEST_P(RenderMap, SamplesViewDrawsEveryExaminedSample) {
     dwa::CycleInput in;
     in.pose = pose;
     in.measured = {120, 160};
-    in.target = path && path.waypoints.size() > 1 ? path.waypoints[1] : goal.pose.position();
-    in.stop_at_target = !path || path.waypoints.size() <= 2;
+    const std::size_t target =
+        path && path.waypoints.size() > 1
+            ? planning::next_waypoint(path.waypoints, 1, pose.position(),
+                                      planning::kDefaultWaypointSwitch_mm)
+            : 1;
+    in.target = path && path.waypoints.size() > 1 ? path.waypoints[target] : goal.pose.position();
+    in.stop_at_target = !path || target + 1 >= path.waypoints.size();
     const dwa::CycleResult res = controller.cycle(in);
     EXPECT_EQ(panel.examined, static_cast<int>(controller.samples().size())) << panel.sampler;
     EXPECT_EQ(panel.admissible, res.stats.admissible);
@@ -858,7 +865,7 @@ TEST(RenderTrajectory, TrueDeadReckonedOutlinesAndOpponent) {
   const map::Bundle& b = bundle_of("eurobot");
   for (const bool opponent : {false, true}) {
     render::RenderOptions o = bare({"trajectory"});
-    o.trajectory = render::parse_trajectory_csv(synthetic_log(50, opponent), "run.csv");
+    o.trajectory = trajectory::parse_csv(synthetic_log(50, opponent), "run.csv");
     o.every = 10;
     ASSERT_EQ(o.trajectory->rows.size(), 50u);
     EXPECT_EQ(o.trajectory->rows[40].shape, "arm_open");
@@ -885,7 +892,7 @@ TEST(RenderTrajectory, TrueDeadReckonedOutlinesAndOpponent) {
 TEST(RenderTrajectory, BadLogsAreClearErrors) {
   auto message = [](const std::string& text) -> std::string {
     try {
-      render::parse_trajectory_csv(text, "run.csv");
+      trajectory::parse_csv(text, "run.csv");
     } catch (const Error& e) {
       return e.what();
     }
@@ -904,7 +911,7 @@ TEST(RenderTrajectory, BadLogsAreClearErrors) {
             "run.csv:2:5: error: column 'y_mm': 'nan' is not a finite number");
   EXPECT_EQ(message(header + "0,1,2,3,4,5\r\n\n0.1,1,2,3,4,5\n"), "");
   // Columns by name, in any order, extra ones ignored.
-  const render::Trajectory t = render::parse_trajectory_csv(
+  const render::Trajectory t = trajectory::parse_csv(
       "extra,v_right_mm_s,v_left_mm_s,theta_rad,y_mm,x_mm,t_s\nz,1,2,3,4,5,6\n", "r.csv");
   EXPECT_EQ(t.rows[0].pose.x_mm, 5);
   EXPECT_EQ(t.rows[0].v_left_mm_s, 2);

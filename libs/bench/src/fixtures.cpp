@@ -160,9 +160,6 @@ geometry::Polygon random_convex(std::mt19937_64& rng, geometry::Vec2 center, dou
 
 }  // namespace
 
-double GridField::value_mm(geometry::Vec2 p) const { return planning::nav_value(*grid, p); }
-double GridField::resolution_mm() const { return grid->resolution_mm; }
-
 map::Map random_table(const map::Table& table, const map::Robot& robot, int obstacles,
                       std::uint64_t seed) {
   map::Map m;

@@ -2,16 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <ostream>
 
 namespace nav::bench {
-
-double thread_cpu_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e9 * static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec);
-}
 
 Summary summarize(const std::string& name, std::vector<double>& ns, int batch) {
   Summary s;

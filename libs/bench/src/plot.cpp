@@ -10,6 +10,8 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <span>
+#include <string>
 
 #include "nav/core/error.hpp"
 
@@ -34,30 +36,31 @@ struct Rgb {
 constexpr Rgb kColors[] = {{0.12, 0.47, 0.71}, {0.85, 0.37, 0.01}, {0.17, 0.63, 0.17},
                            {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}, {0.89, 0.47, 0.76}};
 
+// A value in the largest unit it reaches (`units` largest first, each with its scale), rounded
+// to three decimals.
+struct Unit {
+  double scale;
+  const char* name;
+};
+std::string scaled_label(double v, std::span<const Unit> units) {
+  std::size_t i = 0;
+  while (i + 1 < units.size() && v < units[i].scale) ++i;
+  char text[32];
+  std::snprintf(text, sizeof text, "%g%s", std::round(v / units[i].scale * 1000) / 1000,
+                units[i].name);
+  return text;
+}
+
 // Tick label: 1, 20, 500, 1k, 20k, 1M ... (the unit is in the axis title).
 std::string tick_label(double v) {
-  char text[32];
-  const auto fmt = [&](double x, const char* suffix) {
-    std::snprintf(text, sizeof text, "%g%s", std::round(x * 1000) / 1000, suffix);
-    return std::string(text);
-  };
-  if (v >= 1e9) return fmt(v / 1e9, "G");
-  if (v >= 1e6) return fmt(v / 1e6, "M");
-  if (v >= 1e3) return fmt(v / 1e3, "k");
-  return fmt(v, "");
+  static constexpr Unit kUnits[] = {{1e9, "G"}, {1e6, "M"}, {1e3, "k"}, {1, ""}};
+  return scaled_label(v, kUnits);
 }
 
 // Tick label of a duration given in ns, with its unit.
 std::string time_label(double ns) {
-  char text[32];
-  const auto fmt = [&](double x, const char* unit) {
-    std::snprintf(text, sizeof text, "%g %s", std::round(x * 1000) / 1000, unit);
-    return std::string(text);
-  };
-  if (ns >= 1e9) return fmt(ns / 1e9, "s");
-  if (ns >= 1e6) return fmt(ns / 1e6, "ms");
-  if (ns >= 1e3) return fmt(ns / 1e3, "\u00b5s");
-  return fmt(ns, "ns");
+  static constexpr Unit kUnits[] = {{1e9, " s"}, {1e6, " ms"}, {1e3, " \u00b5s"}, {1, " ns"}};
+  return scaled_label(ns, kUnits);
 }
 
 // Decade ticks, with 2 and 5 between them when the axis spans fewer than three decades.

@@ -377,4 +377,16 @@ DriveConfig load_drive_config_file(const std::string& path) {
   return load_drive_config_string(yamlio::read_file(path), path);
 }
 
+drive::SupervisorLimits supervisor_limits(const DriveConfig& c) {
+  drive::SupervisorLimits l;
+  l.odometry_stale_s = c.odometry_stale_s();
+  l.heartbeat_stale_s = c.heartbeat_stale_s();
+  l.max_send_failures = c.safety.max_send_failures;
+  l.startup_zero_cycles = c.safety.startup_zero_cycles;
+  l.shutdown_zero_cycles = c.safety.shutdown_zero_cycles;
+  l.enable_timeout_s = c.safety.enable_timeout_s;
+  return l;
+}
+
+
 }  // namespace nav::can

@@ -90,22 +90,6 @@ bool parse_compact(const char* text, std::size_t length, CanFrame& out) {
   return true;
 }
 
-const char* to_string(SendStatus status) {
-  switch (status) {
-    case SendStatus::ok:
-      return "ok";
-    case SendStatus::would_block:
-      return "would_block";
-    case SendStatus::bus_off:
-      return "bus_off";
-    case SendStatus::io_error:
-      return "io_error";
-    case SendStatus::invalid:
-      return "invalid";
-  }
-  return "?";
-}
-
 const char* to_string(BusEventKind kind) {
   switch (kind) {
     case BusEventKind::error_frame:

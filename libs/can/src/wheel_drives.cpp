@@ -1,33 +1,22 @@
 #include "nav/can/wheel_drives.hpp"
 
+#include "nav/can/cia402.hpp"
+#include "nav/can/drive_config.hpp"
+#include "nav/can/mapped.hpp"
+#include "nav/can/odrive.hpp"
+
 namespace nav::can {
 
-const char* to_string(AxisStatus status) {
-  switch (status) {
-    case AxisStatus::unknown:
-      return "unknown";
-    case AxisStatus::idle:
-      return "idle";
-    case AxisStatus::enabling:
-      return "enabling";
-    case AxisStatus::enabled:
-      return "enabled";
-    case AxisStatus::fault:
-      return "fault";
+std::unique_ptr<BusWheelDrives> make_wheel_drives(Bus& bus, const DriveConfig& config) {
+  switch (config.protocol) {
+    case DriveProtocolKind::odrive:
+      return std::make_unique<odrive::OdriveDrives>(bus, config);
+    case DriveProtocolKind::cia402:
+      return std::make_unique<cia402::Cia402Drives>(bus, config);
+    case DriveProtocolKind::mapped:
+      return std::make_unique<mapped::MappedDrives>(bus, config);
   }
-  return "?";
-}
-
-const char* to_string(EnableStatus status) {
-  switch (status) {
-    case EnableStatus::in_progress:
-      return "in_progress";
-    case EnableStatus::enabled:
-      return "enabled";
-    case EnableStatus::failed:
-      return "failed";
-  }
-  return "?";
+  return nullptr;
 }
 
 SendStatus BusWheelDrives::send(const CanFrame& frame) noexcept {

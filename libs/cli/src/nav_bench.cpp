@@ -16,9 +16,11 @@
 #include "nav/cli/nav_map.hpp"
 #include "nav/collision/free_distance.hpp"
 #include "nav/core/error.hpp"
+#include "nav/dwa/grid_field.hpp"
 #include "nav/dwa/sampler.hpp"
 #include "nav/geometry/decompose.hpp"
 #include "nav/planning/artefacts.hpp"
+#include "nav/planning/goal_nav_function.hpp"
 #include "nav/planning/nav_function.hpp"
 #include "nav/planning/path_planner.hpp"
 #include "nav_bench_report.hpp"
@@ -157,21 +159,6 @@ void samplers(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::
   r.counts.push_back({"states", static_cast<double>(inputs.size())});
 }
 
-// An NF of `goal` as nav-map build computes it (whole table, tangent-graph nodes as sources).
-map::NavGrid build_nf(const map::Bundle& bundle, const map::ShapeGeometry& shape,
-                      const planning::FreeMask& mask, geometry::Vec2 goal) {
-  const planning::TangentGraph graph = planning::load_tangent_graph(bundle, shape.shape);
-  const std::vector<double> d = planning::node_distances(graph, goal);
-  std::vector<planning::KnownDistance> known;
-  for (int k = 0; k < graph.node_count(); ++k) {
-    known.push_back(
-        {graph.nodes[static_cast<std::size_t>(k)].position, d[static_cast<std::size_t>(k)]});
-  }
-  planning::NavFunctionOptions nf;
-  nf.known = known;
-  return planning::compute_nav_function(mask, goal, nf);
-}
-
 geometry::Vec2 goal_of(const BenchOptions& o, const map::Bundle& bundle) {
   if (!o.goal.empty()) {
     const map::Goal* g = bundle.map.find_goal(o.goal);
@@ -190,7 +177,9 @@ geometry::Vec2 goal_of(const BenchOptions& o, const map::Bundle& bundle) {
 void cycle(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostream& err) {
   const auto kind = dwa::parse_sampler_kind(o.sampling);
   const map::ShapeGeometry& shape = shape_of(bundle, o.shape);
-  const collision::CollisionWorld world = collision::make_collision_world(bundle, o.shape);
+  if (!(o.safety_margin_mm >= 0.0)) throw Error("--margin-mm: expected a number of mm >= 0");
+  const collision::CollisionWorld world =
+      collision::make_collision_world(bundle, o.shape, o.safety_margin_mm);
   auto inputs = bench::random_cycle_inputs(bundle, o.shape, 512, o.seed);
   const dwa::RobotLimits limits = bench::robot_limits(bundle.map.robot);
   // gdwa-rhc descends the goal's NF: the bundle's, or one computed here at 10 mm.
@@ -201,13 +190,9 @@ void cycle(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
   if (const map::NavGrid* g = bundle.find_nav_grid(goal_name, o.shape)) {
     grid = *g;
   } else {
-    const auto mask =
-        planning::make_free_mask(bundle.map.table.width_mm, bundle.map.table.height_mm,
-                                 planning::obstacle_pieces(bundle), shape.radius_mm, 10.0);
-    grid = build_nf(bundle, shape, mask, goal);
+    grid = planning::goal_nav_function(bundle, shape.shape, goal);
   }
-  bench::GridField field;
-  field.grid = &grid;
+  const dwa::GridField field(&grid);
   r.counts_note = "per cycle, means over the seeded states (sampling, collision checks, ranking)";
   for (const auto ranking : {dwa::Ranking::dwa, dwa::Ranking::gdwa_rhc}) {
     dwa::ControllerParams params = bench::sampling_params(*kind, o.resolution);
@@ -293,12 +278,7 @@ void nf(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostrea
       }));
   const auto mask = planning::make_free_mask(tw, th, pieces, shape.radius_mm, o.resolution_mm);
   const planning::TangentGraph graph = planning::load_tangent_graph(bundle, shape.shape);
-  const std::vector<double> d = planning::node_distances(graph, goal);
-  std::vector<planning::KnownDistance> known;
-  for (int k = 0; k < graph.node_count(); ++k) {
-    known.push_back(
-        {graph.nodes[static_cast<std::size_t>(k)].position, d[static_cast<std::size_t>(k)]});
-  }
+  const std::vector<planning::KnownDistance> known = planning::graph_seeds(graph, goal);
   planning::NavFunctionOptions options;
   options.known = known;
   r.results.push_back(

@@ -97,6 +97,10 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
       cmd->add_option("--sampling", o.sampling,
                       "sampler: grid, radial, stochastic-grid or stochastic-radial")
           ->capture_default_str();
+      cmd->add_option("--margin-mm", o.safety_margin_mm,
+                      "safety margin: the controller checks the outline grown by this, as nav-run "
+                      "does (0: the exact outline)")
+          ->capture_default_str();
     }
     if (std::string(s.name) == "nf") {
       cmd->add_option("--resolution-mm", o.resolution_mm,

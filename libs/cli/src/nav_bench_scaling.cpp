@@ -18,6 +18,7 @@
 #include "nav/collision/free_distance.hpp"
 #include "nav/core/error.hpp"
 #include "nav/planning/artefacts.hpp"
+#include "nav/planning/goal_nav_function.hpp"
 #include "nav/planning/nav_function.hpp"
 #include "nav/planning/path_planner.hpp"
 
@@ -275,12 +276,7 @@ int run_scaling(const ScalingOptions& o, std::ostream& out, std::ostream& err) {
       const auto pieces = planning::obstacle_pieces(base_bundle);
       const double radius = base_bundle.shapes.front().radius_mm;
       const planning::TangentGraph graph = planning::load_tangent_graph(base_bundle, "default");
-      const std::vector<double> d = planning::node_distances(graph, goal);
-      std::vector<planning::KnownDistance> known;
-      for (int k = 0; k < graph.node_count(); ++k) {
-        known.push_back(
-            {graph.nodes[static_cast<std::size_t>(k)].position, d[static_cast<std::size_t>(k)]});
-      }
+      const std::vector<planning::KnownDistance> known = planning::graph_seeds(graph, goal);
       planning::NavFunctionOptions nf;
       nf.known = known;
       std::string csv =

@@ -155,8 +155,7 @@ int run_render(const RenderCliOptions& options, std::ostream& out, std::ostream&
     ro.px_per_mm = options.px_per_mm;
     ro.decorations = !options.bare;
     render::validate_options(ro);  // usage errors before the (slower) bundle read
-    if (!options.trajectory.empty())
-      ro.trajectory = render::read_trajectory_csv(options.trajectory);
+    if (!options.trajectory.empty()) ro.trajectory = trajectory::read_csv(options.trajectory);
     const map::Bundle bundle = map::read_bundle(options.bundle_dir);
     if (!options.from.empty()) ro.from = parse_point("--from", options.from, bundle);
     if (!options.to.empty()) ro.to = parse_point("--to", options.to, bundle);

@@ -16,9 +16,10 @@
 #include "nav/can/bus_spec.hpp"
 #include "nav/can/candump_log.hpp"
 #include "nav/can/drive_config.hpp"
-#include "nav/can/drive_session.hpp"
-#include "nav/can/supervisor.hpp"
+#include "nav/can/wheel_drives.hpp"
 #include "nav/core/error.hpp"
+#include "nav/drive/drive_session.hpp"
+#include "nav/drive/supervisor.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
@@ -101,7 +102,7 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
   // (then the log's pose is the estimate: there is no truth to show).
   std::unique_ptr<can::Bus> bus;
   can::RecordingBus* recording = nullptr;
-  std::unique_ptr<can::WheelDrives> can_drives;
+  std::unique_ptr<can::BusWheelDrives> can_drives;
   std::unique_ptr<run::RealtimeClock> real_clock;
   std::unique_ptr<run::ReplayClock> replay_clock;
   can::LogReplayBus* replay = nullptr;

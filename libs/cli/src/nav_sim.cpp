@@ -14,6 +14,7 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -29,8 +30,8 @@
 #include "nav/core/error.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/map/load.hpp"
-#include "nav/run/runner.hpp"
 #include "nav/sim/robot_model.hpp"
+#include "nav/trajectory/log.hpp"
 
 namespace nav::cli {
 namespace {
@@ -323,8 +324,9 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
     log_tmp = o.log + ".tmp-" + std::to_string(::getpid());
     log.open(log_tmp, std::ios::trunc);
     if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
-    log << run::log_header() << "\n";
   }
+  std::optional<trajectory::Writer> rows;
+  if (log.is_open()) rows.emplace(log);
 
   // "node 1" or, for mapped drives, "setpoint id 0x300".
   std::array<std::string, 2> who;
@@ -402,13 +404,17 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
       }
     }
     if (log.is_open() && now >= next_log) {
-      const geometry::Pose& p = model.true_pose();
-      std::snprintf(line, sizeof line,
-                    "%.4f,%.3f,%.3f,%.6f,%.2f,%.2f,%.2f,%.2f,,,,,%s/%s,,nan,nan,\n", model.time_s(),
-                    p.x_mm, p.y_mm, p.theta_rad, model.wheel_speed_mm_s(0),
-                    model.wheel_speed_mm_s(1), commanded[0], commanded[1], drives->state(0),
-                    drives->state(1));
-      log << line;
+      char state[64];
+      std::snprintf(state, sizeof state, "%s/%s", drives->state(0), drives->state(1));
+      trajectory::RowView row;
+      row.t_s = model.time_s();
+      row.pose = model.true_pose();
+      row.v_left_mm_s = model.wheel_speed_mm_s(0);
+      row.v_right_mm_s = model.wheel_speed_mm_s(1);
+      row.cmd_left_mm_s = commanded[0];
+      row.cmd_right_mm_s = commanded[1];
+      row.status = state;
+      rows->write(row);
       next_log += can::from_seconds(o.log_period_s);
       if (next_log < now) next_log = now + can::from_seconds(o.log_period_s);
     }

@@ -6,15 +6,19 @@
 #include <limits>
 #include <numbers>
 
+#include "nav/geometry/distance.hpp"
+
 namespace nav::collision {
 namespace {
 
 using geometry::Box;
 using geometry::cross;
+using geometry::distance2_to_segment;
 using geometry::dot;
 using geometry::norm;
 using geometry::norm2;
 using geometry::perp;
+using geometry::segment_distance2;
 using geometry::Vec2;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -109,30 +113,11 @@ struct Query {
   }
 };
 
-double distance2_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a, ap = p - a;
-  const double t = dot(ap, ab), len2 = norm2(ab);
-  if (t <= 0 || len2 == 0) return norm2(ap);
-  if (t >= len2) return norm2(p - b);
-  const double c = cross(ab, ap);
-  return c * c / len2;
-}
-
 Vec2 closest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
   const Vec2 ab = b - a;
   const double len2 = norm2(ab);
   if (len2 == 0) return a;
   return a + ab * std::clamp(dot(p - a, ab) / len2, 0.0, 1.0);
-}
-
-double segment_distance2(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  const double o1 = geometry::orient(a, b, c), o2 = geometry::orient(a, b, d);
-  const double o3 = geometry::orient(c, d, a), o4 = geometry::orient(c, d, b);
-  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) {
-    return 0.0;
-  }
-  return std::min(std::min(distance2_to_segment(a, c, d), distance2_to_segment(b, c, d)),
-                  std::min(distance2_to_segment(c, a, b), distance2_to_segment(d, a, b)));
 }
 
 /// -1 when a point at x (x_rel = x - C) moving with `sense` goes into the side of the line with

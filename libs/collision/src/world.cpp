@@ -67,4 +67,22 @@ CollisionWorld make_collision_world(const map::Bundle& bundle, const std::string
   return make_collision_world(robot->polygon, geometry->pieces, shape);
 }
 
+CollisionWorld make_collision_world(const map::Bundle& bundle, const std::string& shape,
+                                    double margin_mm) {
+  if (!(margin_mm > 0.0)) return make_collision_world(bundle, shape);
+  const map::RobotShape* robot = bundle.map.robot.find_shape(shape);
+  const map::ShapeGeometry* geometry = bundle.find_shape(shape);
+  if (robot == nullptr || geometry == nullptr) {
+    throw Error("collision world: the bundle has no robot shape '" + shape + "'");
+  }
+  const geometry::Polygon grown = geometry::offset_polygon(robot->polygon, margin_mm);
+  const double radius_mm = geometry::max_vertex_distance(grown);
+  std::vector<map::ExpandedPieceRef> pieces = geometry->pieces;
+  for (map::ExpandedPieceRef& p : pieces) {
+    p.expanded.radius_mm = radius_mm;
+    p.expanded.box = geometry::bounding_box(p.expanded.piece).inflated(radius_mm);
+  }
+  return make_collision_world(grown, pieces, shape);
+}
+
 }  // namespace nav::collision

@@ -5,21 +5,14 @@
 #include <numbers>
 
 #include "nav/collision/motion.hpp"
+#include "nav/geometry/kinematics.hpp"
 
 namespace nav::dwa {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Into [-pi, pi] for angles within a few turns of it (differences of atan2 results and
-// headings): cheaper than std::remainder in the ranking's per-sample loop.
-double wrap_angle(double a) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  if (!(std::abs(a) <= 3.0 * std::numbers::pi)) return std::remainder(a, two_pi);  // far, or NaN
-  if (a > std::numbers::pi) a -= two_pi;
-  if (a < -std::numbers::pi) a += two_pi;
-  return a;
-}
+using geometry::wrap_angle;
 
 // atan2 to within 1e-6 rad (a minimax polynomial on [0, 1] and octant folding): the heading
 // term ranks samples, it does not steer by itself, and libm's atan2 was a sixth of a cycle.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "nav/core/error.hpp"
+#include "nav/geometry/distance.hpp"
 
 namespace nav::geometry {
 namespace {
@@ -31,15 +32,6 @@ double turn_rad(Vec2 u, Vec2 w) { return std::atan2(cross(u, w), dot(u, w)); }
 /// The point at distance 1 from both lines through the origin with unit normals u and w (on
 /// their outer sides): no trigonometry, and well conditioned as u and w approach each other.
 Vec2 mitre(Vec2 u, Vec2 w) { return (u + w) / (1.0 + dot(u, w)); }
-
-double distance2_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a, ap = p - a;
-  const double t = dot(ap, ab), len2 = norm2(ab);
-  if (t <= 0 || len2 == 0) return norm2(ap);
-  if (t >= len2) return norm2(p - b);
-  const double c = cross(ab, ap);
-  return c * c / len2;
-}
 
 /// Drops vertices that stick out of the chord of their neighbours by at most tol_mm (collinear,
 /// reflex by rounding, repeated) until no such vertex is left; keeps at least a triangle.

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "nav/geometry/distance.hpp"
 
 namespace nav::geometry {
 
@@ -69,6 +73,43 @@ double max_vertex_distance(std::span<const Vec2> polygon, Vec2 center) {
   double best = 0.0;
   for (Vec2 v : polygon) best = std::max(best, distance(v, center));
   return best;
+}
+
+Polygon offset_polygon(std::span<const Vec2> p, double margin_mm) {
+  const std::size_t n = p.size();
+  Polygon out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = p[(i + n - 1) % n], b = p[i], c = p[(i + 1) % n];
+    const Vec2 u = (b - a) / norm(b - a), w = (c - b) / norm(c - b);
+    const Vec2 nu{u.y, -u.x}, nw{w.y, -w.x};  // outward normals of a ccw polygon
+    const double denom = 1.0 + dot(nu, nw);
+    out[i] = denom > 1e-9 ? b + (nu + nw) * (margin_mm / denom) : b + nu * margin_mm;
+  }
+  return out;
+}
+
+void disc_polygon(Vec2 center, double radius_mm, std::span<Vec2> out) {
+  const std::size_t n = out.size();
+  if (n < 3) return;
+  const double vertex_radius = radius_mm / std::cos(std::numbers::pi / static_cast<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+    out[i] = {center.x + vertex_radius * std::cos(a), center.y + vertex_radius * std::sin(a)};
+  }
+}
+
+double polygon_distance(std::span<const Vec2> p, std::span<const Vec2> q) {
+  if (p.empty() || q.empty()) return std::numeric_limits<double>::infinity();
+  // Containment without edge contact: one polygon inside the other.
+  if (locate(q, p[0]) != Side::outside || locate(p, q[0]) != Side::outside) return 0.0;
+  double best2 = std::numeric_limits<double>::infinity();
+  const std::size_t n = p.size(), m = q.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < m; ++j) {
+      best2 = std::min(best2, segment_distance2(p[i], p[(i + 1) % n], q[j], q[(j + 1) % m]));
+    }
+  }
+  return std::sqrt(best2);
 }
 
 }  // namespace nav::geometry

@@ -1,5 +1,6 @@
 #include "nav/map/map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -26,15 +27,8 @@ int circle_sides_for_overshoot(double radius_mm, double max_overshoot_mm) {
 }
 
 geometry::Polygon circumscribed_circle_polygon(const Circle& circle) {
-  const int n = circle.sides;
-  const double vertex_radius = circle.radius_mm / std::cos(std::numbers::pi / n);
-  geometry::Polygon out;
-  out.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / n;
-    out.push_back({circle.center.x + vertex_radius * std::cos(a),
-                   circle.center.y + vertex_radius * std::sin(a)});
-  }
+  geometry::Polygon out(static_cast<std::size_t>(std::max(circle.sides, 0)));
+  geometry::disc_polygon(circle.center, circle.radius_mm, out);
   return out;
 }
 

@@ -105,12 +105,8 @@ bool PathPlanner::set_moving_obstacles(std::span<const MovingObstacle> obstacles
       const double half = max_half_step_rad(r, options_.moving_overshoot_mm);
       auto k = static_cast<std::size_t>(std::ceil(std::numbers::pi / std::max(half, 1e-9)));
       k = std::clamp<std::size_t>(k, 8, cap);
-      const double step = 2 * std::numbers::pi / static_cast<double>(k);
-      const double reach = r / std::cos(step / 2);
-      for (std::size_t j = 0; j < k; ++j) {
-        const double a = step * static_cast<double>(j);
-        scratch_polygon_.push_back(o.center + Vec2{std::cos(a), std::sin(a)} * reach);
-      }
+      scratch_polygon_.resize(k);  // within the reserved capacity: no allocation
+      geometry::disc_polygon(o.center, r, scratch_polygon_);
     } else {
       // Minkowski sum with the robot's disc: at each vertex, the arc between the outward normals
       // of its two edges is replaced by tangent segments.

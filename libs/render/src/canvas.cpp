@@ -44,6 +44,14 @@ void Canvas::arc_ccw(Vec2 c, double radius_mm, double start_rad, double end_rad)
   cairo_arc(cr_, c.x, c.y, radius_mm, start_rad, end_rad);
 }
 void Canvas::close_path() { cairo_close_path(cr_); }
+void Canvas::add_element(const geometry::ExpandedElement& e) {
+  if (e.kind == geometry::ExpandedElement::Kind::arc) {
+    arc_ccw(e.center, e.radius_mm, e.start_angle_rad, e.start_angle_rad + e.sweep_rad);
+  } else {
+    move_to(e.a);
+    line_to(e.b);
+  }
+}
 void Canvas::add_polygon(std::span<const Vec2> polygon) {
   if (polygon.empty()) return;
   move_to(polygon[0]);

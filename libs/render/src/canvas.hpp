@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "nav/geometry/box.hpp"
+#include "nav/geometry/expansion.hpp"
 #include "nav/geometry/vec2.hpp"
 
 namespace nav::render {
@@ -56,6 +57,8 @@ class Canvas {
   void arc_ccw(geometry::Vec2 center, double radius_mm, double start_rad, double end_rad);
   void close_path();
   void add_polygon(std::span<const geometry::Vec2> polygon);
+  /// One element of an expanded piece: its segment, or its true circular arc.
+  void add_element(const geometry::ExpandedElement& element);
   /// Fills and/or strokes the current path as the style says, then clears it.
   void paint_path(const Style& style);
 

@@ -3,6 +3,7 @@
 // to top in registry order. Adding a layer is one draw function plus one row in registry.cpp
 // (docs/render.md).
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,13 @@
 #include "nav/render/render.hpp"
 
 namespace nav::render {
+
+/// v with `decimals` digits after the point, for labels ("%.1f").
+inline std::string fixed(double v, int decimals) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
 
 enum class Swatch : int {
   line = 0,  ///< a stroke sample

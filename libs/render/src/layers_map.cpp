@@ -13,12 +13,6 @@ using geometry::Vec2;
 
 namespace {
 
-std::string fixed1(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
-
 Vec2 centroid(std::span<const Vec2> polygon) {
   // Area-weighted, so a convex piece's centroid is inside it however its vertices cluster.
   double a2 = 0.0;
@@ -74,12 +68,7 @@ int draw_expanded(Canvas& canvas, const Scene& scene, const Style& style) {
   for (const map::ExpandedPieceRef& p : scene.expanded.pieces) {
     for (const geometry::ExpandedElement& e : p.expanded.elements) {
       canvas.begin_path();
-      if (e.kind == geometry::ExpandedElement::Kind::arc) {
-        canvas.arc_ccw(e.center, e.radius_mm, e.start_angle_rad, e.start_angle_rad + e.sweep_rad);
-      } else {
-        canvas.move_to(e.a);
-        canvas.line_to(e.b);
-      }
+      canvas.add_element(e);
       canvas.paint_path(style);
       ++n;
     }
@@ -88,7 +77,7 @@ int draw_expanded(Canvas& canvas, const Scene& scene, const Style& style) {
 }
 
 std::string expanded_legend(const Scene& scene) {
-  return "expanded, r = " + fixed1(scene.expanded.radius_mm) + " mm";
+  return "expanded, r = " + fixed(scene.expanded.radius_mm, 1) + " mm";
 }
 
 int draw_robots(Canvas& canvas, const Scene& scene, const Style& style) {

@@ -19,12 +19,6 @@ using geometry::Vec2;
 
 namespace {
 
-std::string fixed0(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.0f", v);
-  return buf;
-}
-
 Rgba mix(Rgba a, Rgba b, double t) {
   return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t, 1.0};
 }
@@ -177,7 +171,7 @@ int draw_nf(Canvas& canvas, const Scene& scene, const Style& style) {
       }
     }
   }
-  scene.out->label = "NF to '" + scene.options.goal + "', contours " + fixed0(step) + " mm";
+  scene.out->label = "NF to '" + scene.options.goal + "', contours " + fixed(step, 0) + " mm";
   return levels;
 }
 
@@ -235,7 +229,7 @@ int draw_path(Canvas& canvas, const Scene& scene, const Style& style) {
     const bool last = i == 0 || i + 1 == path.waypoints.size();
     canvas.dot(path.waypoints[i], last ? 4.0 : 2.6, last ? end : bend);
   }
-  scene.out->label = "path " + fixed0(path.length_mm) + " mm";
+  scene.out->label = "path " + fixed(path.length_mm, 0) + " mm";
   return 1 + static_cast<int>(path.waypoints.size());
 }
 

@@ -171,12 +171,7 @@ int draw_arc_check(Canvas& canvas, const Scene& scene, const Style& style) {
         shape.pieces[static_cast<std::size_t>(c.piece)]
             .expanded.elements[static_cast<std::size_t>(c.element)];
     canvas.begin_path();
-    if (e.kind == geometry::ExpandedElement::Kind::arc) {
-      canvas.arc_ccw(e.center, e.radius_mm, e.start_angle_rad, e.start_angle_rad + e.sweep_rad);
-    } else {
-      canvas.move_to(e.a);
-      canvas.line_to(e.b);
-    }
+    canvas.add_element(e);
     canvas.paint_path(crossed);
     ++n;
   }

@@ -13,6 +13,7 @@
 #include "canvas.hpp"
 #include "nav/core/error.hpp"
 #include "nav/dwa/controller.hpp"
+#include "nav/dwa/grid_field.hpp"
 #include "nav/planning/artefacts.hpp"
 #include "nav/planning/nav_function.hpp"
 #include "nav/planning/path_planner.hpp"
@@ -37,11 +38,7 @@ constexpr Rgba kChosen = rgb(0xffbe0b);
 // Panel layout at ui scale 1 (a 0.3 px/mm picture).
 constexpr double kPlotPx = 380.0, kInsetPx = 150.0, kPadPx = 16.0, kTitlePx = 46.0, kAxisPx = 34.0;
 
-struct GridField final : dwa::NavigationField {
-  const map::NavGrid* grid = nullptr;
-  double value_mm(Vec2 p) const override { return planning::nav_value(*grid, p); }
-  double resolution_mm() const override { return grid->resolution_mm; }
-};
+using dwa::GridField;
 
 std::string number(double v) {
   char buf[32];
@@ -82,15 +79,23 @@ void draw_samples_view(cairo_t* cr, const map::Bundle& bundle, const RenderOptio
   for (const map::Goal& g : bundle.map.goals) {
     if (g.name == o.goal) goal = &g;
   }
-  // Where the ranking steers: the next tangent-graph waypoint towards the goal, as nav-run does.
+  // Where the ranking steers: the tangent-graph waypoint towards the goal, switched as nav-run
+  // switches it; and the world nav-run checks (the outline grown by its safety margin).
   const planning::TangentGraph graph = planning::load_tangent_graph(bundle, o.shape);
   planning::PathPlanner planner(graph, bundle.find_shape(o.shape)->radius_mm);
   const planning::PathResult path = planner.plan(o.probe_pose.position(), goal->pose.position());
-  const Vec2 target = path && path.waypoints.size() > 1 ? path.waypoints[1] : goal->pose.position();
-  const bool last_leg = !path || path.waypoints.size() <= 2;
+  std::size_t target_index = 1;
+  if (path && path.waypoints.size() > 1) {
+    target_index =
+        planning::next_waypoint(path.waypoints, 1, o.probe_pose.position(), o.waypoint_switch_mm);
+  }
+  const Vec2 target =
+      path && path.waypoints.size() > 1 ? path.waypoints[target_index] : goal->pose.position();
+  const bool last_leg = !path || target_index + 1 >= path.waypoints.size();
   GridField field;
   field.grid = bundle.find_nav_grid(o.goal, o.shape);
-  const collision::CollisionWorld world = collision::make_collision_world(bundle, o.shape);
+  const collision::CollisionWorld world =
+      collision::make_collision_world(bundle, o.shape, o.safety_margin_mm);
   const dwa::RobotLimits limits{
       robot.wheel_base_mm, {vmax, robot.max_wheel_accel_mm_s2}, robot.cycle_s};
 

@@ -5,7 +5,7 @@
 
 namespace nav::run {
 
-bool sleep_until(can::MonoTime deadline) {
+bool sleep_until(drive::MonoTime deadline) {
   // libstdc++'s steady_clock is CLOCK_MONOTONIC: its epoch is the kernel's.
   const auto ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(deadline.time_since_epoch()).count();
@@ -21,10 +21,10 @@ bool sleep_until(can::MonoTime deadline) {
   }
 }
 
-RealtimeClock::RealtimeClock() : deadline_(can::MonoClock::now()) {}
+RealtimeClock::RealtimeClock() : deadline_(drive::MonoClock::now()) {}
 
-can::MonoTime RealtimeClock::now() {
-  const can::MonoTime t = can::MonoClock::now();
+drive::MonoTime RealtimeClock::now() {
+  const drive::MonoTime t = drive::MonoClock::now();
   if (!started_) {  // the schedule starts with the first cycle, not at construction
     started_ = true;
     deadline_ = t;
@@ -33,11 +33,11 @@ can::MonoTime RealtimeClock::now() {
 }
 
 void RealtimeClock::next_cycle(double cycle_s) {
-  const can::Duration period = can::from_seconds(cycle_s);
+  const drive::Duration period = drive::from_seconds(cycle_s);
   deadline_ += period;
-  const can::MonoTime t = can::MonoClock::now();
+  const drive::MonoTime t = drive::MonoClock::now();
   if (t >= deadline_) {
-    const double late = can::seconds(t - deadline_);
+    const double late = drive::seconds(t - deadline_);
     if (late > worst_lateness_s_) worst_lateness_s_ = late;
     if (t - deadline_ >= period) {
       ++overruns_;

@@ -1,6 +1,6 @@
 #include "nav/run/simulated.hpp"
 
-#include "nav/sim/sim_drives.hpp"
+#include "nav/sim/model_drives.hpp"
 
 namespace nav::run {
 namespace {
@@ -9,7 +9,7 @@ namespace {
 class SimClock final : public CycleClock {
  public:
   explicit SimClock(sim::RobotModel& model) : model_(model) {}
-  can::MonoTime now() override { return sim::model_time(model_); }
+  drive::MonoTime now() override { return sim::model_time(model_); }
   void next_cycle(double cycle_s) override { model_.advance(cycle_s); }
 
  private:
@@ -38,14 +38,14 @@ RunReport run_simulated(RunSetup setup) {
                                   setup.start.y_mm + params.sim_start_error.y_mm,
                                   setup.start.theta_rad + params.sim_start_error.theta_rad};
   sim::RobotModel model(simulated_robot_params(*setup.bundle, params), true_start);
-  sim::SimDrives drives(model);
+  sim::ModelDrives drives(model);
   SimClock clock(model);
   setup.drives = &drives;
   setup.clock = &clock;
   setup.truth = &model;
   // Simulated feedback is fresh every cycle; stale limits in cycles of the map's period.
   const double cycle_s = setup.bundle->map.robot.cycle_s;
-  setup.supervisor = can::SupervisorLimits{};
+  setup.supervisor = drive::SupervisorLimits{};
   setup.supervisor.odometry_stale_s = 3.0 * cycle_s;
   setup.supervisor.heartbeat_stale_s = 10.0 * cycle_s;
   return run_mission(setup);

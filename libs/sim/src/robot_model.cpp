@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nav/geometry/kinematics.hpp"
+
 namespace nav::sim {
 
 RobotModel::RobotModel(const RobotModelParams& params, const geometry::Pose& start)
@@ -55,14 +57,7 @@ void RobotModel::step(double h) {
     travel_[i] += mean * h;
     ground[i] = mean * (1.0 + slip_[i]) * h;
   }
-  // Exact arc for the step's ground travel.
-  const double ds = 0.5 * (ground[0] + ground[1]);
-  const double dth = (ground[1] - ground[0]) / params_.wheel_base_mm;
-  const double mid = pose_.theta_rad + 0.5 * dth;
-  const double chord = std::abs(dth) > 1e-12 ? ds * std::sin(0.5 * dth) / (0.5 * dth) : ds;
-  pose_.x_mm += chord * std::cos(mid);
-  pose_.y_mm += chord * std::sin(mid);
-  pose_.theta_rad = std::remainder(pose_.theta_rad + dth, 2.0 * 3.14159265358979323846);
+  pose_ = geometry::advance_wheels(pose_, ground[0], ground[1], params_.wheel_base_mm);
   time_s_ += h;
 }
 

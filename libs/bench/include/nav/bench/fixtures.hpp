@@ -59,13 +59,6 @@ CycleCounts mean_cycle_counts(dwa::Controller& controller,
 map::Map random_table(const map::Table& table, const map::Robot& robot, int obstacles,
                       std::uint64_t seed);
 
-/// An NF grid as the controller's navigation field (bilinear reads, the grid's cell as step).
-struct GridField final : dwa::NavigationField {
-  const map::NavGrid* grid = nullptr;
-  double value_mm(geometry::Vec2 p) const override;
-  double resolution_mm() const override;
-};
-
 /// A regular polygon with `vertices` corners on a circle of circumradius_mm about the fulcrum,
 /// counter-clockwise, the first vertex straight ahead.
 geometry::Polygon regular_robot(int vertices, double circumradius_mm);

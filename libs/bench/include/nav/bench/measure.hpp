@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "nav/core/cpu_time.hpp"
+
 namespace nav::bench {
 
 /// Keeps a result alive without a store the optimizer could drop (Google Benchmark's trick):
@@ -20,8 +22,8 @@ inline void do_not_optimize(const T& value) {
   asm volatile("" : : "r,m"(value) : "memory");
 }
 
-/// CPU time of the calling thread, ns (CLOCK_THREAD_CPUTIME_ID).
-double thread_cpu_ns();
+/// CPU time of the calling thread, ns (nav/core/cpu_time.hpp).
+using nav::thread_cpu_ns;
 
 struct Summary {
   std::string name;

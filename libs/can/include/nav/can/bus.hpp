@@ -9,18 +9,13 @@
 #include <string>
 
 #include "nav/can/frame.hpp"
+#include "nav/drive/wheel_drives.hpp"
 
 namespace nav::can {
 
-/// Result of a non-blocking send.
-enum class SendStatus : int {
-  ok = 0,           ///< handed to the kernel / adapter / socket
-  would_block = 1,  ///< transmit queue full (EAGAIN, ENOBUFS): transient, retry next cycle
-  bus_off = 2,      ///< the controller is bus-off or the interface is down
-  io_error = 3,     ///< the device or socket failed (unplugged adapter, closed peer)
-  invalid = 4,      ///< the frame is malformed (id too wide, dlc > 8)
-};
-const char* to_string(SendStatus status);
+/// Result of a non-blocking send (the drive layer's, nav/drive/wheel_drives.hpp).
+using drive::SendStatus;
+using drive::to_string;
 
 /// What, besides frames, a poll can report.
 enum class BusEventKind : int {

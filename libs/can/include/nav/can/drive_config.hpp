@@ -8,6 +8,7 @@
 #include <string>
 
 #include "nav/can/wheel_drives.hpp"
+#include "nav/drive/supervisor.hpp"
 
 namespace nav::can {
 
@@ -113,5 +114,9 @@ struct DriveConfig {
 /// Throws nav::Error with FILE:LINE:COL on the first problem.
 DriveConfig load_drive_config_file(const std::string& path);
 DriveConfig load_drive_config_string(const std::string& yaml_text, const std::string& file_name);
+
+/// Supervisor limits from a drive configuration: staleness = stale_periods × the feedback's
+/// period.
+drive::SupervisorLimits supervisor_limits(const DriveConfig& config);
 
 }  // namespace nav::can

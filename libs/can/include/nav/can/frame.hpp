@@ -3,23 +3,21 @@
 // clock so ages (stale odometry, watchdogs) never jump with the wall clock.
 
 #include <array>
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <string>
 
+#include "nav/drive/time.hpp"
+
 namespace nav::can {
 
-using MonoClock = std::chrono::steady_clock;
-using MonoTime = MonoClock::time_point;
-using Duration = std::chrono::nanoseconds;
-
-/// Seconds as a double, for ages and logs.
-inline double seconds(Duration d) { return std::chrono::duration<double>(d).count(); }
-inline Duration from_seconds(double s) {
-  return std::chrono::duration_cast<Duration>(std::chrono::duration<double>(s));
-}
+// The drive layer's monotonic time (nav/drive/time.hpp), spelled here as the CAN side uses it.
+using drive::Duration;
+using drive::from_seconds;
+using drive::MonoClock;
+using drive::MonoTime;
+using drive::seconds;
 
 constexpr std::uint32_t kStandardIdMask = 0x7FF;
 constexpr std::uint32_t kExtendedIdMask = 0x1FFFFFFF;

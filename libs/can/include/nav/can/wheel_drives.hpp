@@ -1,109 +1,44 @@
 #pragma once
-// The seam between the controller and the motors: wheel setpoints in mm/s go out, wheel
-// odometry, heartbeats and faults come back with monotonic timestamps. Implemented by a drive
-// protocol over a Bus (ODrive CAN Simple, CiA 402); the closed-loop simulator can implement
-// it in-process. Per-cycle calls never throw and never allocate.
+// The drive protocols' common base over a CAN bus: BusWheelDrives implements the drive layer's
+// WheelDrives seam (nav/drive/wheel_drives.hpp) on a Bus, folding bus events into the link
+// health the supervisor reads, and adds what only a bus has: its descriptor for an event loop
+// and the test that tells the host's own frames in a recorded log. make_wheel_drives picks the
+// protocol a drive configuration names.
 
-#include <array>
-#include <cstdint>
+#include <memory>
 
 #include "nav/can/bus.hpp"
+#include "nav/drive/wheel_drives.hpp"
 
 namespace nav::can {
 
-enum class Wheel : int { left = 0, right = 1 };
-constexpr std::size_t index(Wheel w) { return static_cast<std::size_t>(w); }
+struct DriveConfig;
 
-/// Drive state as the protocol reports it.
-enum class AxisStatus : int {
-  unknown = 0,   ///< nothing heard yet
-  idle = 1,      ///< powered down / disarmed (ODrive IDLE, CiA 402 not operation enabled)
-  enabling = 2,  ///< on the way to closed-loop control
-  enabled = 3,   ///< closed-loop velocity control: setpoints are obeyed
-  fault = 4,     ///< the drive reports an error
-};
-const char* to_string(AxisStatus status);
+// The drive layer's vocabulary, as the protocols spell it.
+using drive::AxisStatus;
+using drive::BusHealth;
+using drive::DrivesFeedback;
+using drive::EnableStatus;
+using drive::index;
+using drive::Wheel;
+using drive::WheelFeedback;
+using drive::worse;
 
-struct WheelFeedback {
-  double position_mm = 0.0;    ///< wheel travel, + forward (after sign and gearing)
-  double velocity_mm_s = 0.0;  ///< wheel surface speed, + forward
-  bool has_odometry = false;
-  MonoTime odometry_time{};  ///< reception time of the last odometry frame
-  bool has_heartbeat = false;
-  MonoTime heartbeat_time{};
-  AxisStatus status = AxisStatus::unknown;
-  bool fault = false;
-  std::uint32_t fault_code = 0;  ///< protocol-specific (ODrive axis_error, CiA 402 EMCY code)
-};
-
-struct BusHealth {
-  bool bus_off = false;      ///< set by a bus-off event or send, cleared by a restart event
-  bool device_lost = false;  ///< adapter unplugged / socket failed: permanent
-  std::uint32_t error_frames = 0;
-  std::uint32_t malformed_inputs = 0;
-  std::uint32_t rx_overflows = 0;
-  std::uint32_t error_passive_events = 0;
-  MonoTime last_event_time{};
-};
-
-struct DrivesFeedback {
-  std::array<WheelFeedback, 2> wheels{};
-  BusHealth bus{};
-  const WheelFeedback& operator[](Wheel w) const { return wheels[index(w)]; }
-};
-
-/// Progress of WheelDrives::enable.
-enum class EnableStatus : int {
-  in_progress = 0,  ///< keep calling enable() each cycle
-  enabled = 1,      ///< both axes report closed-loop control
-  failed = 2,       ///< a drive refused (fault, SDO abort, retries exhausted)
-};
-const char* to_string(EnableStatus status);
-
-class WheelDrives {
+/// Base for protocols over a Bus: owns the receive batch, folds bus events into BusHealth and
+/// hands each frame to handle_frame().
+class BusWheelDrives : public drive::WheelDrives {
  public:
-  virtual ~WheelDrives() = default;
-
-  /// Velocity setpoints at the wheels, + forward. Returns the worse of the two sends.
-  virtual SendStatus send_velocity(double left_mm_s, double right_mm_s) noexcept = 0;
-
-  /// Advances the enable sequence (configuration, then closed loop). Call once per cycle,
-  /// after sending zero setpoints, until it returns enabled or failed.
-  virtual EnableStatus enable(MonoTime now) noexcept = 0;
-
-  /// Disarms both axes (ODrive IDLE, CiA 402 shutdown with zero velocity).
-  virtual SendStatus idle() noexcept = 0;
-
-  /// Asks the drives to clear latched errors (an operator action; never automatic).
-  virtual SendStatus clear_errors() noexcept = 0;
-
-  /// Waits up to `timeout` for bus input and folds everything received into feedback().
-  virtual void poll(Duration timeout) noexcept = 0;
-
-  virtual const DrivesFeedback& feedback() const noexcept = 0;
+  explicit BusWheelDrives(Bus& bus) : bus_(bus) {}
+  void poll(Duration timeout) noexcept override;
+  const DrivesFeedback& feedback() const noexcept override { return feedback_; }
 
   /// The bus descriptor, for an outer event loop (-1 if none).
-  virtual int fd() const noexcept = 0;
+  int fd() const noexcept { return bus_.fd(); }
 
   /// True for a frame this (host) side sends: setpoints, state requests, NMT, SDO requests.
   /// A replay of a recorded log tells the recorded run's own commands from the drives' traffic
   /// by it, and so finds the cycle boundaries.
   virtual bool is_host_frame(const CanFrame& frame) const noexcept = 0;
-};
-
-/// Worse of two send results (ok < would_block < bus_off < io_error < invalid).
-inline SendStatus worse(SendStatus a, SendStatus b) {
-  return static_cast<int>(a) >= static_cast<int>(b) ? a : b;
-}
-
-/// Base for protocols over a Bus: owns the receive batch, folds bus events into BusHealth and
-/// hands each frame to handle_frame().
-class BusWheelDrives : public WheelDrives {
- public:
-  explicit BusWheelDrives(Bus& bus) : bus_(bus) {}
-  void poll(Duration timeout) noexcept override;
-  const DrivesFeedback& feedback() const noexcept override { return feedback_; }
-  int fd() const noexcept override { return bus_.fd(); }
 
  protected:
   virtual void handle_frame(const CanFrame& frame) noexcept = 0;
@@ -116,5 +51,9 @@ class BusWheelDrives : public WheelDrives {
  private:
   RxBatch batch_{};
 };
+
+/// The protocol the configuration names, over `bus` (which must outlive it). Throws nav::Error
+/// for an invalid configuration.
+std::unique_ptr<BusWheelDrives> make_wheel_drives(Bus& bus, const DriveConfig& config);
 
 }  // namespace nav::can

@@ -7,6 +7,8 @@
 #include <iosfwd>
 #include <string>
 
+#include "nav/collision/world.hpp"
+
 namespace nav::cli {
 
 struct BenchOptions {
@@ -20,9 +22,11 @@ struct BenchOptions {
   std::uint64_t seed = 1;           ///< seeds the random poses, speeds and query pairs
   int resolution = 21;              ///< samplers, cycle: window resolution N
   std::string sampling = "radial";  ///< cycle: the sampler
-  double resolution_mm = 10.0;      ///< nf: cell size
-  std::string goal;                 ///< nf, cycle (gdwa-rhc): goal name; empty: the first goal
-  bool quiet = false;               ///< no progress bar
+  /// cycle: the outline the controller checks is grown by this (mm), nav-run's default.
+  double safety_margin_mm = collision::kDefaultSafetyMargin_mm;
+  double resolution_mm = 10.0;  ///< nf: cell size
+  std::string goal;             ///< nf, cycle (gdwa-rhc): goal name; empty: the first goal
+  bool quiet = false;           ///< no progress bar
 };
 
 /// One `nav-bench BENCHMARK INPUT` run: text table or one JSON document

@@ -42,6 +42,18 @@ struct CollisionWorld {
 /// max_robot_vertices vertices, or its expansion radius is smaller than its circumradius.
 CollisionWorld make_collision_world(const map::Bundle& bundle, const std::string& shape);
 
+/// nav-run's default safety margin (mm): the robot outline the controller checks is grown by it,
+/// a buffer for what the arc model leaves out (acceleration within a cycle, latency, slip).
+inline constexpr double kDefaultSafetyMargin_mm = 10.0;
+
+/// The world the controller checks: the shape's outline grown by margin_mm (offset_polygon),
+/// against the bundle's convex pieces with their boxes grown by the grown outline's
+/// circumradius (the only part of the expansion the check reads). margin_mm <= 0 is the exact
+/// outline, make_collision_world(bundle, shape). nav-run, nav-bench and nav-render's samples
+/// view all build their world here, so the picture shows what the robot checks.
+CollisionWorld make_collision_world(const map::Bundle& bundle, const std::string& shape,
+                                    double margin_mm);
+
 /// The same from parts: a counter-clockwise robot polygon (robot frame) and expanded convex
 /// pieces (their radius must be >= the robot's circumradius). For tests and custom fields.
 CollisionWorld make_collision_world(std::span<const geometry::Vec2> robot_ccw,

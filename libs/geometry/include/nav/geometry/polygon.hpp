@@ -37,4 +37,14 @@ double distance_to_boundary(std::span<const Vec2> polygon, Vec2 p);
 /// its fulcrum when center is the origin.
 double max_vertex_distance(std::span<const Vec2> polygon, Vec2 center = {});
 
+/// The counter-clockwise polygon moved outwards by margin_mm: each edge offset along its normal,
+/// neighbours meeting where their offset lines intersect (a mitre), so every point of the result
+/// is at least margin_mm outside the original's edges. The safety margin of the robot outline.
+Polygon offset_polygon(std::span<const Vec2> ccw_polygon, double margin_mm);
+
+/// The regular polygon of out.size() vertices (counter-clockwise, the first at angle 0) that
+/// circumscribes the disc of radius_mm about center: the disc lies inside it, touching every
+/// edge. Writes into `out`, no allocation (opponents in the control cycle, circle obstacles).
+void disc_polygon(Vec2 center, double radius_mm, std::span<Vec2> out);
+
 }  // namespace nav::geometry

@@ -28,6 +28,10 @@ struct PlanningBuildOptions {
   std::function<void(double)> progress;
 };
 
+/// Throws nav::Error unless resolution_mm is positive and an NF grid of the table at it has at
+/// most kMaxNavGridCells cells: callers check before any expensive work.
+void check_nav_grid_size(const map::Table& table, double resolution_mm);
+
 /// Fills bundle.graphs (one per shape) and bundle.nav_grids (every goal x shape).
 void add_planning_artefacts(map::Bundle& bundle, const PlanningBuildOptions& options = {});
 

@@ -111,4 +111,19 @@ class PathPlanner {
 /// boundary point first. Offline helper (allocates); the NF build uses it for KnownDistance.
 std::vector<double> node_distances(const TangentGraph& graph, geometry::Vec2 point);
 
+/// nav-run's default for next_waypoint's switch_mm.
+inline constexpr double kDefaultWaypointSwitch_mm = 150.0;
+
+/// Waypoint switching along a path (start first): from index `current` (>= 1), the first
+/// waypoint not yet within switch_mm of `position` (the last one at the most). The DWA ranking
+/// steers to it; nav-run and nav-render's samples view both pick their target so.
+inline std::size_t next_waypoint(std::span<const geometry::Vec2> waypoints, std::size_t current,
+                                 geometry::Vec2 position, double switch_mm) {
+  while (current + 1 < waypoints.size() &&
+         geometry::distance(position, waypoints[current]) < switch_mm) {
+    ++current;
+  }
+  return current;
+}
+
 }  // namespace nav::planning

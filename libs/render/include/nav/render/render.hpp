@@ -10,7 +10,10 @@
 
 #include "nav/geometry/box.hpp"
 #include "nav/geometry/vec2.hpp"
+#include "nav/collision/world.hpp"
 #include "nav/map/bundle.hpp"
+#include "nav/planning/path_planner.hpp"
+#include "nav/trajectory/log.hpp"
 
 namespace nav::render {
 
@@ -22,28 +25,10 @@ const char* to_string(Format format);
 /// The format named by a path's extension (.svg or .png, any letter case); nullopt otherwise.
 std::optional<Format> format_from_path(std::string_view path);
 
-/// One row of a `nav-run --log` trajectory CSV (docs/render.md lists the columns read).
-struct TrajectoryRow {
-  double t_s = 0.0;
-  geometry::Pose pose;  ///< true (simulation) or measured pose
-  double v_left_mm_s = 0.0, v_right_mm_s = 0.0;
-  std::string shape;                       ///< empty when the log has no shape column
-  std::optional<geometry::Pose> est;       ///< dead-reckoned pose, when logged
-  std::optional<geometry::Vec2> opponent;  ///< opponent centre, when logged and finite
-};
-
-struct Trajectory {
-  std::string source;  ///< file name, for messages and the legend
-  std::vector<TrajectoryRow> rows;
-};
-
-/// Parses a trajectory log: a header naming at least t_s, x_mm, y_mm, theta_rad, v_left_mm_s
-/// and v_right_mm_s (shape, est_x_mm/est_y_mm/est_theta_rad and opp_x_mm/opp_y_mm are used when
-/// present; other columns are ignored), then one row per cycle. Throws nav::Error at
-/// `source:LINE:COL` for a missing column, a short or long row, a bad number or no rows.
-Trajectory parse_trajectory_csv(const std::string& text, const std::string& source);
-/// Reads and parses a trajectory log file (nav::Error when it cannot be read).
-Trajectory read_trajectory_csv(const std::string& path);
+/// A `nav-run --log` trajectory (read with nav::trajectory::read_csv; docs/render.md lists the
+/// columns the layer draws).
+using Trajectory = trajectory::Trajectory;
+using TrajectoryRow = trajectory::Row;
 
 /// Which picture to draw.
 enum class ViewKind : int {
@@ -97,6 +82,10 @@ struct RenderOptions {
   std::string sampling = "all";
   std::string ranking = "dwa";
   int resolution = 21;
+  /// Samples view: the controller checks the outline grown by this (mm), as nav-run does with
+  /// its default safety margin, and steers to the path's waypoint switched as nav-run does.
+  double safety_margin_mm = collision::kDefaultSafetyMargin_mm;
+  double waypoint_switch_mm = planning::kDefaultWaypointSwitch_mm;
 };
 
 /// What the collision view computed (nav::collision::free_distance_along on the arc).

@@ -20,7 +20,6 @@ class Odometry {
     anchored_ = true;
   }
   const geometry::Pose& pose() const { return pose_; }
-  void set_pose(const geometry::Pose& pose) { pose_ = pose; }
 
  private:
   double wheel_base_mm_;

@@ -4,7 +4,9 @@
 
 #include <string>
 
+#include "nav/collision/world.hpp"
 #include "nav/dwa/controller.hpp"
+#include "nav/planning/path_planner.hpp"
 #include "nav/sim/robot_model.hpp"
 
 namespace nav::run {
@@ -15,8 +17,9 @@ struct RunParams {
   double heading_tolerance_rad = 3.0 * 3.14159265358979323846 / 180.0;
   /// The controller checks motions with the robot outline grown by this much (mm): the margin
   /// for what the arc model leaves out (acceleration within a cycle, latency, slip).
-  double safety_margin_mm = 10.0;
-  double waypoint_switch_mm = 150.0;  ///< dwa: aim at the next waypoint this close to the current
+  double safety_margin_mm = collision::kDefaultSafetyMargin_mm;
+  /// dwa: aim at the next waypoint this close to the current (planning::next_waypoint).
+  double waypoint_switch_mm = planning::kDefaultWaypointSwitch_mm;
   double replan_period_s = 0.5;
   /// The drives act on a setpoint this long after it is sent (s): the controller plans from the
   /// pose predicted over the commands in flight. Set it to the measured latency of the robot.

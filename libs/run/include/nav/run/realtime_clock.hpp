@@ -5,15 +5,15 @@
 // next one at once; a cycle later than a whole period restarts the schedule from now (no burst
 // of catch-up cycles). A signal wakes the sleep early so the loop sees its flag at once.
 
-#include "nav/can/frame.hpp"
-#include "nav/run/runner.hpp"
+#include "nav/drive/time.hpp"
+#include "nav/run/cycle_clock.hpp"
 
 namespace nav::run {
 
 class RealtimeClock final : public CycleClock {
  public:
   RealtimeClock();
-  can::MonoTime now() override;
+  drive::MonoTime now() override;
   void next_cycle(double cycle_s) override;
 
   /// Cycles that started more than one period late (the schedule was restarted).
@@ -22,14 +22,14 @@ class RealtimeClock final : public CycleClock {
   double worst_lateness_s() const { return worst_lateness_s_; }
 
  private:
-  can::MonoTime deadline_;
+  drive::MonoTime deadline_;
   bool started_ = false;
   int overruns_ = 0;
   double worst_lateness_s_ = 0.0;
 };
 
-/// Sleeps until `deadline` on CLOCK_MONOTONIC (the clock of can::MonoClock). Returns false when
+/// Sleeps until `deadline` on CLOCK_MONOTONIC (the clock of drive::MonoClock). Returns false when
 /// a signal interrupted the sleep.
-bool sleep_until(can::MonoTime deadline);
+bool sleep_until(drive::MonoTime deadline);
 
 }  // namespace nav::run

@@ -4,17 +4,18 @@
 // whatever the machine's load (LogReplayBus::step_by_cycles).
 
 #include "nav/can/candump_log.hpp"
-#include "nav/run/runner.hpp"
+#include "nav/can/wheel_drives.hpp"
+#include "nav/run/cycle_clock.hpp"
 
 namespace nav::run {
 
 class ReplayClock final : public CycleClock {
  public:
   /// Switches `bus` to stepped replay; `drives` (on that bus) tell the host's own frames.
-  ReplayClock(can::LogReplayBus& bus, const can::WheelDrives& drives) : bus_(bus) {
+  ReplayClock(can::LogReplayBus& bus, const can::BusWheelDrives& drives) : bus_(bus) {
     bus_.step_by_cycles(
         [](const void* context, const can::CanFrame& frame) {
-          return static_cast<const can::WheelDrives*>(context)->is_host_frame(frame);
+          return static_cast<const can::BusWheelDrives*>(context)->is_host_frame(frame);
         },
         &drives);
   }

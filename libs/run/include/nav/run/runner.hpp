@@ -1,20 +1,23 @@
 #pragma once
 // The run loop of nav-run: every control period it polls the drives, lets the supervisor decide
-// what may be sent, integrates odometry, plans (tangent graph) and follows the path (DWA ranking)
-// or descends the navigation function (GDWA/RHC), and logs. The same loop drives the simulated
-// robot (--bus sim, simulated time) and the real one over CAN (wall-clock time).
+// what may be sent (drive::DriveSession), integrates odometry, places the opponents, lets the
+// leg follower choose the command (LegFollower: tangent-graph path with the DWA ranking or NF
+// descent with GDWA/RHC, final heading), sends it and logs the cycle (trajectory::Writer). The
+// same loop drives the simulated robot (--bus sim, simulated time) and the real one over CAN
+// (wall-clock time); the parts it calls each have their own header and tests.
 
 #include <csignal>
 #include <iosfwd>
 #include <limits>
 #include <string>
 
-#include "nav/can/supervisor.hpp"
-#include "nav/can/wheel_drives.hpp"
+#include "nav/drive/supervisor.hpp"
+#include "nav/drive/wheel_drives.hpp"
 #include "nav/map/bundle.hpp"
+#include "nav/run/cycle_clock.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
-#include "nav/sim/robot_model.hpp"
+#include "nav/sim/truth.hpp"
 
 namespace nav::run {
 
@@ -41,33 +44,22 @@ struct RunReport {
   int exit_code() const { return outcome == RunOutcome::reached ? 0 : 1; }
 };
 
-/// Time for the loop: simulated (advance the model one period) or real (sleep until the next).
-class CycleClock {
- public:
-  virtual ~CycleClock() = default;
-  virtual can::MonoTime now() = 0;
-  virtual void next_cycle(double cycle_s) = 0;
-};
-
 struct RunSetup {
   const map::Bundle* bundle = nullptr;
   Mission mission;
   geometry::Pose start;
   RunParams params;
   const OpponentScript* opponent = nullptr;
-  can::WheelDrives* drives = nullptr;
+  drive::WheelDrives* drives = nullptr;
   CycleClock* clock = nullptr;
-  const sim::RobotModel* truth = nullptr;  ///< simulation: true pose for the log and clearance
-  std::ostream* log = nullptr;             ///< trajectory CSV (DESIGN.md contract)
-  can::SupervisorLimits supervisor;
+  const sim::GroundTruth* truth = nullptr;  ///< simulation: true pose for the log and clearance
+  std::ostream* log = nullptr;              ///< trajectory CSV (docs/trajectory-log.md)
+  drive::SupervisorLimits supervisor;
   const volatile std::sig_atomic_t* interrupt = nullptr;  ///< set by a signal handler
 };
 
 /// Runs the mission. Throws nav::Error only during set-up (unknown shape, bad bundle); the loop
 /// itself reports through the RunReport.
 RunReport run_mission(const RunSetup& setup);
-
-/// The header line of the trajectory log.
-const char* log_header();
 
 }  // namespace nav::run

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "nav/geometry/vec2.hpp"
+#include "nav/sim/truth.hpp"
 
 namespace nav::sim {
 
@@ -27,7 +28,7 @@ struct RobotModelParams {
 };
 
 /// Wheel order: 0 left, 1 right.
-class RobotModel {
+class RobotModel final : public GroundTruth {
  public:
   RobotModel(const RobotModelParams& params, const geometry::Pose& start);
 
@@ -37,9 +38,11 @@ class RobotModel {
   void advance(double dt_s);
 
   double time_s() const { return time_s_; }
-  const geometry::Pose& true_pose() const { return pose_; }
+  geometry::Pose true_pose() const override { return pose_; }
   /// Wheel surface speeds (what the motors do, not what the ground does).
-  double wheel_speed_mm_s(int wheel) const { return speed_[static_cast<std::size_t>(wheel)]; }
+  double wheel_speed_mm_s(int wheel) const override {
+    return speed_[static_cast<std::size_t>(wheel)];
+  }
   /// Encoder reading of a wheel's travel since start, quantised to whole ticks.
   double encoder_mm(int wheel) const;
   /// Places the robot (tests, recovery scenarios); wheels stop.

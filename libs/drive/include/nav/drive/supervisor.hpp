@@ -1,5 +1,5 @@
 #pragma once
-// DriveSupervisor: the safety rules of the CAN side as a pure state machine (no I/O, no
+// DriveSupervisor: the safety rules of the drive side as a pure state machine (no I/O, no
 // allocation). Each control cycle the caller polls the drives, calls step() with the time, the
 // feedback and the result of the previous send, and does what the decision says.
 //
@@ -13,10 +13,9 @@
 #include <array>
 #include <cstdint>
 
-#include "nav/can/drive_config.hpp"
-#include "nav/can/wheel_drives.hpp"
+#include "nav/drive/wheel_drives.hpp"
 
-namespace nav::can {
+namespace nav::drive {
 
 enum class SupervisorMode : int {
   starting = 0,       ///< sending zero before anything is enabled
@@ -69,9 +68,6 @@ struct SupervisorLimits {
   /// finite. 0: no plausibility check.
   double max_wheel_speed_mm_s = 0.0;
 };
-
-/// Limits from a drive configuration: staleness = stale_periods × the feedback's period.
-SupervisorLimits supervisor_limits(const DriveConfig& config);
 
 struct SupervisorInput {
   MonoTime now{};
@@ -130,4 +126,4 @@ class DriveSupervisor {
   int implausible_wheel(const DrivesFeedback& feedback) noexcept;
 };
 
-}  // namespace nav::can
+}  // namespace nav::drive

@@ -1,18 +1,22 @@
-// The trajectory log of nav-run (DESIGN.md: CSV, a header line, one row per cycle), read for the
-// `trajectory` layer. Columns are found by name, so more columns, or columns in another order,
-// are fine; every error names the file, line and column.
+// The trajectory log (docs/trajectory-log.md): the writer's fixed format, and the reader that
+// finds columns by name, so more columns, or columns in another order, are fine; every error
+// names the file, line and column.
 
+#include "nav/trajectory/log.hpp"
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 
 #include "nav/core/error.hpp"
-#include "nav/render/render.hpp"
 
-namespace nav::render {
+namespace nav::trajectory {
 
 namespace {
 
@@ -42,23 +46,46 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// A finite number, or NaN when allow_nan and the field says nan (an absent opponent).
+// A finite number, or NaN when allow_nan and the field says nan or is empty (an absent
+// opponent or estimate).
 bool parse_number(std::string_view text, bool allow_nan, double& out) {
   const std::string s(trim(text));
-  if (s.empty()) return false;
-  if (allow_nan && (s == "nan" || s == "-nan" || s == "NaN")) {
+  if (allow_nan && (s.empty() || s == "nan" || s == "-nan" || s == "NaN")) {
     out = std::nan("");
     return true;
   }
   char* end = nullptr;
   errno = 0;
   out = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(out);
+  return !s.empty() && end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(out);
 }
 
 }  // namespace
 
-Trajectory parse_trajectory_csv(const std::string& text, const std::string& source) {
+const char* header() {
+  return "t_s,x_mm,y_mm,theta_rad,v_left_mm_s,v_right_mm_s,cmd_left_mm_s,cmd_right_mm_s,shape,"
+         "est_x_mm,est_y_mm,est_theta_rad,status,leg,opp_x_mm,opp_y_mm,cycle_ms";
+}
+
+std::size_t format_row(const RowView& r, char* out, std::size_t capacity) {
+  const int n = std::snprintf(
+      out, capacity,
+      "%.3f,%.3f,%.3f,%.6f,%.2f,%.2f,%.2f,%.2f,%s,%.3f,%.3f,%.6f,%s,%zu,%.1f,%.1f,%.3f\n", r.t_s,
+      r.pose.x_mm, r.pose.y_mm, r.pose.theta_rad, r.v_left_mm_s, r.v_right_mm_s, r.cmd_left_mm_s,
+      r.cmd_right_mm_s, r.shape, r.est.x_mm, r.est.y_mm, r.est.theta_rad, r.status, r.leg,
+      r.opponent.x, r.opponent.y, r.cycle_ms);
+  if (n < 0) return 0;
+  return std::min(static_cast<std::size_t>(n), capacity == 0 ? 0 : capacity - 1);
+}
+
+Writer::Writer(std::ostream& out) : out_(&out) { *out_ << header() << "\n"; }
+
+void Writer::write(const RowView& row) {
+  const std::size_t n = format_row(row, buffer_, sizeof buffer_);
+  out_->write(buffer_, static_cast<std::streamsize>(n));
+}
+
+Trajectory parse_csv(const std::string& text, const std::string& source) {
   Trajectory traj;
   traj.source = source;
   std::istringstream in(text);
@@ -92,7 +119,10 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
                "v_right_mm_s,...)");
     }
   }
+  const int cmd[2] = {index_of("cmd_left_mm_s"), index_of("cmd_right_mm_s")};
   const int shape_col = index_of("shape");
+  const int status_col = index_of("status");
+  const int leg_col = index_of("leg");
   const int est[3] = {index_of("est_x_mm"), index_of("est_y_mm"), index_of("est_theta_rad")};
   const bool has_est = est[0] >= 0 && est[1] >= 0 && est[2] >= 0;
   const int opp[2] = {index_of("opp_x_mm"), index_of("opp_y_mm")};
@@ -119,14 +149,25 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
       }
       return v;
     };
-    TrajectoryRow r;
+    Row r;
     r.t_s = number(req[0]);
     r.pose = {number(req[1]), number(req[2]), number(req[3])};
     r.v_left_mm_s = number(req[4]);
     r.v_right_mm_s = number(req[5]);
-    if (shape_col >= 0)
-      r.shape = std::string(trim(fields[static_cast<std::size_t>(shape_col)].text));
-    if (has_est) r.est = geometry::Pose{number(est[0]), number(est[1]), number(est[2])};
+    const auto text_of = [&](int col) {
+      return std::string(trim(fields[static_cast<std::size_t>(col)].text));
+    };
+    if (cmd[0] >= 0 && cmd[1] >= 0) {
+      r.cmd_left_mm_s = number(cmd[0]);
+      r.cmd_right_mm_s = number(cmd[1]);
+    }
+    if (shape_col >= 0) r.shape = text_of(shape_col);
+    if (status_col >= 0) r.status = text_of(status_col);
+    if (leg_col >= 0 && !text_of(leg_col).empty()) r.leg = static_cast<int>(number(leg_col));
+    if (has_est) {
+      const geometry::Pose e{number(est[0], true), number(est[1], true), number(est[2], true)};
+      if (std::isfinite(e.x_mm) && std::isfinite(e.y_mm) && std::isfinite(e.theta_rad)) r.est = e;
+    }
     if (has_opp) {
       const double ox = number(opp[0], true), oy = number(opp[1], true);
       if (std::isfinite(ox) && std::isfinite(oy)) r.opponent = geometry::Vec2{ox, oy};
@@ -137,7 +178,7 @@ Trajectory parse_trajectory_csv(const std::string& text, const std::string& sour
   return traj;
 }
 
-Trajectory read_trajectory_csv(const std::string& path) {
+Trajectory read_csv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw Error(SourceLocation{path, 0, 0},
@@ -145,7 +186,7 @@ Trajectory read_trajectory_csv(const std::string& path) {
   }
   std::ostringstream bytes;
   bytes << in.rdbuf();
-  return parse_trajectory_csv(bytes.str(), path);
+  return parse_csv(bytes.str(), path);
 }
 
-}  // namespace nav::render
+}  // namespace nav::trajectory

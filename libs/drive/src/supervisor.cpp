@@ -1,9 +1,9 @@
-#include "nav/can/supervisor.hpp"
+#include "nav/drive/supervisor.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace nav::can {
+namespace nav::drive {
 
 const char* to_string(SupervisorMode mode) {
   switch (mode) {
@@ -67,17 +67,6 @@ const char* to_string(DriveAction action) {
       return "nothing";
   }
   return "?";
-}
-
-SupervisorLimits supervisor_limits(const DriveConfig& c) {
-  SupervisorLimits l;
-  l.odometry_stale_s = c.odometry_stale_s();
-  l.heartbeat_stale_s = c.heartbeat_stale_s();
-  l.max_send_failures = c.safety.max_send_failures;
-  l.startup_zero_cycles = c.safety.startup_zero_cycles;
-  l.shutdown_zero_cycles = c.safety.shutdown_zero_cycles;
-  l.enable_timeout_s = c.safety.enable_timeout_s;
-  return l;
 }
 
 SupervisorDecision DriveSupervisor::decide(DriveAction action, bool integrate) const noexcept {
@@ -233,4 +222,4 @@ SupervisorDecision DriveSupervisor::step(const SupervisorInput& in) noexcept {
   return decide(DriveAction::send_zero, false);
 }
 
-}  // namespace nav::can
+}  // namespace nav::drive

@@ -1,0 +1,96 @@
+#pragma once
+// The leg follower: one leg of a mission from wherever the robot is to the leg's goal and its
+// final heading. Each cycle it takes the pose estimate and the opponents and returns the wheel
+// command the controller chose, a status for the log, and whether the leg is done or failed.
+//
+// Phases: drive (tangent-graph path with the DWA ranking, or the NF with GDWA/RHC) -> at the
+// goal position, slow enough to stop -> final turn (in place, to the goal heading) -> done.
+// Inside drive, the ranking policy: DWA along the path to get out of an overlap (recovery),
+// near the goal, where the NF cannot lead (blocked cells, stall, an opponent making the path
+// go another way than the NF); GDWA/RHC on the NF elsewhere. Re-plans every replan_period_s.
+// No allocation and no exceptions per cycle (the waypoint buffer is reserved at construction).
+
+#include <span>
+#include <vector>
+
+#include "nav/collision/free_distance.hpp"
+#include "nav/dwa/controller.hpp"
+#include "nav/dwa/grid_field.hpp"
+#include "nav/map/bundle.hpp"
+#include "nav/planning/path_planner.hpp"
+#include "nav/run/mission.hpp"
+#include "nav/run/params.hpp"
+#include "nav/run/shapes.hpp"
+
+namespace nav::run {
+
+enum class LegEvent : int {
+  driving = 0,    ///< keep going
+  reached = 1,    ///< at the goal (and its heading): start the next leg
+  timed_out = 2,  ///< the leg took longer than params.time_limit_s
+  no_path = 3,    ///< even without opponents no path leads to the goal
+};
+
+struct LegInput {
+  double t_s = 0.0;
+  geometry::Pose pose;        ///< the estimate the controller plans from
+  dwa::WheelSpeeds measured;  ///< wheel speeds (predicted over the latency when compensated)
+  std::span<const collision::MovingObstacle> moving{};  ///< opponents for the collision check
+  std::span<const planning::MovingObstacle> planner_obstacles{};  ///< the same for planning
+};
+
+struct LegStep {
+  dwa::WheelSpeeds command{0.0, 0.0};
+  const char* status = nullptr;  ///< for the log; null: the supervisor's mode
+  LegEvent event = LegEvent::driving;
+  /// > 0 on the cycle the leg's first path was planned: its length (the run's shortest).
+  double first_path_mm = 0.0;
+  char message[200] = {};  ///< timed_out / no_path: one line for the run report
+};
+
+class LegFollower {
+ public:
+  /// `controller` and `params` must outlive the follower; `start` is where the robot starts
+  /// (the stall watch's first anchor).
+  LegFollower(dwa::Controller& controller, const RunParams& params, geometry::Vec2 start);
+
+  /// Starts following `leg` at t_s, with its shape's runtime and its NF (null: none).
+  void start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s);
+
+  /// One cycle. Never throws, never allocates.
+  LegStep step(const LegInput& in);
+
+  /// The path being followed (start first), for the log and the service.
+  std::span<const geometry::Vec2> waypoints() const { return waypoints_; }
+
+ private:
+  enum class Phase { drive, final_turn, done };
+  LegStep final_turn(const LegInput& in, LegStep out);
+  LegStep drive(const LegInput& in, double to_goal_mm, LegStep out);
+  void plan(const LegInput& in, LegStep& out);
+  dwa::ControllerParams& leg_params();
+
+  dwa::Controller& controller_;
+  const RunParams& params_;
+  const Leg* leg_ = nullptr;
+  ShapeRuntime* shape_ = nullptr;
+  const map::NavGrid* grid_ = nullptr;
+  dwa::GridField field_;
+  std::vector<geometry::Vec2> waypoints_;
+  Phase phase_ = Phase::drive;
+  std::size_t target_ = 1;
+  bool need_plan_ = true, recovering_ = false;
+  /// The NF knows only the walls, and only within its corridor round the path planned at the
+  /// start. With an opponent the planned path may go another way: longer (round the opponent;
+  /// the NF would lead into it) or shorter (the NF, outside its corridor, knows only the way it
+  /// was computed along and leads back to it). Then the DWA ranking follows the path: following
+  /// the NF there swung the robot between the two ways until the time limit (found by the soak).
+  bool nf_other_way_ = false;
+  bool first_path_recorded_ = false;
+  double last_plan_s_, leg_start_s_ = 0.0;
+  // The stall watch: a robot that has not moved 30 mm in 2 s while driving.
+  double stall_check_s_ = 0.0, stall_until_s_ = -1.0;
+  geometry::Vec2 stall_anchor_;
+};
+
+}  // namespace nav::run

@@ -1,0 +1,64 @@
+#pragma once
+// What the run loop needs per robot shape and per leg, built once at set-up (allocates, may
+// throw): the collision worlds (outline grown by the safety margin, by part of it for a
+// stalled robot, and the exact outline), the tangent graph and its planner; and each leg's
+// navigation function (the bundle's for a named goal, planning::goal_nav_function for a goal
+// given by coordinates).
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nav/collision/world.hpp"
+#include "nav/map/bundle.hpp"
+#include "nav/planning/path_planner.hpp"
+#include "nav/planning/tangent_graph.hpp"
+#include "nav/run/mission.hpp"
+#include "nav/run/params.hpp"
+
+namespace nav::run {
+
+/// The safety margin is a buffer against what the controller does not model (slip, latency).
+/// Once that has eaten into it, the grown outline overlaps an obstacle and only motions that do
+/// not deepen the overlap stay admissible; wedged between two obstacles nothing useful is left
+/// and the robot freezes (found by the soak). A robot that stalls so plans with this share of
+/// the margin for the stall watch's few seconds.
+inline constexpr double kStalledMarginShare = 0.5;
+
+struct ShapeRuntime {
+  collision::CollisionWorld world;  ///< the controller's: outline grown by the safety margin
+  /// Outline grown by kStalledMarginShare of the margin (when the margin is > 0).
+  std::optional<collision::CollisionWorld> stalled;
+  collision::CollisionWorld exact;  ///< the real outline (true-pose clearance in simulation)
+  planning::TangentGraph graph;
+  std::unique_ptr<planning::PathPlanner> planner;
+  double radius_mm = 0.0;  ///< circumcircle radius: the planner's clearance
+
+  /// The world to plan with at `pose`: the margin's unless the robot stalled with the grown
+  /// outline overlapping an obstacle there.
+  const collision::CollisionWorld& world_at(const geometry::Pose& pose, bool stalled_now) const;
+};
+
+/// Every shape a mission uses, and each leg's NF (null where the leg's ranking needs none).
+class MissionGeometry {
+ public:
+  /// Throws nav::Error for a shape the bundle lacks.
+  MissionGeometry(const map::Bundle& bundle, const Mission& mission, const geometry::Pose& start,
+                  const RunParams& params);
+
+  ShapeRuntime& shape(const std::string& name) { return shapes_.at(name); }
+  const ShapeRuntime& shape(const std::string& name) const { return shapes_.at(name); }
+  /// The runtime of leg i's shape, looked up once at set-up (no string look-up per cycle).
+  ShapeRuntime& leg_shape(std::size_t leg) const { return *leg_shape_[leg]; }
+  const map::NavGrid* leg_grid(std::size_t leg) const { return leg_grid_[leg]; }
+
+ private:
+  std::map<std::string, ShapeRuntime> shapes_;
+  std::vector<map::NavGrid> computed_;
+  std::vector<ShapeRuntime*> leg_shape_;
+  std::vector<const map::NavGrid*> leg_grid_;
+};
+
+}  // namespace nav::run

@@ -1,0 +1,34 @@
+#include "nav/run/clearance.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "nav/geometry/box.hpp"
+#include "nav/geometry/distance.hpp"
+
+namespace nav::run {
+
+double true_clearance_mm(const collision::CollisionWorld& w, const geometry::Pose& pose,
+                         const OpponentDiscs& opponents) {
+  geometry::Vec2 robot[collision::max_robot_vertices];
+  const std::size_t n = w.robot.size();
+  geometry::Box box;
+  for (std::size_t i = 0; i < n; ++i) {
+    robot[i] = geometry::to_world(pose, w.robot[i]);
+    box.add(robot[i]);
+  }
+  const std::span<const geometry::Vec2> outline(robot, n);
+  double best = std::numeric_limits<double>::infinity();
+  const geometry::Box near = box.inflated(300.0);
+  for (const collision::WorldPiece& p : w.pieces) {
+    const std::span<const geometry::Vec2> piece(w.vertices.data() + p.first, p.count);
+    if (!near.intersects(geometry::bounding_box(piece))) continue;
+    best = std::min(best, geometry::polygon_distance(outline, piece));
+  }
+  for (std::size_t i = 0; i < opponents.size(); ++i) {
+    best = std::min(best, geometry::polygon_distance(outline, opponents.outline(i)));
+  }
+  return best;
+}
+
+}  // namespace nav::run

@@ -1,0 +1,214 @@
+#include "nav/run/leg_follower.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "nav/geometry/kinematics.hpp"
+#include "nav/planning/nav_function.hpp"
+
+namespace nav::run {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The NF's value and the planned path's length agree within this share (plus the slack) when
+// they take the same way: the NF's geodesic distance errs by a few per cent, another way round
+// an obstacle differs by more.
+constexpr double kSameWayRatio = 1.05;
+constexpr double kSameWaySlack_mm = 100.0;
+// The stall watch: not 30 mm in 2 s while driving -> the DWA ranking along the path for 3 s
+// (the NF can hold a polygonal robot in a pocket its circumcircle model does not see).
+constexpr double kStallPeriod_s = 2.0, kStallDistance_mm = 30.0, kStallHold_s = 3.0;
+}  // namespace
+
+LegFollower::LegFollower(dwa::Controller& controller, const RunParams& params, geometry::Vec2 start)
+    : controller_(controller), params_(params), last_plan_s_(-kInf), stall_anchor_(start) {
+  waypoints_.reserve(4096);
+}
+
+void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s) {
+  leg_ = &leg;
+  shape_ = &shape;
+  grid_ = grid;
+  phase_ = Phase::drive;
+  need_plan_ = true;
+  first_path_recorded_ = false;
+  leg_start_s_ = t_s;
+}
+
+// The ranking policy's starting point each cycle: the run's parameters with the leg's options.
+dwa::ControllerParams& LegFollower::leg_params() {
+  dwa::ControllerParams& cp = controller_.params();
+  cp = params_.controller;
+  cp.no_reverse = params_.controller.no_reverse || leg_->no_reverse;
+  cp.ranking = leg_->ranking.value_or(params_.controller.ranking);
+  return cp;
+}
+
+LegStep LegFollower::step(const LegInput& in) {
+  LegStep out;
+  const dwa::RobotLimits& limits = controller_.limits();
+  controller_.set_world(shape_->world_at(in.pose, in.t_s < stall_until_s_));
+  leg_params();
+  const double to_goal = geometry::distance(in.pose.position(), leg_->goal.position());
+
+  // At the goal only when also slow enough to stop within the tolerance (latency or a fast
+  // approach would carry the robot past it); a turn that drifted off goes back to driving.
+  const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
+  const bool can_stop_here =
+      speed_mm_s * speed_mm_s <= limits.wheels.max_accel_mm_s2 * params_.goal_tolerance_mm;
+  if (phase_ == Phase::drive && to_goal <= params_.goal_tolerance_mm && can_stop_here) {
+    phase_ = leg_->final_heading ? Phase::final_turn : Phase::done;
+  } else if (phase_ == Phase::final_turn && to_goal > 2.0 * params_.goal_tolerance_mm) {
+    phase_ = Phase::drive;
+    need_plan_ = true;
+  }
+  if (phase_ == Phase::final_turn &&
+      std::abs(geometry::wrap_angle(leg_->goal.theta_rad - in.pose.theta_rad)) <=
+          params_.heading_tolerance_rad) {
+    phase_ = Phase::done;
+  }
+  if (phase_ == Phase::done) {
+    out.event = LegEvent::reached;
+    out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+    out.status = "leg-done";
+    return out;
+  }
+  if (in.t_s - leg_start_s_ > params_.time_limit_s) {
+    out.event = LegEvent::timed_out;
+    std::snprintf(out.message, sizeof out.message, "%sgoal not reached within %d s",
+                  phase_ == Phase::final_turn
+                      ? "goal position reached but the turn to its heading is blocked; "
+                      : "",
+                  static_cast<int>(params_.time_limit_s));
+    return out;  // zero, status from the supervisor
+  }
+  return phase_ == Phase::final_turn ? final_turn(in, out) : drive(in, to_goal, out);
+}
+
+LegStep LegFollower::final_turn(const LegInput& in, LegStep out) {
+  const dwa::RobotLimits& limits = controller_.limits();
+  dwa::ControllerParams& cp = controller_.params();
+  dwa::CycleInput c;
+  c.pose = in.pose;
+  c.measured = in.measured;
+  c.moving = in.moving;
+  c.target = in.pose.position() + geometry::Vec2{1000.0 * std::cos(leg_->goal.theta_rad),
+                                                 1000.0 * std::sin(leg_->goal.theta_rad)};
+  cp.ranking = dwa::Ranking::dwa;
+  cp.turn_first_threshold_rad = params_.heading_tolerance_rad;
+  const dwa::CycleResult r = controller_.cycle(c);
+  out.command =
+      r.status == dwa::CycleStatus::turning_in_place
+          ? r.command
+          : dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+  out.status = "final-turn";
+  return out;
+}
+
+void LegFollower::plan(const LegInput& in, LegStep& out) {
+  planning::PathPlanner& planner = *shape_->planner;
+  const geometry::Vec2 goal = leg_->goal.position();
+  const bool has_opponents = !in.planner_obstacles.empty();
+  if (has_opponents) planner.set_moving_obstacles(in.planner_obstacles);
+  const planning::PathResult path = planner.plan(in.pose.position(), goal);
+  last_plan_s_ = in.t_s;
+  need_plan_ = false;
+  if (!path) {
+    // With an opponent on the table it may be the one in the way (wait for it to move); when
+    // even the static obstacles leave no path, say so now rather than at the time limit.
+    bool blocked_for_good = !has_opponents;
+    if (has_opponents) {
+      planner.clear_moving_obstacles();
+      blocked_for_good = !planner.plan(in.pose.position(), goal);
+    }
+    if (blocked_for_good) {
+      out.event = LegEvent::no_path;
+      std::snprintf(out.message, sizeof out.message,
+                    "no path from (%.0f, %.0f) to the goal at (%.0f, %.0f) for shape '%s'",
+                    in.pose.x_mm, in.pose.y_mm, goal.x, goal.y, leg_->shape.c_str());
+    }
+    waypoints_.clear();
+    return;
+  }
+  waypoints_.assign(path.waypoints.begin(), path.waypoints.end());
+  target_ = 1;
+  nf_other_way_ = false;
+  if (has_opponents && grid_ != nullptr) {
+    const double nf_mm = planning::nav_value(*grid_, in.pose.position());
+    nf_other_way_ =
+        std::isfinite(nf_mm) && (path.length_mm > kSameWayRatio * nf_mm + kSameWaySlack_mm ||
+                                 nf_mm > kSameWayRatio * path.length_mm + kSameWaySlack_mm);
+  }
+  // Recovery only when the robot outline itself overlaps an obstacle (dead reckoning drifted):
+  // near one, the fulcrum inside an expanded polygon is normal for a polygonal robot, and the
+  // path's first leg already leads out.
+  recovering_ = path.start_moved && collision::footprint_touches(shape_->exact, in.pose);
+  if (!first_path_recorded_) {
+    out.first_path_mm = path.length_mm;
+    first_path_recorded_ = true;
+  }
+}
+
+LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
+  const dwa::RobotLimits& limits = controller_.limits();
+  dwa::ControllerParams& cp = controller_.params();
+  const double t = in.t_s;
+  if (params_.global_planning || cp.ranking == dwa::Ranking::gdwa_rhc) {
+    if (need_plan_ || t - last_plan_s_ >= params_.replan_period_s) plan(in, out);
+  } else {
+    waypoints_.assign({in.pose.position(), leg_->goal.position()});
+    recovering_ = false;
+  }
+  if (t - stall_check_s_ >= kStallPeriod_s) {
+    if (geometry::distance(in.pose.position(), stall_anchor_) < kStallDistance_mm) {
+      stall_until_s_ = t + kStallHold_s;
+    }
+    stall_anchor_ = in.pose.position();
+    stall_check_s_ = t;
+  }
+  if (out.event != LegEvent::driving || waypoints_.size() < 2) {
+    out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+    out.status = "waiting-for-path";
+    return out;
+  }
+  if (recovering_ &&
+      geometry::distance(in.pose.position(), waypoints_[1]) <= params_.goal_tolerance_mm) {
+    recovering_ = false;  // out: follow the path from here
+  }
+  if (!recovering_) {
+    target_ = planning::next_waypoint(waypoints_, target_, in.pose.position(),
+                                      params_.waypoint_switch_mm);
+  }
+  dwa::CycleInput c;
+  c.pose = in.pose;
+  c.measured = in.measured;
+  c.moving = in.moving;
+  c.target = waypoints_[target_];
+  c.stop_at_target = target_ + 1 == waypoints_.size();
+  const auto nf_cannot_lead = [&] {
+    return to_goal_mm <= params_.final_approach_mm || grid_ == nullptr || t < stall_until_s_ ||
+           nf_other_way_ || !std::isfinite(planning::nav_value(*grid_, in.pose.position()));
+  };
+  if (recovering_ && target_ == 1) {
+    // Out of the obstacle first, towards its escape point, by whatever motion does not deepen
+    // the overlap (turning on the spot usually does).
+    cp.ranking = dwa::Ranking::dwa;
+    cp.turn_first_threshold_rad = kInf;
+    c.stop_at_target = false;
+  } else if (cp.ranking == dwa::Ranking::gdwa_rhc && nf_cannot_lead()) {
+    // DWA ranking along the path where the NF cannot lead: its cells are blocked closer to
+    // obstacles than the circumcircle clearance (the polygonal robot may go nearer, and the
+    // goal itself may lie there), and near the goal the NF is flat.
+    cp.ranking = dwa::Ranking::dwa;
+  } else if (cp.ranking == dwa::Ranking::gdwa_rhc) {
+    field_.grid = grid_;
+    c.field = &field_;
+  }
+  const dwa::CycleResult r = controller_.cycle(c);
+  out.command = r.command;
+  out.status = dwa::to_string(r.status);
+  return out;
+}
+
+}  // namespace nav::run

@@ -1,0 +1,25 @@
+#include "nav/run/opponents.hpp"
+
+#include <algorithm>
+
+#include "nav/geometry/polygon.hpp"
+
+namespace nav::run {
+
+bool OpponentDiscs::add(geometry::Vec2 center, double radius_mm, double grow_mm) {
+  if (count_ == kCapacity) return false;
+  const std::size_t i = count_++;
+  geometry::disc_polygon(center, radius_mm, true_[i]);
+  geometry::disc_polygon(center, radius_mm + grow_mm, grown_[i]);
+  controller_[i].polygon = grown_[i];
+  planner_[i] = planning::MovingObstacle{center, radius_mm, {}};
+  return true;
+}
+
+double approach_while_stopping_mm(double speed_mm_s, double robot_speed_mm_s,
+                                  double max_accel_mm_s2, double cycle_s, double latency_s) {
+  const double stop_s = robot_speed_mm_s / max_accel_mm_s2 + cycle_s + std::max(0.0, latency_s);
+  return speed_mm_s * stop_s;
+}
+
+}  // namespace nav::run

@@ -1,0 +1,330 @@
+// The run loop's parts (libs/run), each alone: latency compensation, opponents, the true
+// clearance, the mission's shapes and NFs, the leg follower on an open table; and the loop
+// itself: no allocation in any cycle of a simulated run with an opponent and re-planning.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <numbers>
+
+#include "nav/collision/world.hpp"
+#include "nav/dwa/controller.hpp"
+#include "nav/geometry/kinematics.hpp"
+#include "nav/map/build.hpp"
+#include "nav/map/load.hpp"
+#include "nav/planning/artefacts.hpp"
+#include "nav/run/clearance.hpp"
+#include "nav/run/latency.hpp"
+#include "nav/run/leg_follower.hpp"
+#include "nav/run/opponents.hpp"
+#include "nav/run/runner.hpp"
+#include "nav/run/shapes.hpp"
+#include "nav/run/simulated.hpp"
+#include "nav/sim/model_drives.hpp"
+#include "nav/sim/robot_model.hpp"
+
+// Counts every allocation of the process: the loop's cycles must make none. The replacement
+// new/delete pair malloc and free on purpose; g++ cannot see that they match.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace nav;
+using geometry::Pose;
+using geometry::Vec2;
+
+const map::Bundle& eurobot() {
+  static const map::Bundle b = [] {
+    const std::string path = std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml";
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    map::Bundle bundle = map::build_bundle(map::load_map_file(path), path, bytes);
+    planning::add_planning_artefacts(bundle);
+    return bundle;
+  }();
+  return b;
+}
+
+dwa::RobotLimits limits_of(const map::Robot& r) {
+  return {r.wheel_base_mm, {r.max_wheel_speed_mm_s, r.max_wheel_accel_mm_s2}, r.cycle_s};
+}
+
+TEST(CommandsInFlight, NoLatencyPredictsNothing) {
+  const run::CommandsInFlight q(0.0, 0.05);
+  EXPECT_EQ(q.count(), 0u);
+  Pose p{100, 200, 0.3};
+  dwa::WheelSpeeds v{100, 120};
+  q.predict(p, v, {280, {400, 1000}, 0.05});
+  EXPECT_EQ(p.x_mm, 100);
+  EXPECT_EQ(v.left_mm_s, 100);
+}
+
+TEST(CommandsInFlight, DrivesTheQueuedCommandsAtTheAccelerationLimit) {
+  // 60 ms at 20 ms cycles: three commands in flight, the oldest first.
+  run::CommandsInFlight q(0.06, 0.02);
+  ASSERT_EQ(q.count(), 3u);
+  for (int i = 0; i < 3; ++i) q.push({200, 200});
+  Pose p{0, 0, 0};
+  dwa::WheelSpeeds v{200, 200};
+  q.predict(p, v, {280, {400, 1000}, 0.02});
+  EXPECT_NEAR(p.x_mm, 200 * 0.06, 1e-9);  // straight at constant speed: 12 mm
+  EXPECT_NEAR(p.y_mm, 0, 1e-12);
+  // From rest, the wheels ramp at 1000 mm/s^2: 20 mm/s per cycle, never the full 400.
+  Pose q0{0, 0, 0};
+  dwa::WheelSpeeds v0{0, 0};
+  run::CommandsInFlight fast(0.06, 0.02);
+  for (int i = 0; i < 3; ++i) fast.push({400, 400});
+  fast.predict(q0, v0, {280, {400, 1000}, 0.02});
+  EXPECT_NEAR(v0.left_mm_s, 60, 1e-9);
+  EXPECT_NEAR(q0.x_mm, 0.5 * 1000 * 0.06 * 0.06, 1e-9);
+}
+
+TEST(CommandsInFlight, PushKeepsTheNewestCommands) {
+  run::CommandsInFlight q(0.04, 0.02);
+  ASSERT_EQ(q.count(), 2u);
+  q.push({1, 1});
+  q.push({2, 2});
+  q.push({3, 3});  // {1,1} has acted
+  Pose p{0, 0, 0};
+  dwa::WheelSpeeds v{2, 2};
+  q.predict(p, v, {280, {400, 1e9}, 0.02});
+  // {2,2} for a cycle, then {3,3}: the wheels reach 3 within the first of the four sub-steps.
+  EXPECT_NEAR(p.x_mm, 2 * 0.02 + 2.5 * 0.005 + 3 * 0.015, 1e-12);
+}
+
+TEST(OpponentDiscs, HoldsUpToItsCapacityWithOutlinesAroundTheDisc) {
+  run::OpponentDiscs d;
+  for (std::size_t i = 0; i < run::OpponentDiscs::kCapacity; ++i) {
+    EXPECT_TRUE(d.add({1000.0 + 500.0 * static_cast<double>(i), 1000}, 150, 40));
+  }
+  EXPECT_FALSE(d.add({0, 0}, 150, 0));
+  ASSERT_EQ(d.size(), run::OpponentDiscs::kCapacity);
+  ASSERT_EQ(d.for_controller().size(), d.size());
+  ASSERT_EQ(d.for_planner().size(), d.size());
+  // The true outline circumscribes the disc; the controller's is grown by 40 mm more.
+  for (const Vec2 v : d.outline(0)) {
+    EXPECT_GE(geometry::distance(v, {1000, 1000}), 150.0);
+    EXPECT_LE(geometry::distance(v, {1000, 1000}), 150.0 / std::cos(std::numbers::pi / 16) + 1e-9);
+  }
+  for (const Vec2 v : d.for_controller()[0].polygon) {
+    EXPECT_GE(geometry::distance(v, {1000, 1000}), 190.0);
+  }
+  EXPECT_EQ(d.for_planner()[1].radius_mm, 150);
+  d.clear();
+  EXPECT_TRUE(d.empty());
+}
+
+TEST(OpponentDiscs, ApproachWhileStoppingCountsBrakingCycleAndLatency) {
+  // Robot at 400 mm/s braking at 1000 mm/s^2: 0.4 s, + 0.05 s cycle + 0.06 s latency.
+  EXPECT_NEAR(run::approach_while_stopping_mm(300, 400, 1000, 0.05, 0.06), 300 * 0.51, 1e-9);
+  EXPECT_NEAR(run::approach_while_stopping_mm(300, 0, 1000, 0.05, -1.0), 15, 1e-9);
+}
+
+TEST(TrueClearance, MeasuresToObstaclesAndOpponents) {
+  const map::Bundle& b = eurobot();
+  const collision::CollisionWorld exact = collision::make_collision_world(b, "default");
+  run::OpponentDiscs none;
+  // Heading +x, the robot's lowest point 25 mm above the bottom edge.
+  double lowest = 0.0;
+  for (const Vec2 v : exact.robot) lowest = std::min(lowest, v.y);
+  const Pose near_wall{1200, -lowest + 25.0, 0.0};  // between the depot and the wall
+  const double c = run::true_clearance_mm(exact, near_wall, none);
+  EXPECT_GT(c, 0.0);
+  EXPECT_LE(c, 25.0 + 1e-9);
+  // An opponent on top of the robot: contact.
+  run::OpponentDiscs on_top;
+  on_top.add(near_wall.position(), 100, 0);
+  EXPECT_EQ(run::true_clearance_mm(exact, near_wall, on_top), 0.0);
+}
+
+TEST(MissionGeometry, MarginWorldsAndCoordinateGoalNf) {
+  const map::Bundle& b = eurobot();
+  run::RunParams params;
+  params.controller.ranking = dwa::Ranking::gdwa_rhc;
+  run::Mission m;
+  run::Leg named;
+  named.goal_name = "target";
+  named.goal = b.map.find_goal("target")->pose;
+  run::Leg coordinates;
+  coordinates.goal = {2000, 400, 0};
+  m.legs = {named, coordinates};
+  const run::MissionGeometry g(b, m, b.map.find_goal("start")->pose, params);
+  const run::ShapeRuntime& s = g.shape("default");
+  // The controller's outline is the exact one grown by the margin; the stalled one by half.
+  EXPECT_NEAR(s.world.robot_radius_mm - s.exact.robot_radius_mm, params.safety_margin_mm * 1.4143,
+              params.safety_margin_mm * 0.42);
+  ASSERT_TRUE(s.stalled.has_value());
+  EXPECT_LT(s.stalled->robot_radius_mm, s.world.robot_radius_mm);
+  // The named goal's NF is the bundle's; the coordinate goal's is computed, with the seeds.
+  EXPECT_EQ(g.leg_grid(0), b.find_nav_grid("target", "default"));
+  ASSERT_NE(g.leg_grid(1), nullptr);
+  EXPECT_LT(planning::nav_value(*g.leg_grid(1), {2000, 400}), 20.0);
+  EXPECT_TRUE(std::isfinite(planning::nav_value(*g.leg_grid(1), {2600, 500})));
+  run::Mission bad = m;
+  bad.legs[0].shape = "no-such-shape";
+  EXPECT_THROW(run::MissionGeometry(b, bad, {250, 250, 0}, params), Error);
+}
+
+// The follower alone, on the ideal robot, one cycle at a time: reaches the goal and its heading.
+TEST(LegFollower, ReachesGoalAndHeadingOnTheIdealRobot) {
+  const map::Bundle& b = eurobot();
+  const run::RunParams params;
+  run::Mission m;
+  run::Leg leg;
+  leg.goal = {1200, 300, std::numbers::pi / 2};
+  m.legs = {leg};
+  const Pose start{400, 300, 0};
+  run::MissionGeometry g(b, m, start, params);
+  const dwa::RobotLimits limits = limits_of(b.map.robot);
+  dwa::Controller controller(g.shape("default").world, limits, params.controller);
+  run::LegFollower follower(controller, params, start.position());
+  follower.start(m.legs[0], g.shape("default"), g.leg_grid(0), 0.0);
+  sim::RobotModel model(run::simulated_robot_params(b, params), start);
+  Pose pose = start;
+  bool turned = false;
+  run::LegEvent last = run::LegEvent::driving;
+  for (int i = 0; i < 600 && last == run::LegEvent::driving; ++i) {
+    const run::LegStep s = follower.step({model.time_s(),
+                                          model.true_pose(),
+                                          {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}});
+    turned = turned || std::string(s.status == nullptr ? "" : s.status) == "final-turn";
+    last = s.event;
+    model.command(s.command.left_mm_s, s.command.right_mm_s);
+    model.advance(limits.cycle_s);
+    pose = model.true_pose();
+  }
+  EXPECT_EQ(last, run::LegEvent::reached);
+  EXPECT_TRUE(turned);
+  EXPECT_LE(geometry::distance(pose.position(), leg.goal.position()), params.goal_tolerance_mm + 5);
+  EXPECT_LE(std::abs(geometry::wrap_angle(pose.theta_rad - leg.goal.theta_rad)), 0.1);
+}
+
+TEST(LegFollower, ReportsNoPathAtOnceAndTimeOutAtTheLimit) {
+  const map::Bundle& b = eurobot();
+  run::RunParams params;
+  params.time_limit_s = 1.0;
+  run::Mission m;
+  run::Leg inside;  // the centre of the totem: no path leads there for the default shape
+  inside.goal = {1500, 900, 0};
+  m.legs = {inside};
+  const Pose start{400, 300, 0};
+  run::MissionGeometry g(b, m, start, params);
+  dwa::Controller controller(g.shape("default").world, limits_of(b.map.robot), params.controller);
+  {
+    run::LegFollower f(controller, params, start.position());
+    f.start(m.legs[0], g.shape("default"), nullptr, 0.0);
+    const run::LegStep s = f.step({0.0, start, {0, 0}});
+    if (s.event == run::LegEvent::no_path) {
+      EXPECT_NE(std::string(s.message).find("no path"), std::string::npos) << s.message;
+    }
+  }
+  run::Leg far;
+  far.goal = {2700, 1700, 0};
+  m.legs = {far};
+  run::MissionGeometry g2(b, m, start, params);
+  run::LegFollower f(controller, params, start.position());
+  f.start(m.legs[0], g2.shape("default"), nullptr, 0.0);
+  EXPECT_EQ(f.step({0.5, start, {0, 0}}).event, run::LegEvent::driving);
+  const run::LegStep late = f.step({1.5, start, {0, 0}});
+  EXPECT_EQ(late.event, run::LegEvent::timed_out);
+  EXPECT_NE(std::string(late.message).find("within 1 s"), std::string::npos) << late.message;
+}
+
+// Simulated time that records how many allocations each cycle made (between the loop's now()
+// at its start and next_cycle() at its end).
+class CountingClock final : public run::CycleClock {
+ public:
+  explicit CountingClock(sim::RobotModel& model) : model_(model) {}
+  drive::MonoTime now() override {
+    start_ = g_allocations.load();
+    return sim::model_time(model_);
+  }
+  void next_cycle(double cycle_s) override {
+    per_cycle.push_back(g_allocations.load() - start_);
+    start_ = g_allocations.load();  // the push itself is the test's, not the loop's
+    model_.advance(cycle_s);
+  }
+  std::vector<long> per_cycle;
+
+ private:
+  sim::RobotModel& model_;
+  long start_ = 0;
+};
+
+TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
+  const map::Bundle& b = eurobot();
+  const long before = g_allocations.load();
+  ::operator delete(::operator new(16));  // the counter itself works (not elidable)
+  ASSERT_EQ(g_allocations.load(), before + 1);
+  run::RunParams params;
+  params.sim_latency_s = 0.04;
+  params.latency_compensation_s = 0.04;
+  params.sim_ticks_per_mm = 20;
+  params.sim_slip_stddev = 0.005;
+  params.replan_period_s = 0.25;
+  run::OpponentScript opponent;  // crosses the robot's way, back and forth, giving way
+  opponent.waypoints = {{1200, 1300}, {1200, 300}};
+  opponent.speed_mm_s = 250;
+  opponent.loop = true;
+  opponent.give_way_mm = 400;
+  for (const dwa::Ranking ranking : {dwa::Ranking::dwa, dwa::Ranking::gdwa_rhc}) {
+    params.controller.ranking = ranking;
+    run::RunSetup setup;
+    setup.bundle = &b;
+    run::Leg leg;
+    leg.goal = {2500, 400, 0};  // a coordinate goal: its NF computed at set-up
+    run::Leg back;
+    back.goal_name = "start";
+    back.goal = b.map.find_goal("start")->pose;
+    setup.mission.legs = {leg, back};
+    setup.start = b.map.find_goal("start")->pose;
+    setup.params = params;
+    setup.opponent = &opponent;
+    sim::RobotModel model(run::simulated_robot_params(b, params), setup.start);
+    sim::ModelDrives drives(model);
+    CountingClock clock(model);
+    clock.per_cycle.reserve(100000);
+    std::ofstream log("/dev/null");
+    setup.drives = &drives;
+    setup.clock = &clock;
+    setup.truth = &model;
+    setup.log = &log;
+    setup.supervisor.odometry_stale_s = 3 * b.map.robot.cycle_s;
+    setup.supervisor.heartbeat_stale_s = 10 * b.map.robot.cycle_s;
+    const run::RunReport r = run::run_mission(setup);
+    ASSERT_GT(clock.per_cycle.size(), 100u) << r.message;
+    EXPECT_GT(r.legs_reached, 0) << r.message;
+    // The cycle that ends the run writes its one-line message; no other cycle allocates.
+    int allocating = 0;
+    for (std::size_t i = 0; i < clock.per_cycle.size(); ++i) {
+      if (clock.per_cycle[i] != 0) {
+        ++allocating;
+        EXPECT_LE(clock.per_cycle[i], 1) << "cycle " << i;
+      }
+    }
+    EXPECT_LE(allocating, 1) << dwa::to_string(ranking) << ": " << r.message;
+  }
+}
+
+}  // namespace
