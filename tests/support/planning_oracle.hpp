@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "nav/geometry/expansion.hpp"
+#include "nav/geometry/polygon.hpp"
 #include "nav/planning/convex_set.hpp"
 
 namespace nav::test {
@@ -24,21 +25,7 @@ inline geometry::Polygon random_convex(std::mt19937_64& rng, geometry::Vec2 cent
     const double a = u(rng) * 2 * std::numbers::pi, r = r_mm * (0.3 + 0.7 * u(rng));
     pts.push_back(center + geometry::Vec2{std::cos(a), std::sin(a)} * r);
   }
-  std::sort(pts.begin(), pts.end(),
-            [](auto a, auto b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  std::vector<geometry::Vec2> hull;
-  for (int pass = 0; pass < 2; ++pass) {
-    const std::size_t base = hull.size();
-    for (const auto& p : pts) {
-      while (hull.size() >= base + 2 && orient(hull[hull.size() - 2], hull.back(), p) <= 1e-6) {
-        hull.pop_back();
-      }
-      hull.push_back(p);
-    }
-    hull.pop_back();
-    std::reverse(pts.begin(), pts.end());
-  }
-  return hull;
+  return geometry::convex_hull(std::move(pts));
 }
 
 struct RandomTable {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "nav/geometry/exact.hpp"
 #include "nav/geometry/polygon.hpp"
 
@@ -27,6 +29,29 @@ TEST(Polygon, Locate) {
   EXPECT_EQ(locate(sq, {0, 0}), Side::boundary);
   EXPECT_EQ(locate(sq, {11, 5}), Side::outside);
   EXPECT_EQ(locate(sq, {-1, 0}), Side::outside);  // ray through a vertex
+}
+
+TEST(Polygon, ConvexHullDropsInteriorAndEdgePoints) {
+  // Corners in no order, an interior point, a point on an edge, a repeated corner.
+  const Polygon hull =
+      convex_hull({{10, 10}, {5, 5}, {0, 0}, {10, 0}, {5, 0}, {0, 10}, {10, 10}, {3, 7}});
+  EXPECT_EQ(hull, (Polygon{{0, 0}, {10, 0}, {10, 10}, {0, 10}}));
+  EXPECT_EQ(convex_hull({{2, 1}, {1, 1}}), (Polygon{{1, 1}, {2, 1}}));
+  EXPECT_TRUE(convex_hull({}).empty());
+}
+
+TEST(Polygon, ConvexHullOfRandomPointsHoldsThemAll) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-100.0, 100.0);
+  for (int round = 0; round < 50; ++round) {
+    std::vector<Vec2> points;
+    for (int i = 0; i < 3 + round; ++i) points.push_back({u(rng), u(rng)});
+    const Polygon hull = convex_hull(points);
+    ASSERT_GE(hull.size(), 3U);
+    EXPECT_GT(signed_area(hull), 0.0);
+    EXPECT_TRUE(is_convex(hull));
+    for (const Vec2 p : points) EXPECT_NE(locate(hull, p, 1e-6), Side::outside);
+  }
 }
 
 TEST(Exact, SimpleAndCollinear) {

@@ -11,6 +11,7 @@
 #include "nav/collision/free_distance.hpp"
 #include "nav/core/error.hpp"
 #include "nav/geometry/expansion.hpp"
+#include "nav/geometry/polygon.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
 #include "nav/planning/nav_function.hpp"
@@ -138,24 +139,7 @@ geometry::Polygon random_convex(std::mt19937_64& rng, geometry::Vec2 center, dou
     const double a = u(rng) * 2 * std::numbers::pi, r = r_mm * (0.3 + 0.7 * u(rng));
     pts.push_back(center + geometry::Vec2{std::cos(a), std::sin(a)} * r);
   }
-  std::sort(pts.begin(), pts.end(),
-            [](auto a, auto b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  const auto cross = [](geometry::Vec2 o, geometry::Vec2 a, geometry::Vec2 b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<geometry::Vec2> hull;
-  for (int pass = 0; pass < 2; ++pass) {
-    const std::size_t base = hull.size();
-    for (const auto& p : pts) {
-      while (hull.size() >= base + 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 1e-6) {
-        hull.pop_back();
-      }
-      hull.push_back(p);
-    }
-    hull.pop_back();
-    std::reverse(pts.begin(), pts.end());
-  }
-  return hull;
+  return geometry::convex_hull(std::move(pts));
 }
 
 }  // namespace

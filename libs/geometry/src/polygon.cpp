@@ -71,4 +71,25 @@ double max_vertex_distance(std::span<const Vec2> polygon, Vec2 center) {
   return best;
 }
 
+Polygon convex_hull(std::vector<Vec2> points) {
+  std::sort(points.begin(), points.end(),
+            [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (points.size() < 3) return points;
+  Polygon hull;
+  // Lower chain left to right, then upper chain right to left; each drops its last point (the
+  // other chain's first).
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::size_t base = hull.size();
+    for (const Vec2 p : points) {
+      while (hull.size() >= base + 2 && orient(hull[hull.size() - 2], hull.back(), p) <= 1e-6) {
+        hull.pop_back();
+      }
+      hull.push_back(p);
+    }
+    hull.pop_back();
+    std::reverse(points.begin(), points.end());
+  }
+  return hull;
+}
+
 }  // namespace nav::geometry

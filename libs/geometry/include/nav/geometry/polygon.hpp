@@ -36,5 +36,9 @@ double distance_to_boundary(std::span<const Vec2> polygon, Vec2 p);
 /// Largest distance from `center` to a vertex: the circumcircle radius of a robot shape about
 /// its fulcrum when center is the origin.
 double max_vertex_distance(std::span<const Vec2> polygon, Vec2 center = {});
+/// Convex hull of the points (Andrew's monotone chain), counter-clockwise from the point of
+/// least x (then least y). Points on a hull edge, or turning by less than 1e-6 mm^2, are left
+/// out; fewer than 3 points come back sorted.
+Polygon convex_hull(std::vector<Vec2> points);
 
 }  // namespace nav::geometry
