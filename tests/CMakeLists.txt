@@ -12,7 +12,13 @@ function(nav_test name)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+nav_test(test_core SOURCES unit/test_core.cpp DEPS nav::core)
 nav_test(test_polygon SOURCES unit/test_polygon.cpp DEPS nav::geometry nav::geometry_exact)
+nav_test(test_parse SOURCES unit/test_parse.cpp DEPS nav::geometry)
+# The tool boundary (libs/cli/src/tool.hpp, private to the CLI): exit codes, guarded().
+nav_test(test_cli_tool SOURCES unit/test_cli_tool.cpp DEPS nav::cli_tool)
+target_include_directories(test_cli_tool PRIVATE ${PROJECT_SOURCE_DIR}/libs/cli/src)
+target_link_libraries(test_cli_tool PRIVATE CLI11::CLI11)
 nav_test(test_expansion SOURCES unit/test_expansion.cpp DEPS nav::geometry)
 nav_test(test_map_load SOURCES unit/test_map_load.cpp DEPS nav::map_offline)
 nav_test(test_cli_golden SOURCES cli/golden_test.cpp DEPS nav::cli nav::cli_bench yaml-cpp)
@@ -57,6 +63,8 @@ nav_test(test_render SOURCES unit/test_render.cpp
 add_test(NAME nav_render_binary_is_deterministic
   COMMAND sh -c "set -e; d=${CMAKE_CURRENT_BINARY_DIR}/render-determinism; rm -rf $d; mkdir -p $d; $<TARGET_FILE:nav-map> build maps/eurobot.yaml -o $d/bundle >/dev/null; for f in svg png; do $<TARGET_FILE:nav-render> $d/bundle -o $d/a.$f --layers all >/dev/null; $<TARGET_FILE:nav-render> $d/bundle -o $d/b.$f --layers all >/dev/null; cmp $d/a.$f $d/b.$f; done; rc=0; $<TARGET_FILE:nav-render> $d/bundle -o $d/c.jpg 2>/dev/null || rc=$?; test $rc -eq 2"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# nav-run as a library call: validation first, and zero commanded after a failure on a real bus.
+nav_test(test_cli_run SOURCES unit/test_cli_run.cpp DEPS nav::cli nav::cli_run nav::can)
 # The closed-loop scenario suite (nav-run --bus sim on the bundled maps, independent contact check).
 nav_test(test_scenarios SOURCES scenarios/scenario_test.cpp
   DEPS nav::cli nav::cli_run nav::map_offline nav::geometry_exact yaml-cpp)

@@ -1,15 +1,23 @@
+# nav::cli_tool: what every tool's command line shares (exit codes, the guarded boundary where
+# exceptions stop, CLI11's parse errors).
+nav_library(cli_tool
+  SOURCES src/tool.cpp
+  DEPS nav::core
+  PRIVATE_DEPS CLI11::CLI11)
+
 # nav::cli: the tools' command lines as library functions (apps are thin mains over these).
 nav_library(cli
   SOURCES src/nav_map.cpp src/nav_map_planning.cpp src/nav_render.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::map nav::render nav::map_offline nav::planning nav::geometry nav::geometry_exact CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nav::cli_tool nav::map nav::render nav::map_offline nav::planning nav::geometry
+               nav::geometry_exact nav::yamlio CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # nav::cli_run: nav-run's command line, apart so the robot's binary links only runtime
 # libraries (no CGAL, no map validation).
 nav_library(cli_run
   SOURCES src/nav_run.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::run nav::map nav::sim CLI11::CLI11)
+  PRIVATE_DEPS nav::cli_tool nav::run nav::map nav::sim CLI11::CLI11)
 
 # The default drive configuration (config/drives-odrive.yaml), built into nav-run and nav-sim.
 file(READ ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml NAV_DEFAULT_DRIVES_YAML)
@@ -24,7 +32,7 @@ target_link_libraries(nav_cli_run PRIVATE nav::can)
 nav_library(cli_sim
   SOURCES src/nav_sim.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::run nav::sim nav::can nav::map nav::map_offline CLI11::CLI11)
+  PRIVATE_DEPS nav::cli_tool nav::run nav::sim nav::can nav::map nav::map_offline CLI11::CLI11)
 target_include_directories(nav_cli_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 install(FILES ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml
               ${PROJECT_SOURCE_DIR}/config/drives-cia402.yaml
@@ -35,5 +43,5 @@ nav_library(cli_bench
   SOURCES src/nav_bench.cpp src/nav_bench_main.cpp src/nav_bench_report.cpp
           src/nav_bench_scaling.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::bench nav::map nav::map_offline nav::planning nav::collision nav::dwa
+  PRIVATE_DEPS nav::cli_tool nav::bench nav::map nav::map_offline nav::planning nav::collision nav::dwa
                nav::geometry nav::geometry_exact CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,1 +1,2 @@
-nav_library(core)
+# nav::core: the error type and the atomic file writer every tool writes its outputs with.
+nav_library(core SOURCES src/atomic_file.cpp)

@@ -2,6 +2,7 @@
 nav_library(geometry
   SOURCES src/polygon.cpp
           src/expansion.cpp
+          src/parse.cpp
   DEPS nav::core)
 
 # nav::geometry_exact: the offline half (map validation, decomposition, oracles). CGAL stays in

@@ -15,7 +15,22 @@ cases:
     args: [path, tests/fixtures/no-such-bundle, --from, "1", --to, "2,2"]
     exit: 2
     stderr: |
-      nav-map: error: --from expects X,Y in mm, got '1'
+      nav-map: error: --from '1': expected X,Y (mm)
+  - name: path_point_spaces_and_sign_accepted
+    args: [path, tests/fixtures/no-such-bundle, --from, " +1 , 1 ", --to, "2,-2e0"]
+    exit: 2
+    stderr: |
+      tests/fixtures/no-such-bundle: error: not a bundle directory (build one with nav-map build MAP -o DIR)
+  - name: path_point_nan_rejected
+    args: [path, tests/fixtures/no-such-bundle, --from, "1,1", --to, "nan,2"]
+    exit: 2
+    stderr: |
+      nav-map: error: --to 'nan,2': expected X,Y (mm)
+  - name: path_point_three_numbers_rejected
+    args: [path, tests/fixtures/no-such-bundle, --from, "1,1,90", --to, "2,2"]
+    exit: 2
+    stderr: |
+      nav-map: error: --from '1,1,90': expected X,Y (mm)
   - name: export_ros_needs_goal
     args: [export-ros, tests/fixtures/no-such-bundle, -o, /tmp/x]
     exit: 2

@@ -51,6 +51,21 @@ cases:
     exit: 2
     stderr: |
       nav-render: error: --robot-at 'nan,0,0': expected X,Y,DEG (mm, mm, degrees)
+  - name: robot_at_hex_rejected
+    args: [build/bundles/eurobot, -o, out.svg, --robot-at, "0x10,0,0"]
+    exit: 2
+    stderr: |
+      nav-render: error: --robot-at '0x10,0,0': expected X,Y,DEG (mm, mm, degrees)
+  - name: robot_at_inf_rejected
+    args: [build/bundles/eurobot, -o, out.svg, --robot-at, "0,inf,0"]
+    exit: 2
+    stderr: |
+      nav-render: error: --robot-at '0,inf,0': expected X,Y,DEG (mm, mm, degrees)
+  - name: pose_same_parser_as_every_tool
+    args: [build/bundles/eurobot, -o, out.svg, --view-kind, collision, --pose, "100,200", --wheels, "1,1"]
+    exit: 2
+    stderr: |
+      nav-render: error: --pose '100,200': expected X,Y,DEG (mm, mm, degrees)
   - name: scale_zero
     args: [build/bundles/eurobot, -o, out.png, --px-per-mm, "0"]
     exit: 2

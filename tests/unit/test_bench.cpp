@@ -216,18 +216,4 @@ TEST(Plot, NoPlottablePointIsAnError) {
   EXPECT_THROW(nav::bench::write_plot_png(plot, "/nonexistent/never.png"), nav::Error);
 }
 
-TEST(WriteFileAtomically, ReplacesWholeOrLeavesNothing) {
-  const auto dir = scratch("atomic");
-  const std::string path = (dir / "a.csv").string();
-  nav::bench::write_file_atomically(path, "x,y\n1,2\n");
-  nav::bench::write_file_atomically(path, "x,y\n3,4\n");
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(text.str(), "x,y\n3,4\n");
-  EXPECT_THROW(nav::bench::write_file_atomically((dir / "no" / "b.csv").string(), "x"), nav::Error);
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
-  std::filesystem::remove_all(dir);
-}
-
 }  // namespace

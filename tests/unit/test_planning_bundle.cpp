@@ -203,7 +203,7 @@ TEST_F(PlanningBundle, PathCommand) {
   EXPECT_EQ(err, "");
 
   EXPECT_EQ(cli({"path", dir_.string(), "--from", "400;500", "--to", "1,1"}, out, err), 2);
-  EXPECT_NE(err.find("--from expects X,Y in mm, got '400;500'"), std::string::npos) << err;
+  EXPECT_NE(err.find("--from '400;500': expected X,Y (mm)"), std::string::npos) << err;
   EXPECT_EQ(
       cli({"path", dir_.string(), "--from", "1,1", "--to", "2,2", "--shape", "wide"}, out, err), 2);
   EXPECT_NE(err.find("no robot shape 'wide' (it has default, arm_open)"), std::string::npos) << err;

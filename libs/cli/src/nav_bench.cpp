@@ -13,8 +13,9 @@
 #include "nav/bench/measure.hpp"
 #include "nav/bench/nf_reference.hpp"
 #include "nav/bench/plot.hpp"
-#include "nav/cli/nav_map.hpp"
+#include "nav/cli/exit_code.hpp"
 #include "nav/collision/free_distance.hpp"
+#include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
 #include "nav/dwa/sampler.hpp"
 #include "nav/geometry/decompose.hpp"
@@ -22,6 +23,7 @@
 #include "nav/planning/nav_function.hpp"
 #include "nav/planning/path_planner.hpp"
 #include "nav_bench_report.hpp"
+#include "tool.hpp"
 
 namespace nav::cli {
 
@@ -397,7 +399,7 @@ void emit(const std::string& text, const std::string& output, std::ostream& out)
   if (output.empty()) {
     out << text;
   } else {
-    bench::write_file_atomically(output, text);
+    write_file_atomic(output, text);
     out << "wrote " << output << "\n";
   }
 }
@@ -406,7 +408,7 @@ void emit(const std::string& text, const std::string& output, std::ostream& out)
 
 int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& err) {
   using namespace bench_detail;
-  try {
+  return guarded("nav-bench", err, [&] {
     check_common(options);
     using Fn = void (*)(const BenchOptions&, const map::Bundle&, Report&, std::ostream&);
     const std::pair<const char*, Fn> table[] = {{"collision", collision},
@@ -432,14 +434,8 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& err)
     r.machine = bench::current_machine();
     fn(options, bundle, r, err);
     emit(options.json ? to_json(r) : to_text(r), options.output, out);
-    return static_cast<int>(ExitCode::ok);
-  } catch (const Error& e) {
-    if (e.where().file.empty()) err << "nav-bench: error: ";
-    err << e.what() << "\n";
-  } catch (const std::exception& e) {
-    err << "nav-bench: error: " << e.what() << "\n";
-  }
-  return static_cast<int>(ExitCode::bad_input);
+    return ExitCode::ok;
+  });
 }
 
 }  // namespace nav::cli

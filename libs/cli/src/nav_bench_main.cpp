@@ -2,8 +2,9 @@
 
 #include <ostream>
 
+#include "nav/cli/exit_code.hpp"
 #include "nav/cli/nav_bench.hpp"
-#include "nav/cli/nav_map.hpp"
+#include "tool.hpp"
 
 namespace nav::cli {
 namespace {
@@ -138,14 +139,9 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
     err << "nav-bench: error: unknown benchmark '" << argv[1]
         << "': expected collision, samplers, cycle, graph, nf, decompose or scaling (see "
            "nav-bench --help)\n";
-    return static_cast<int>(ExitCode::bad_input);
+    return code(ExitCode::bad_input);
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e, out, err);
-    return rc == 0 ? static_cast<int>(ExitCode::ok) : static_cast<int>(ExitCode::bad_input);
-  }
+  if (const auto rc = parse_command_line(app, argc, argv, out, err)) return *rc;
   if (scaling->parsed()) return run_scaling(so, out, err);
   for (CLI::App* cmd : benches) {
     if (cmd->parsed()) {
@@ -153,7 +149,7 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
       return run_bench(o, out, err);
     }
   }
-  return static_cast<int>(ExitCode::bad_input);
+  return code(ExitCode::bad_input);
 }
 
 }  // namespace nav::cli

@@ -4,24 +4,21 @@
 
 #include <cmath>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <ostream>
-
-#include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "nav/core/error.hpp"
 #include "nav/geometry/decompose.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
+#include "nav/yamlio/reader.hpp"
 #include "nav_map_planning.hpp"
+#include "tool.hpp"
 
 namespace nav::cli {
 namespace {
-
-constexpr int code(ExitCode c) { return static_cast<int>(c); }
 
 std::string fixed(double v, int digits) {
   std::ostringstream s;
@@ -74,13 +71,6 @@ void print_summary(const map::Map& m, const std::string& path, std::ostream& out
   }
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 geometry::DecompositionMethod method_or_throw(const std::string& name) {
   const auto m = geometry::parse_decomposition_method(name);
   if (!m) {
@@ -88,23 +78,6 @@ geometry::DecompositionMethod method_or_throw(const std::string& name) {
                 "': expected keil-snoeyink, cgal-optimal or hertel-mehlhorn");
   }
   return *m;
-}
-
-// Runs one subcommand: broken input and I/O errors become a message and exit code 2, so no
-// exception ever escapes a tool.
-template <class Body>
-int guarded(std::ostream& err, Body&& body) {
-  try {
-    return body();
-  } catch (const Error& e) {
-    if (e.where().file.empty()) err << "nav-map: error: ";
-    err << e.what() << "\n";
-  } catch (const std::filesystem::filesystem_error& e) {
-    err << "nav-map: error: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    err << "nav-map: error: " << e.what() << "\n";
-  }
-  return code(ExitCode::bad_input);
 }
 
 const char* kDecompositionHelp =
@@ -115,7 +88,7 @@ const char* kDecompositionHelp =
 }  // namespace
 
 int run_decompose(const DecomposeOptions& options, std::ostream& out, std::ostream& err) {
-  return guarded(err, [&] {
+  return guarded("nav-map", err, [&] {
     const geometry::DecompositionMethod method = method_or_throw(options.method);
     const map::Map m = map::load_map_file(options.map_path);
     nlohmann::json obstacles = nlohmann::json::array();
@@ -145,20 +118,23 @@ int run_decompose(const DecomposeOptions& options, std::ostream& out, std::ostre
 }
 
 int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err) {
-  return guarded(err, [&] {
+  return guarded("nav-map", err, [&] {
+    // Every option first: a usage error must not wait for the (slow) build.
     method_or_throw(options.method);
     if (!(options.max_overshoot_mm > 0.0)) {
       throw Error("--max-overshoot-mm must be positive");
     }
-    const map::Map m = map::load_map_file(options.map_path);
-    map::BuildOptions build;
-    build.parameters.decomposition = options.method;
-    build.parameters.max_overshoot_mm = options.max_overshoot_mm;
-    map::Bundle bundle =
-        map::build_bundle(m, options.map_path, read_bytes(options.map_path), build);
     if (!(options.resolution_mm > 0.0) || !(options.corridor_mm >= 0.0)) {
       throw Error("--resolution-mm must be positive and --corridor-mm at least 0");
     }
+    // The map's bytes are read once: parsed from them and hashed, so the bundle's digest
+    // describes exactly what was built.
+    const std::string bytes = yamlio::read_file(options.map_path);
+    const map::Map m = map::load_map_string(bytes, options.map_path);
+    map::BuildOptions build;
+    build.parameters.decomposition = options.method;
+    build.parameters.max_overshoot_mm = options.max_overshoot_mm;
+    map::Bundle bundle = map::build_bundle(m, options.map_path, bytes, build);
     std::ostringstream planning_summary;
     add_planning(bundle, options.resolution_mm, options.corridor_mm, planning_summary, err);
     map::write_bundle(bundle, options.output_dir);
@@ -186,7 +162,7 @@ int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err)
 }
 
 int run_check(const CheckOptions& options, std::ostream& out, std::ostream& err) {
-  return guarded(err, [&] {
+  return guarded("nav-map", err, [&] {
     const map::Map m = map::load_map_file(options.map_path);
     print_summary(m, options.map_path, out);
     return code(ExitCode::ok);
@@ -291,12 +267,7 @@ int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   ros_cmd->add_option("-o,--output", ros.output_dir, "directory to write the files into")
       ->required();
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e, out, err);
-    return rc == 0 ? code(ExitCode::ok) : code(ExitCode::bad_input);
-  }
+  if (const auto rc = parse_command_line(app, argc, argv, out, err)) return *rc;
   if (check_cmd->parsed()) return run_check(check, out, err);
   if (decompose_cmd->parsed()) return run_decompose(decompose, out, err);
   if (build_cmd->parsed()) return run_build(build, out, err);

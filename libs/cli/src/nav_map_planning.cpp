@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -15,26 +14,16 @@
 #include <sstream>
 
 #include "nav/cli/nav_map.hpp"
+#include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
+#include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/planning/planning.hpp"
 #include "nav_map_planning.hpp"
+#include "tool.hpp"
 
 namespace nav::cli {
 namespace {
-
-constexpr int code(ExitCode c) { return static_cast<int>(c); }
-
-geometry::Vec2 parse_point(const std::string& text, const char* option) {
-  std::istringstream in(text);
-  double x = 0, y = 0;
-  char comma = 0;
-  if (!(in >> x >> comma >> y) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(x) ||
-      !std::isfinite(y)) {
-    throw Error(std::string(option) + " expects X,Y in mm, got '" + text + "'");
-  }
-  return {x, y};
-}
 
 std::string mm(double v) {
   std::ostringstream s;
@@ -42,35 +31,22 @@ std::string mm(double v) {
   return s.str();
 }
 
-template <class Body>
-int guarded(std::ostream& err, Body&& body) {
-  try {
-    return body();
-  } catch (const Error& e) {
-    if (e.where().file.empty()) err << "nav-map: error: ";
-    err << e.what() << "\n";
-  } catch (const std::exception& e) {
-    err << "nav-map: error: " << e.what() << "\n";
-  }
-  return code(ExitCode::bad_input);
-}
-
 // Rows top (largest y) first, as image viewers and map_server expect.
 void write_pgm(const std::filesystem::path& path, int width, int height,
                const std::vector<std::uint8_t>& bottom_up) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << "P5\n# tablenav\n" << width << " " << height << "\n255\n";
+  std::string bytes =
+      "P5\n# tablenav\n" + std::to_string(width) + " " + std::to_string(height) + "\n255\n";
   for (int iy = height - 1; iy >= 0; --iy) {
-    out.write(
+    bytes.append(
         reinterpret_cast<const char*>(bottom_up.data()) + static_cast<std::ptrdiff_t>(iy) * width,
-        width);
+        static_cast<std::size_t>(width));
   }
-  if (!out) throw Error(SourceLocation{path.string(), 0, 0}, "cannot write");
+  write_file_atomic(path.string(), bytes);
 }
 
 void write_map_yaml(const std::filesystem::path& path, const std::string& image,
                     const map::NavGrid& g, const char* mode, double occupied, double free) {
-  std::ofstream out(path, std::ios::trunc);
+  std::ostringstream out;
   out << "image: " << image << "\n"
       << "mode: " << mode << "\n"
       << "resolution: " << g.resolution_mm / 1000.0 << "\n"
@@ -78,7 +54,7 @@ void write_map_yaml(const std::filesystem::path& path, const std::string& image,
       << "negate: 0\n"
       << "occupied_thresh: " << occupied << "\n"
       << "free_thresh: " << free << "\n";
-  if (!out) throw Error(SourceLocation{path.string(), 0, 0}, "cannot write");
+  write_file_atomic(path.string(), out.str());
 }
 
 }  // namespace
@@ -131,9 +107,9 @@ void add_planning(map::Bundle& bundle, double resolution_mm, double corridor_mm,
 }
 
 int run_path(const PathOptions& options, std::ostream& out, std::ostream& err) {
-  return guarded(err, [&] {
-    const geometry::Vec2 from = parse_point(options.from, "--from");
-    const geometry::Vec2 to = parse_point(options.to, "--to");
+  return guarded("nav-map", err, [&] {
+    const geometry::Vec2 from = geometry::parse_point(options.from, "--from");
+    const geometry::Vec2 to = geometry::parse_point(options.to, "--to");
     const map::Bundle bundle = map::read_bundle(options.bundle_dir);
     const map::ShapeGeometry* shape = bundle.find_shape(options.shape);
     if (shape == nullptr) {
@@ -164,7 +140,7 @@ int run_path(const PathOptions& options, std::ostream& out, std::ostream& err) {
 }
 
 int run_export_ros(const ExportRosOptions& options, std::ostream& out, std::ostream& err) {
-  return guarded(err, [&] {
+  return guarded("nav-map", err, [&] {
     const map::Bundle bundle = map::read_bundle(options.bundle_dir);
     const map::NavGrid* grid = bundle.find_nav_grid(options.goal, options.shape);
     if (grid == nullptr) {

@@ -3,22 +3,20 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <optional>
 #include <ostream>
 #include <sstream>
 
-#include "nav/cli/nav_map.hpp"
+#include "nav/cli/exit_code.hpp"
 #include "nav/core/error.hpp"
+#include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/render/render.hpp"
+#include "tool.hpp"
 
 namespace nav::cli {
 namespace {
-
-constexpr int code(ExitCode c) { return static_cast<int>(c); }
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;
@@ -39,33 +37,8 @@ std::vector<std::string> parse_layers(const std::string& text) {
   return split(text, ',');
 }
 
-// Exactly `count` finite comma-separated numbers, or nullopt.
-std::optional<std::vector<double>> parse_numbers(const std::string& text, std::size_t count) {
-  const std::vector<std::string> parts = split(text, ',');
-  if (parts.size() != count) return std::nullopt;
-  std::vector<double> v;
-  for (const std::string& p : parts) {
-    std::size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(p, &used);
-    } catch (const std::exception&) {
-      return std::nullopt;
-    }
-    if (used != p.size() || !std::isfinite(x)) return std::nullopt;
-    v.push_back(x);
-  }
-  return v;
-}
-
-render::RobotAt parse_robot_at(const std::string& text) {
-  const auto v = parse_numbers(text, 3);
-  if (!v) throw Error("--robot-at '" + text + "': expected X,Y,DEG (mm, mm, degrees)");
-  return {{(*v)[0], (*v)[1], (*v)[2] * std::numbers::pi / 180.0}, ""};
-}
-
 geometry::Box parse_view(const std::string& text) {
-  const auto v = parse_numbers(text, 4);
+  const auto v = geometry::parse_numbers(text, 4);
   if (!v || !((*v)[0] < (*v)[2] && (*v)[1] < (*v)[3])) {
     throw Error("--view '" + text + "': expected X0,Y0,X1,Y1 in mm with X0 < X1 and Y0 < Y1");
   }
@@ -73,9 +46,9 @@ geometry::Box parse_view(const std::string& text) {
 }
 
 // "X,Y" in mm, or the position of a named goal.
-geometry::Vec2 parse_point(const std::string& option, const std::string& text,
-                           const map::Bundle& bundle) {
-  if (const auto v = parse_numbers(text, 2)) return {(*v)[0], (*v)[1]};
+geometry::Vec2 point_or_goal(const std::string& option, const std::string& text,
+                             const map::Bundle& bundle) {
+  if (const auto p = geometry::try_parse_point(text)) return *p;
   for (const map::Goal& g : bundle.map.goals) {
     if (g.name == text) return g.pose.position();
   }
@@ -99,7 +72,7 @@ std::string layer_help() {
 }  // namespace
 
 int run_render(const RenderCliOptions& options, std::ostream& out, std::ostream& err) {
-  try {
+  return guarded("nav-render", err, [&] {
     if (!render::format_from_path(options.output_path)) {
       throw Error("-o '" + options.output_path + "': the output must end in .svg or .png");
     }
@@ -130,10 +103,8 @@ int run_render(const RenderCliOptions& options, std::ostream& out, std::ostream&
         throw Error("--view-kind " + options.view_kind +
                     " needs --pose X,Y,DEG and --wheels VL,VR (mm/s)");
       }
-      const auto p = parse_numbers(options.pose, 3);
-      if (!p) throw Error("--pose '" + options.pose + "': expected X,Y,DEG (mm, mm, degrees)");
-      ro.probe_pose = {(*p)[0], (*p)[1], (*p)[2] * std::numbers::pi / 180.0};
-      const auto w = parse_numbers(options.wheels, 2);
+      ro.probe_pose = geometry::parse_pose(options.pose, "--pose");
+      const auto w = geometry::parse_numbers(options.wheels, 2);
       if (!w) throw Error("--wheels '" + options.wheels + "': expected VL,VR (mm/s)");
       ro.wheel_left_mm_s = (*w)[0];
       ro.wheel_right_mm_s = (*w)[1];
@@ -150,7 +121,9 @@ int run_render(const RenderCliOptions& options, std::ostream& out, std::ostream&
     ro.ranking = options.ranking;
     ro.resolution = options.resolution;
     ro.shape = options.shape;
-    for (const std::string& r : options.robot_at) ro.robots.push_back(parse_robot_at(r));
+    for (const std::string& r : options.robot_at) {
+      ro.robots.push_back({geometry::parse_pose(r, "--robot-at"), ""});
+    }
     if (!options.view.empty()) ro.view_mm = parse_view(options.view);
     ro.px_per_mm = options.px_per_mm;
     ro.decorations = !options.bare;
@@ -158,18 +131,12 @@ int run_render(const RenderCliOptions& options, std::ostream& out, std::ostream&
     if (!options.trajectory.empty())
       ro.trajectory = render::read_trajectory_csv(options.trajectory);
     const map::Bundle bundle = map::read_bundle(options.bundle_dir);
-    if (!options.from.empty()) ro.from = parse_point("--from", options.from, bundle);
-    if (!options.to.empty()) ro.to = parse_point("--to", options.to, bundle);
+    if (!options.from.empty()) ro.from = point_or_goal("--from", options.from, bundle);
+    if (!options.to.empty()) ro.to = point_or_goal("--to", options.to, bundle);
     render::render_to_file(bundle, ro, options.output_path);
     out << "wrote " << options.output_path << "\n";
-    return code(ExitCode::ok);
-  } catch (const Error& e) {
-    if (e.where().file.empty()) err << "nav-render: error: ";
-    err << e.what() << "\n";
-  } catch (const std::exception& e) {
-    err << "nav-render: error: " << e.what() << "\n";
-  }
-  return code(ExitCode::bad_input);
+    return ExitCode::ok;
+  });
 }
 
 int nav_render_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
@@ -234,12 +201,7 @@ int nav_render_main(int argc, const char* const* argv, std::ostream& out, std::o
   app.add_flag("--bare", o.bare,
                "only the table and the layers: no frame, coordinate ticks, scale bar, title or "
                "legend");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e, out, err);
-    return rc == 0 ? code(ExitCode::ok) : code(ExitCode::bad_input);
-  }
+  if (const auto rc = parse_command_line(app, argc, argv, out, err)) return *rc;
   o.px_per_mm_given = app.count("--px-per-mm") > 0;
   if (!o.trajectory.empty() && o.layers.empty()) {
     std::string layers;

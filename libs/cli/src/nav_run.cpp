@@ -1,16 +1,12 @@
 #include "nav/cli/nav_run.hpp"
 
-#include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <memory>
-#include <numbers>
+#include <optional>
 #include <ostream>
-#include <sstream>
 
 #include "default_drives.hpp"
 #include "nav/can/bus_spec.hpp"
@@ -18,7 +14,9 @@
 #include "nav/can/drive_config.hpp"
 #include "nav/can/drive_session.hpp"
 #include "nav/can/supervisor.hpp"
+#include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
+#include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
@@ -26,30 +24,22 @@
 #include "nav/run/replay_clock.hpp"
 #include "nav/run/runner.hpp"
 #include "nav/run/simulated.hpp"
+#include "tool.hpp"
 
 namespace nav::cli {
 namespace {
 
-geometry::Pose parse_pose(const std::string& text, const char* what) {
-  double x = 0, y = 0, deg = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &deg, &extra) != 3 || !std::isfinite(x) ||
-      !std::isfinite(y) || !std::isfinite(deg)) {
-    throw Error(std::string(what) + " '" + text + "' must be X,Y,DEG (mm, mm, degrees)");
-  }
-  return {x, y, deg * std::numbers::pi / 180.0};
-}
-
-struct Options {
-  std::string bundle, start, goal, bus = "sim", ranking, sampling, log, params, mission, opponent;
-  std::string drives, can_log;
-  std::string shape = "default";
-  long long seed = -1;
-  bool no_reverse = false, no_global = false;
-  double time_limit_s = 0.0;
+// What touches the robot, owned outside the guarded body so that the failure hook can still
+// command the drives to zero after an exception left it (destroyed in reverse: clocks, drives,
+// then the bus they talk over).
+struct Robot {
+  std::unique_ptr<can::Bus> bus;
+  std::unique_ptr<can::WheelDrives> drives;
+  std::unique_ptr<run::RealtimeClock> real_clock;
+  std::unique_ptr<run::ReplayClock> replay_clock;
 };
 
-int run(const Options& o, std::ostream& out, std::ostream& err,
+int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& err,
         const volatile std::sig_atomic_t* interrupt) {
   // Everything that can be wrong with the input is checked before the robot is touched.
   const can::BusSpec spec = can::parse_bus_spec(o.bus);
@@ -63,11 +53,24 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
   const can::DriveConfig drive_config =
       o.drives.empty() ? can::load_drive_config_string(kDefaultDrivesYaml, kDefaultDrivesName)
                        : can::load_drive_config_file(o.drives);
+  const geometry::Pose start = geometry::parse_pose(o.start, "--start");
+  if (o.mission.empty() && o.goal.empty()) {
+    throw Error("give --goal NAME|X,Y[,DEG] or --mission FILE");
+  }
+  const auto ranking = o.ranking.empty() ? std::nullopt : dwa::parse_ranking(o.ranking);
+  if (!o.ranking.empty() && !ranking) {
+    throw Error("--ranking '" + o.ranking + "': expected dwa or gdwa-rhc");
+  }
+  const auto sampling = o.sampling.empty() ? std::nullopt : dwa::parse_sampler_kind(o.sampling);
+  if (!o.sampling.empty() && !sampling) {
+    throw Error("--sampling '" + o.sampling +
+                "': expected grid, radial, stochastic-grid or stochastic-radial");
+  }
   const map::Bundle bundle = map::read_bundle(o.bundle);
   run::RunParams params;
   if (!o.params.empty()) params = run::load_params_file(o.params, params);
-  if (!o.ranking.empty()) params.controller.ranking = *dwa::parse_ranking(o.ranking);
-  if (!o.sampling.empty()) params.controller.sampler.kind = *dwa::parse_sampler_kind(o.sampling);
+  if (ranking) params.controller.ranking = *ranking;
+  if (sampling) params.controller.sampler.kind = *sampling;
   if (o.seed >= 0) params.seed = static_cast<std::uint64_t>(o.seed);
   params.controller.sampler.seed = params.seed;
   if (o.no_reverse) params.controller.no_reverse = true;
@@ -76,11 +79,10 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
 
   run::RunSetup setup;
   setup.bundle = &bundle;
-  setup.start = parse_pose(o.start, "--start");
+  setup.start = start;
   if (!o.mission.empty()) {
     setup.mission = run::load_mission_file(o.mission, bundle.map);
   } else {
-    if (o.goal.empty()) throw Error("give --goal NAME|X,Y[,DEG] or --mission FILE");
     run::Leg leg = run::parse_goal_argument(o.goal, bundle.map);
     leg.shape = o.shape;
     setup.mission.legs.push_back(leg);
@@ -99,11 +101,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
 
   // The robot: the built-in simulation in simulated time, or drives on a CAN bus in real time
   // (then the log's pose is the estimate: there is no truth to show).
-  std::unique_ptr<can::Bus> bus;
+  std::unique_ptr<can::Bus>& bus = robot.bus;
   can::RecordingBus* recording = nullptr;
-  std::unique_ptr<can::WheelDrives> can_drives;
-  std::unique_ptr<run::RealtimeClock> real_clock;
-  std::unique_ptr<run::ReplayClock> replay_clock;
   can::LogReplayBus* replay = nullptr;
   if (!simulated) {
     bus = can::open_bus(spec);
@@ -113,36 +112,29 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
       recording = rec.get();
       bus = std::move(rec);
     }
-    can_drives = can::make_wheel_drives(*bus, drive_config);
-    setup.drives = can_drives.get();
+    robot.drives = can::make_wheel_drives(*bus, drive_config);
+    setup.drives = robot.drives.get();
     if (replay != nullptr) {
       // A replay runs on the log's clock, cycle for cycle as recorded, not in real time.
-      replay_clock = std::make_unique<run::ReplayClock>(*replay, *can_drives);
-      setup.clock = replay_clock.get();
+      robot.replay_clock = std::make_unique<run::ReplayClock>(*replay, *robot.drives);
+      setup.clock = robot.replay_clock.get();
     } else {
-      real_clock = std::make_unique<run::RealtimeClock>();
-      setup.clock = real_clock.get();
+      robot.real_clock = std::make_unique<run::RealtimeClock>();
+      setup.clock = robot.real_clock.get();
     }
     setup.supervisor = can::supervisor_limits(drive_config);
   }
   setup.interrupt = interrupt;
 
   // The log is written to a temporary file beside it and renamed at the end, complete.
-  std::ofstream log;
-  std::string log_tmp;
+  std::optional<AtomicFileWriter> log;
   if (!o.log.empty()) {
-    log_tmp = o.log + ".tmp-" + std::to_string(::getpid());
-    log.open(log_tmp, std::ios::trunc);
-    if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
-    setup.log = &log;
+    log.emplace(o.log);
+    setup.log = &log->stream();
   }
   const run::RunReport r = simulated ? run::run_simulated(setup) : run::run_mission(setup);
   if (recording != nullptr) recording->flush();
-  if (log.is_open()) {
-    log.close();
-    if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
-    std::filesystem::rename(log_tmp, o.log);
-  }
+  if (log) log->commit();
 
   char line[400];
   const double ratio = r.shortest_mm > 0 ? r.path_length_mm / r.shortest_mm : NAN;
@@ -152,11 +144,11 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
                 run::to_string(r.outcome), r.message.c_str(), r.time_s, r.path_length_mm, ratio,
                 r.shortest_mm, r.min_clearance_mm, r.cycles, r.worst_cycle_ms);
   std::string text = line;
-  if (real_clock) {
+  if (robot.real_clock) {
     // The real-time schedule: how late cycles started (the machine was busy).
     std::snprintf(line, sizeof line, "%s: %d cycles started a period late, worst %.1f ms late\n",
-                  bus->name().c_str(), real_clock->overruns(),
-                  1e3 * real_clock->worst_lateness_s());
+                  bus->name().c_str(), robot.real_clock->overruns(),
+                  1e3 * robot.real_clock->worst_lateness_s());
     text += line;
   }
   if (replay != nullptr) {
@@ -175,6 +167,17 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
 
 }  // namespace
 
+int run_nav_run(const NavRunOptions& options, std::ostream& out, std::ostream& err,
+                const volatile std::sig_atomic_t* interrupt) {
+  Robot robot;
+  return guarded(
+      "nav-run", err, [&] { return run(options, robot, out, err, interrupt); },
+      [&] {
+        // A failure after the drives exist commands them to stop before anything else.
+        if (robot.drives) robot.drives->send_velocity(0.0, 0.0);
+      });
+}
+
 int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
                  const volatile std::sig_atomic_t* interrupt) {
   CLI::App app{
@@ -184,7 +187,7 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       "Units: mm, degrees on the command line. Exit codes: 0 goal reached, 1 the run failed "
       "(not reached in time, no path, collision, drive fault), 2 bad input or usage.",
       "nav-run"};
-  Options o;
+  NavRunOptions o;
   app.add_option("BUNDLE", o.bundle, "bundle directory (nav-map build MAP -o BUNDLE)")->required();
   app.add_option("--start", o.start, "start pose X,Y,DEG: fulcrum in mm, heading in degrees")
       ->required();
@@ -210,7 +213,7 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.add_option("--sampling", o.sampling, "grid, radial, stochastic-grid or stochastic-radial")
       ->check(CLI::IsMember({"grid", "radial", "stochastic-grid", "stochastic-radial"}));
   app.add_option("--shape", o.shape, "robot shape for a single --goal")->capture_default_str();
-  app.add_option("--log", o.log, "trajectory CSV (t_s,x_mm,y_mm,theta_rad,...: DESIGN.md)");
+  app.add_option("--log", o.log, "trajectory CSV (t_s,x_mm,y_mm,theta_rad,...: docs/cli.md)");
   app.add_option("--params", o.params, "parameters YAML (every tunable: docs/tuning.md)");
   app.add_option("--opponent", o.opponent,
                  "scripted opponent YAML {radius_mm, speed_mm_s, waypoints}");
@@ -219,20 +222,8 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.add_flag("--no-global", o.no_global,
                "no tangent-graph path: DWA aims straight at the goal (shows local minima)");
   app.add_option("--time-limit-s", o.time_limit_s, "time limit per goal in s (default 60)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e, out, err) == 0 ? 0 : 2;
-  }
-  try {
-    return run(o, out, err, interrupt);
-  } catch (const Error& e) {
-    if (e.where().file.empty()) err << "nav-run: error: ";
-    err << e.what() << "\n";
-  } catch (const std::exception& e) {
-    err << "nav-run: error: " << e.what() << "\n";
-  }
-  return 2;
+  if (const auto rc = parse_command_line(app, argc, argv, out, err)) return *rc;
+  return run_nav_run(o, out, err, interrupt);
 }
 
 }  // namespace nav::cli

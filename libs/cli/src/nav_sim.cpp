@@ -11,9 +11,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -22,15 +22,16 @@
 #include "nav/can/cia402_sim.hpp"
 #include "nav/can/drive_config.hpp"
 #include "nav/can/lossy_bus.hpp"
-#include "nav/can/mapped.hpp"
-#include "nav/can/odrive.hpp"
-#include "nav/can/odrive_sim.hpp"
+#include "nav/can/sim_drive_side.hpp"
 #include "nav/can/slcan.hpp"
+#include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
+#include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/map/load.hpp"
 #include "nav/run/runner.hpp"
 #include "nav/sim/robot_model.hpp"
+#include "tool.hpp"
 
 namespace nav::cli {
 namespace {
@@ -38,162 +39,18 @@ namespace {
 using can::MonoClock;
 using can::MonoTime;
 
-// The two simulated drives, whatever their protocol: CAN in, each wheel's setpoint out (mm/s,
-// + forward), each wheel's travel and speed in.
-class SimDrives {
- public:
-  virtual ~SimDrives() = default;
-  /// Applies a frame; returns the wheels (bit mask, 1 left, 2 right) it was a setpoint for
-  /// (what the watchdogs wait for).
-  virtual unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) = 0;
-  virtual void update(MonoTime now, can::Bus& bus) = 0;
-  virtual double setpoint_mm_s(std::size_t wheel) const = 0;
-  virtual void set_measured(std::size_t wheel, double travel_mm, double speed_mm_s) = 0;
-  /// The state as one word for the log and the messages; "watchdog" once the command
-  /// watchdog disarmed the wheel.
-  virtual const char* state(std::size_t wheel) const = 0;
-  /// Node id, or the setpoint's CAN id for mapped drives.
-  virtual std::uint32_t node(std::size_t wheel) const = 0;
-};
-
-class OdriveSim final : public SimDrives {
- public:
-  OdriveSim(const can::DriveConfig& c, double watchdog_s)
-      : axes_{can::odrive::SimulatedAxis({c.drives[0].node, c.odrive.heartbeat_period_s,
-                                          c.odrive.encoder_period_s, watchdog_s}),
-              can::odrive::SimulatedAxis({c.drives[1].node, c.odrive.heartbeat_period_s,
-                                          c.odrive.encoder_period_s, watchdog_s})},
-        scale_{c.scale(can::Wheel::left), c.scale(can::Wheel::right)},
-        node_{c.drives[0].node, c.drives[1].node} {}
-  unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) override {
-    unsigned mask = 0;
-    for (std::size_t i = 0; i < 2; ++i) {
-      if (axes_[i].handle(f, now, bus) && !f.rtr &&
-          f.id == can::odrive::arbitration_id(node_[i], can::odrive::Command::set_input_vel))
-        mask |= 1U << i;
-    }
-    return mask;
-  }
-  void update(MonoTime now, can::Bus& bus) override {
-    for (auto& a : axes_) a.update(now, bus);
-  }
-  double setpoint_mm_s(std::size_t i) const override {
-    return scale_[i].to_wheel_mm_s(axes_[i].velocity_setpoint_rev_s());
-  }
-  void set_measured(std::size_t i, double travel_mm, double speed_mm_s) override {
-    axes_[i].set_measured(travel_mm / scale_[i].mm_per_motor_rev,
-                          speed_mm_s / scale_[i].mm_per_motor_rev);
-  }
-  const char* state(std::size_t i) const override {
-    const auto& a = axes_[i];
-    if (a.state() == can::odrive::AxisState::closed_loop_control) return "closed-loop";
-    if ((a.axis_error() & can::odrive::kErrorWatchdogTimerExpired) != 0) return "watchdog";
-    if (a.axis_error() != 0) return "error";
-    return "idle";
-  }
-  std::uint32_t node(std::size_t i) const override { return static_cast<std::uint32_t>(node_[i]); }
-
- private:
-  std::array<can::odrive::SimulatedAxis, 2> axes_;
-  std::array<can::WheelScale, 2> scale_;
-  std::array<int, 2> node_;
-};
-
-class Cia402Sim final : public SimDrives {
- public:
-  Cia402Sim(const can::DriveConfig& c, double watchdog_s, can::cia402::WatchdogReaction reaction)
-      : drives_{can::cia402::SimulatedDrive({c.drives[0].node, watchdog_s, reaction}),
-                can::cia402::SimulatedDrive({c.drives[1].node, watchdog_s, reaction})},
-        scale_{c.scale(can::Wheel::left), c.scale(can::Wheel::right)},
-        units_(c.cia402),
-        node_{c.drives[0].node, c.drives[1].node} {}
-  unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus& bus) override {
-    unsigned mask = 0;
-    for (std::size_t i = 0; i < 2; ++i) {
-      std::uint16_t cw = 0;
-      std::int32_t v = 0;
-      if (drives_[i].handle(f, now, bus) && can::cia402::decode_rpdo1(f, node_[i], cw, v))
-        mask |= 1U << i;
-    }
-    return mask;
-  }
-  void update(MonoTime now, can::Bus& bus) override {
-    for (auto& d : drives_) d.update(now, bus);
-  }
-  double setpoint_mm_s(std::size_t i) const override {
-    return scale_[i].to_wheel_mm_s(static_cast<double>(drives_[i].velocity_setpoint()) /
-                                   units_.velocity_units_per_rev_s);
-  }
-  void set_measured(std::size_t i, double travel_mm, double speed_mm_s) override {
-    const double rev = travel_mm / scale_[i].mm_per_motor_rev;
-    const double rev_s = speed_mm_s / scale_[i].mm_per_motor_rev;
-    drives_[i].set_measured(to_i32(rev * units_.position_units_per_rev),
-                            to_i32(rev_s * units_.velocity_units_per_rev_s));
-  }
-  const char* state(std::size_t i) const override {
-    const can::cia402::PowerState p = drives_[i].power_state();
-    if (drives_[i].watchdog_tripped() && p != can::cia402::PowerState::operation_enabled)
-      return "watchdog";
-    return can::cia402::to_string(p);
-  }
-  std::uint32_t node(std::size_t i) const override { return static_cast<std::uint32_t>(node_[i]); }
-
- private:
-  static std::int32_t to_i32(double v) {
-    const double r = std::round(v);
-    if (!(r > -2147483648.0)) return INT32_MIN;
-    if (!(r < 2147483647.0)) return INT32_MAX;
-    return static_cast<std::int32_t>(r);
-  }
-  std::array<can::cia402::SimulatedDrive, 2> drives_;
-  std::array<can::WheelScale, 2> scale_;
-  can::Cia402Config units_;
-  std::array<int, 2> node_;
-};
-
-class MappedSim final : public SimDrives {
- public:
-  MappedSim(const can::DriveConfig& c, double watchdog_s)
-      : drives_(c, watchdog_s),
-        node_{c.mapped.wheels[0].setpoint.id, c.mapped.wheels[1].setpoint.id} {}
-  unsigned handle(const can::CanFrame& f, MonoTime now, can::Bus&) override {
-    return drives_.handle(f, now);
-  }
-  void update(MonoTime now, can::Bus& bus) override { drives_.update(now, bus); }
-  double setpoint_mm_s(std::size_t i) const override {
-    return drives_.setpoint_mm_s(static_cast<can::Wheel>(i));
-  }
-  void set_measured(std::size_t i, double travel_mm, double speed_mm_s) override {
-    drives_.set_measured(static_cast<can::Wheel>(i), travel_mm, speed_mm_s);
-  }
-  const char* state(std::size_t i) const override {
-    const auto w = static_cast<can::Wheel>(i);
-    if (drives_.commanded(w)) return "commanded";
-    return drives_.watchdog_tripped(w) ? "watchdog" : "waiting";
-  }
-  std::uint32_t node(std::size_t i) const override { return node_[i]; }
-
- private:
-  can::mapped::SimulatedDrives drives_;
-  std::array<std::uint32_t, 2> node_;
-};
-
-struct Options {
-  std::string map, bus, drives, start, log, pty_link, cia402_reaction = "quick-stop";
-  double latency_s = 0.0, ticks_per_mm = 0.0, slip = 0.0, drop_rate = 0.0;
-  double duration_s = 0.0, watchdog_s = 0.1, log_period_s = 0.01, step_s = 0.001;
-  long long seed = 1;
-};
-
 geometry::Pose parse_start(const std::string& text, const map::Map& m) {
   if (const map::Goal* g = m.find_goal(text)) return g->pose;
-  double x = 0, y = 0, deg = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &deg, &extra) != 3 || !std::isfinite(x) ||
-      !std::isfinite(y) || !std::isfinite(deg)) {
-    throw Error("--start '" + text + "' must be X,Y,DEG (mm, mm, degrees) or a goal of the map");
-  }
-  return {x, y, deg * std::numbers::pi / 180.0};
+  if (const auto p = geometry::try_parse_pose(text)) return *p;
+  throw Error("--start '" + text + "': expected X,Y,DEG (mm, mm, degrees) or a goal of the map");
+}
+
+can::cia402::WatchdogReaction parse_reaction(const std::string& text) {
+  if (text == "quick-stop") return can::cia402::WatchdogReaction::quick_stop;
+  if (text == "fault") return can::cia402::WatchdogReaction::fault;
+  if (text == "disable-voltage") return can::cia402::WatchdogReaction::disable_voltage;
+  throw Error("--cia402-watchdog-reaction must be quick-stop, disable-voltage or fault, got '" +
+              text + "'");
 }
 
 // A pseudo-terminal whose master end is the simulated SLCAN adapter. nav-sim keeps the slave
@@ -250,25 +107,47 @@ std::unique_ptr<can::Bus> open_pty(Pty& pty, const std::string& link) {
 
 const char* kWheelName[2] = {"left", "right"};
 
-int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* interrupt) {
+sim::RobotModel robot_model(const map::Robot& robot, const NavSimOptions& o,
+                            const geometry::Pose& start) {
+  sim::RobotModelParams mp;
+  mp.wheel_base_mm = robot.wheel_base_mm;
+  mp.max_wheel_speed_mm_s = robot.max_wheel_speed_mm_s;
+  mp.max_wheel_accel_mm_s2 = robot.max_wheel_accel_mm_s2;
+  mp.latency_s = o.latency_s;
+  mp.ticks_per_mm = o.ticks_per_mm;
+  mp.slip_stddev = o.slip;
+  mp.seed = static_cast<std::uint64_t>(o.seed);
+  return sim::RobotModel(mp, start);
+}
+
+// "node 1" or, for mapped drives, "setpoint id 0x300".
+std::array<std::string, 2> drive_names(const can::DriveConfig& config,
+                                       const can::SimulatedDriveSide& drives) {
+  std::array<std::string, 2> who;
+  for (std::size_t i = 0; i < 2; ++i) {
+    char text[48];
+    if (config.protocol == can::DriveProtocolKind::mapped) {
+      std::snprintf(text, sizeof text, "setpoint id %#x", drives.node(i));
+    } else {
+      std::snprintf(text, sizeof text, "node %u", drives.node(i));
+    }
+    who[i] = text;
+  }
+  return who;
+}
+
+int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomic_t* interrupt) {
+  // The options first, before any file is read or the bus opened.
+  const can::cia402::WatchdogReaction reaction = parse_reaction(o.cia402_reaction);
+  if (!(o.drop_rate >= 0.0 && o.drop_rate < 1.0)) throw Error("--drop-rate must be in [0, 1)");
+  if (!(o.step_s > 0.0 && o.step_s <= 0.01)) throw Error("--step-s must be in (0, 0.01]");
+  if (!(o.log_period_s > 0.0)) throw Error("--log-period-s must be positive");
   const map::Map m = std::filesystem::is_directory(o.map) ? map::read_bundle(o.map).map
                                                           : map::load_map_file(o.map);
   const geometry::Pose start = parse_start(o.start, m);
   const can::DriveConfig config =
       o.drives.empty() ? can::load_drive_config_string(kDefaultDrivesYaml, kDefaultDrivesName)
                        : can::load_drive_config_file(o.drives);
-  can::cia402::WatchdogReaction reaction = can::cia402::WatchdogReaction::quick_stop;
-  if (o.cia402_reaction == "fault") {
-    reaction = can::cia402::WatchdogReaction::fault;
-  } else if (o.cia402_reaction == "disable-voltage") {
-    reaction = can::cia402::WatchdogReaction::disable_voltage;
-  } else if (o.cia402_reaction != "quick-stop") {
-    throw Error("--cia402-watchdog-reaction must be quick-stop, disable-voltage or fault, got '" +
-                o.cia402_reaction + "'");
-  }
-  if (!(o.drop_rate >= 0.0 && o.drop_rate < 1.0)) throw Error("--drop-rate must be in [0, 1)");
-  if (!(o.step_s > 0.0 && o.step_s <= 0.01)) throw Error("--step-s must be in (0, 0.01]");
-  if (!(o.log_period_s > 0.0)) throw Error("--log-period-s must be positive");
 
   // The bus: nav-sim is the drives' side (and, on SLCAN, the adapter's).
   const can::BusSpec spec = can::parse_bus_spec(o.bus);
@@ -294,49 +173,18 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
   }
   can::Bus& bus = lossy ? static_cast<can::Bus&>(*lossy) : *link;
 
-  std::unique_ptr<SimDrives> drives;
-  switch (config.protocol) {
-    case can::DriveProtocolKind::odrive:
-      drives = std::make_unique<OdriveSim>(config, o.watchdog_s);
-      break;
-    case can::DriveProtocolKind::cia402:
-      drives = std::make_unique<Cia402Sim>(config, o.watchdog_s, reaction);
-      break;
-    case can::DriveProtocolKind::mapped:
-      drives = std::make_unique<MappedSim>(config, o.watchdog_s);
-      break;
-  }
+  const std::unique_ptr<can::SimulatedDriveSide> drives =
+      can::make_sim_drive_side(config, o.watchdog_s, reaction);
 
-  sim::RobotModelParams mp;
-  mp.wheel_base_mm = m.robot.wheel_base_mm;
-  mp.max_wheel_speed_mm_s = m.robot.max_wheel_speed_mm_s;
-  mp.max_wheel_accel_mm_s2 = m.robot.max_wheel_accel_mm_s2;
-  mp.latency_s = o.latency_s;
-  mp.ticks_per_mm = o.ticks_per_mm;
-  mp.slip_stddev = o.slip;
-  mp.seed = static_cast<std::uint64_t>(o.seed);
-  sim::RobotModel model(mp, start);
+  sim::RobotModel model = robot_model(m.robot, o, start);
 
-  std::ofstream log;
-  std::string log_tmp;
+  std::optional<AtomicFileWriter> log;
   if (!o.log.empty()) {
-    log_tmp = o.log + ".tmp-" + std::to_string(::getpid());
-    log.open(log_tmp, std::ios::trunc);
-    if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
-    log << run::log_header() << "\n";
+    log.emplace(o.log);
+    log->stream() << run::log_header() << "\n";
   }
 
-  // "node 1" or, for mapped drives, "setpoint id 0x300".
-  std::array<std::string, 2> who;
-  for (std::size_t i = 0; i < 2; ++i) {
-    char text[48];
-    if (config.protocol == can::DriveProtocolKind::mapped) {
-      std::snprintf(text, sizeof text, "setpoint id %#x", drives->node(i));
-    } else {
-      std::snprintf(text, sizeof text, "node %u", drives->node(i));
-    }
-    who[i] = text;
-  }
+  const std::array<std::string, 2> who = drive_names(config, *drives);
   char line[512];
   const auto say = [&](const char* text) { out << "nav-sim: " << text << "\n" << std::flush; };
   const auto mono = [](MonoTime t) { return can::seconds(t.time_since_epoch()); };
@@ -401,34 +249,35 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
         shown[i] = s;
       }
     }
-    if (log.is_open() && now >= next_log) {
+    if (log && now >= next_log) {
       const geometry::Pose& p = model.true_pose();
       std::snprintf(line, sizeof line,
                     "%.4f,%.3f,%.3f,%.6f,%.2f,%.2f,%.2f,%.2f,,,,,%s/%s,,nan,nan,\n", model.time_s(),
                     p.x_mm, p.y_mm, p.theta_rad, model.wheel_speed_mm_s(0),
                     model.wheel_speed_mm_s(1), commanded[0], commanded[1], drives->state(0),
                     drives->state(1));
-      log << line;
+      log->stream() << line;
       next_log += can::from_seconds(o.log_period_s);
       if (next_log < now) next_log = now + can::from_seconds(o.log_period_s);
     }
   }
 
-  if (log.is_open()) {
-    log.close();
-    if (!log) throw Error(SourceLocation{o.log, 0, 0}, "cannot write the log");
-    std::filesystem::rename(log_tmp, o.log);
-  }
+  if (log) log->commit();
   const geometry::Pose& p = model.true_pose();
   std::snprintf(line, sizeof line,
                 "stopped after %.2f s at (%.1f, %.1f, %.2f deg); %llu frames dropped",
                 model.time_s(), p.x_mm, p.y_mm, p.theta_rad * 180.0 / std::numbers::pi,
                 static_cast<unsigned long long>(lossy ? lossy->dropped() : 0));
   say(line);
-  return 0;
+  return code(ExitCode::ok);
 }
 
 }  // namespace
+
+int run_nav_sim(const NavSimOptions& options, std::ostream& out, std::ostream& err,
+                const volatile std::sig_atomic_t* interrupt) {
+  return guarded("nav-sim", err, [&] { return run(options, out, interrupt); });
+}
 
 int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostream& err,
                  const volatile std::sig_atomic_t* interrupt) {
@@ -449,7 +298,7 @@ int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       "setpoint.\n"
       "Runs until SIGINT/SIGTERM or --duration-s. Exit codes: 0 stopped, 2 bad input.",
       "nav-sim"};
-  Options o;
+  NavSimOptions o;
   app.add_option("MAP", o.map, "bundle directory or map YAML (the robot's size and limits)")
       ->required();
   app.add_option("--bus", o.bus,
@@ -482,20 +331,8 @@ int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       ->capture_default_str();
   app.add_option("--duration-s", o.duration_s, "stop after this long (0: run until a signal)");
   app.add_option("--step-s", o.step_s, "simulation and bus-poll step (s)")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e, out, err) == 0 ? 0 : 2;
-  }
-  try {
-    return run(o, out, interrupt);
-  } catch (const Error& e) {
-    if (e.where().file.empty()) err << "nav-sim: error: ";
-    err << e.what() << "\n";
-  } catch (const std::exception& e) {
-    err << "nav-sim: error: " << e.what() << "\n";
-  }
-  return 2;
+  if (const auto rc = parse_command_line(app, argc, argv, out, err)) return *rc;
+  return run_nav_sim(o, out, err, interrupt);
 }
 
 }  // namespace nav::cli

@@ -5,22 +5,18 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <numbers>
 
 #include "canvas.hpp"
 #include "layers.hpp"
+#include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
 #include "nav/dwa/controller.hpp"
 #include "png_writer.hpp"
@@ -608,31 +604,7 @@ void render_to_file(const map::Bundle& bundle, const RenderOptions& options,
   if (!format) throw Error("output '" + path + "' must end in .svg or .png");
   const std::string bytes = render_to_bytes(bundle, options, *format, info);
 
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string tmpl = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) {
-    throw Error(SourceLocation{path, 0, 0},
-                std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
-  }
-  std::size_t done = 0;
-  int failed = 0;
-  while (done < bytes.size() && failed == 0) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) failed = errno != 0 ? errno : EIO;
-    if (n > 0) done += static_cast<std::size_t>(n);
-  }
-  // mkstemp makes the file 0600; a picture is for everyone who may read the directory.
-  if (failed == 0 && ::fchmod(fd, 0644) != 0) failed = errno;
-  if (::close(fd) != 0 && failed == 0) failed = errno;
-  if (failed == 0 && std::rename(tmpl.c_str(), path.c_str()) != 0) failed = errno;
-  if (failed != 0) {
-    ::unlink(tmpl.c_str());
-    throw Error(SourceLocation{path, 0, 0}, std::string("cannot write: ") + std::strerror(failed));
-  }
+  write_file_atomic(path, bytes);
 }
 
 }  // namespace nav::render

@@ -27,11 +27,8 @@ struct Plot {
   std::vector<HorizontalLine> lines;
 };
 
-/// Writes the plot as a PNG (900 x 600 px) atomically: a temporary file beside `path`, then a
-/// rename. Throws nav::Error on failure or when no series has a plottable point.
+/// Writes the plot as a PNG (900 x 600 px) atomically (nav/core/atomic_file.hpp). Throws
+/// nav::Error on failure or when no series has a plottable point.
 void write_plot_png(const Plot& plot, const std::string& path);
-
-/// Writes `text` to `path` atomically (temporary file beside it, then rename). Throws nav::Error.
-void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace nav::bench

@@ -5,14 +5,9 @@
 #include <iosfwd>
 #include <string>
 
-namespace nav::cli {
+#include "nav/cli/exit_code.hpp"
 
-/// Exit codes of every tablenav tool (DESIGN.md contract).
-enum class ExitCode : int {
-  ok = 0,         ///< done
-  failed = 1,     ///< the run failed (goal not reached, bus fault, collision)
-  bad_input = 2,  ///< bad input or usage
-};
+namespace nav::cli {
 
 struct CheckOptions {
   std::string map_path;
@@ -44,7 +39,7 @@ int run_build(const BuildOptions& options, std::ostream& out, std::ostream& err)
 
 struct PathOptions {
   std::string bundle_dir;
-  std::string from;  ///< "X,Y" in mm
+  std::string from;  ///< "X,Y" in mm (nav/geometry/parse.hpp)
   std::string to;    ///< "X,Y" in mm
   std::string shape = "default";
   bool json = false;

@@ -4,8 +4,35 @@
 
 #include <csignal>
 #include <iosfwd>
+#include <string>
+
+#include "nav/cli/exit_code.hpp"
 
 namespace nav::cli {
+
+/// nav-run's options, as on the command line (nav-run --help says what each means).
+struct NavRunOptions {
+  std::string bundle;             ///< bundle directory (nav-map build -o)
+  std::string start;              ///< "X,Y,DEG" (nav/geometry/parse.hpp)
+  std::string goal;               ///< a goal name, "X,Y" or "X,Y,DEG"; or give mission
+  std::string mission;            ///< mission YAML
+  std::string bus = "sim";        ///< sim, socketcan:, slcan:, udp:, log: (docs/can.md)
+  std::string drives;             ///< drive configuration YAML; empty: the built-in one
+  std::string can_log;            ///< record every frame, candump -L
+  std::string ranking, sampling;  ///< empty: the parameters' own
+  std::string log;                ///< trajectory CSV (docs/cli.md), written atomically
+  std::string params;             ///< parameters YAML (docs/tuning.md)
+  std::string opponent;           ///< scripted opponent YAML
+  std::string shape = "default";  ///< robot shape for a single goal
+  long long seed = -1;            ///< < 0: the parameters' seed
+  bool no_reverse = false, no_global = false;
+  double time_limit_s = 0.0;  ///< per goal; 0: the parameters' own
+};
+
+/// Runs nav-run with parsed options: 0 goal reached, 1 the run failed, 2 bad input (before the
+/// robot is touched) or an error during the run, after which the drives are commanded to zero.
+int run_nav_run(const NavRunOptions& options, std::ostream& out, std::ostream& err,
+                const volatile std::sig_atomic_t* interrupt = nullptr);
 
 /// Parses `nav-run` arguments and runs. `interrupt` (may be null) is polled every cycle: a
 /// signal handler sets it to stop the robot safely.

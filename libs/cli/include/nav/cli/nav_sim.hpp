@@ -6,8 +6,31 @@
 
 #include <csignal>
 #include <iosfwd>
+#include <string>
+
+#include "nav/cli/exit_code.hpp"
 
 namespace nav::cli {
+
+/// nav-sim's options, as on the command line (nav-sim --help says what each means).
+struct NavSimOptions {
+  std::string map;       ///< bundle directory or map YAML (the robot's size and limits)
+  std::string bus;       ///< udp:HOST:PORT[:LOCALPORT], slcan:TTY or slcan:pty
+  std::string drives;    ///< drive configuration YAML; empty: the built-in one
+  std::string start;     ///< "X,Y,DEG" (nav/geometry/parse.hpp) or a goal name
+  std::string log;       ///< true-pose CSV in nav-run's trajectory columns, written atomically
+  std::string pty_link;  ///< with slcan:pty: a symlink to the pty
+  std::string cia402_reaction = "quick-stop";  ///< or disable-voltage, fault
+  double latency_s = 0.0, ticks_per_mm = 0.0, slip = 0.0, drop_rate = 0.0;
+  double duration_s = 0.0;  ///< 0: until interrupted
+  double watchdog_s = 0.1, log_period_s = 0.01, step_s = 0.001;
+  long long seed = 1;
+};
+
+/// Runs nav-sim with parsed options until `interrupt` (may be null) is set or duration_s
+/// passes: 0 stopped as asked, 2 bad input or an error.
+int run_nav_sim(const NavSimOptions& options, std::ostream& out, std::ostream& err,
+                const volatile std::sig_atomic_t* interrupt = nullptr);
 
 /// Parses `nav-sim` arguments and runs until `interrupt` (may be null) is set or --duration-s
 /// passes. Exit codes: 0 stopped as asked, 2 bad input or usage.

@@ -1,0 +1,112 @@
+// nav-run's options as a library call (nav/cli/nav_run.hpp), and its failure path on a real
+// bus: an error after the drives exist commands them to zero before nav-run returns.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+#include "nav/can/cannelloni.hpp"
+#include "nav/can/odrive.hpp"
+#include "nav/cli/nav_map.hpp"
+#include "nav/cli/nav_run.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+
+class CliRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new nav::test::ScratchDir("cli-run");
+    nav::cli::BuildOptions b;
+    b.map_path = nav::test::source_path("maps/u-trap.yaml");
+    b.output_dir = (dir_->path() / "bundle").string();
+    b.resolution_mm = 50.0;
+    std::ostringstream out, err;
+    ASSERT_EQ(nav::cli::run_build(b, out, err), 0) << err.str();
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static nav::cli::NavRunOptions options() {
+    nav::cli::NavRunOptions o;
+    o.bundle = (dir_->path() / "bundle").string();
+    o.start = "500,1000,0";
+    o.goal = "target";
+    return o;
+  }
+  static nav::test::ScratchDir* dir_;
+};
+nav::test::ScratchDir* CliRun::dir_ = nullptr;
+
+TEST_F(CliRun, BadInputIsExit2BeforeAnyWork) {
+  std::ostringstream out, err;
+  nav::cli::NavRunOptions o = options();
+  o.bundle = "/nonexistent";  // never read: the start pose is checked first
+  o.start = "500, 1000";
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
+  EXPECT_EQ(err.str(), "nav-run: error: --start '500, 1000': expected X,Y,DEG (mm, mm, degrees)\n");
+  err.str("");
+  o = options();
+  o.ranking = "best";
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
+  EXPECT_EQ(err.str(), "nav-run: error: --ranking 'best': expected dwa or gdwa-rhc\n");
+}
+
+TEST_F(CliRun, SimulatedRunReachesTheGoal) {
+  std::ostringstream out, err;
+  nav::cli::NavRunOptions o = options();
+  o.log = (dir_->path() / "run.csv").string();
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 0) << err.str();
+  EXPECT_TRUE(fs::exists(o.log));
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir_->path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1U);  // the log, no temporary file beside it
+}
+
+TEST_F(CliRun, AFailureAfterTheDrivesExistCommandsZero) {
+  // The drives' end of a UDP bus (cannelloni framing); nav-run fails after making its drives,
+  // when it cannot create its log.
+  const auto base = static_cast<std::uint16_t>(30000 + ::getpid() % 20000);
+  nav::can::UdpOptions drives_end;
+  drives_end.remote_port = static_cast<std::uint16_t>(base + 1);
+  drives_end.local_port = base;
+  const auto bus = nav::can::open_udp(drives_end);
+  std::ostringstream out, err;
+  nav::cli::NavRunOptions o = options();
+  o.bus = "udp:127.0.0.1:" + std::to_string(base) + ":" + std::to_string(base + 1);
+  o.log = (dir_->path() / "no-such-dir" / "run.csv").string();
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
+  EXPECT_NE(err.str().find(o.log + ": error: cannot create a temporary file"), std::string::npos)
+      << err.str();
+  // Both axes (nodes 0 and 1 of the built-in ODrive configuration) were sent 0 rev/s.
+  bool zero[2] = {false, false};
+  nav::can::RxBatch batch;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (!(zero[0] && zero[1]) && std::chrono::steady_clock::now() < until) {
+    bus->poll(nav::can::from_seconds(0.05), batch);
+    for (std::size_t k = 0; k < batch.frame_count; ++k) {
+      float vel = 1.0f, torque = 1.0f;
+      if (!nav::can::odrive::decode_set_input_vel(batch.frames[k], vel, torque)) continue;
+      for (int node = 0; node < 2; ++node) {
+        if (batch.frames[k].id ==
+                nav::can::odrive::arbitration_id(node, nav::can::odrive::Command::set_input_vel) &&
+            vel == 0.0f) {
+          zero[node] = true;
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(zero[0]);
+  EXPECT_TRUE(zero[1]);
+}
+
+TEST(CliBuild, OptionsAreCheckedBeforeTheMapIsRead) {
+  nav::cli::BuildOptions b;
+  b.map_path = "/nonexistent/map.yaml";
+  b.output_dir = "/nonexistent/bundle";
+  b.resolution_mm = 0.0;
+  std::ostringstream out, err;
+  EXPECT_EQ(nav::cli::run_build(b, out, err), 2);
+  EXPECT_EQ(err.str(),
+            "nav-map: error: --resolution-mm must be positive and --corridor-mm at least 0\n");
+}
