@@ -31,13 +31,6 @@ const ShapeGeometry* Bundle::find_shape(const std::string& name) const {
   return nullptr;
 }
 
-const GraphData* Bundle::find_graph(const std::string& shape) const {
-  for (const GraphData& g : graphs) {
-    if (g.shape == shape) return &g;
-  }
-  return nullptr;
-}
-
 const NavGrid* Bundle::find_nav_grid(const std::string& goal, const std::string& shape) const {
   for (const NavGrid& g : nav_grids) {
     if (g.goal == goal && g.shape == shape) return &g;

@@ -1,4 +1,4 @@
-// The trajectory log of nav-run (DESIGN.md: CSV, a header line, one row per cycle), read for the
+// The trajectory log of nav-run (docs/cli.md: CSV, a header line, one row per cycle), read for the
 // `trajectory` layer. Columns are found by name, so more columns, or columns in another order,
 // are fine; every error names the file, line and column.
 

@@ -56,7 +56,6 @@ struct Bundle {
   std::vector<NavGrid> nav_grids;  ///< NF grid per goal x shape
 
   const ShapeGeometry* find_shape(const std::string& name) const;
-  const GraphData* find_graph(const std::string& shape) const;
   const NavGrid* find_nav_grid(const std::string& goal, const std::string& shape) const;
 };
 

@@ -58,7 +58,7 @@ struct RunSetup {
   can::WheelDrives* drives = nullptr;
   CycleClock* clock = nullptr;
   const sim::RobotModel* truth = nullptr;  ///< simulation: true pose for the log and clearance
-  std::ostream* log = nullptr;             ///< trajectory CSV (DESIGN.md contract)
+  std::ostream* log = nullptr;             ///< trajectory CSV (docs/cli.md contract)
   can::SupervisorLimits supervisor;
   const volatile std::sig_atomic_t* interrupt = nullptr;  ///< set by a signal handler
 };
