@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "nav/geometry/parse.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
 #include "nav/yamlio/reader.hpp"
@@ -127,26 +128,15 @@ Leg parse_goal_argument(const std::string& text, const map::Map& map) {
     leg.goal = g->pose;
     return leg;
   }
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    double x = 0;
-    const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), x);
-    if (ec != std::errc() || ptr != part.data() + part.size() || !std::isfinite(x)) {
-      v.clear();
-      break;
-    }
-    v.push_back(x);
-  }
-  if (v.size() != 2 && v.size() != 3) {
+  const std::optional<geometry::PointOrPose> p = geometry::try_parse_point_or_pose(text);
+  if (!p) {
     std::string names;
     for (const map::Goal& g : map.goals) names += (names.empty() ? "" : ", ") + g.name;
     throw Error("goal '" + text + "' is neither a goal of the map (" + names +
                 ") nor X,Y or X,Y,DEG in mm and degrees");
   }
-  leg.goal = {v[0], v[1], v.size() == 3 ? v[2] * kDeg : 0.0};
-  leg.final_heading = v.size() == 3;
+  leg.goal = p->pose;
+  leg.final_heading = p->has_heading;
   return leg;
 }
 
