@@ -1,15 +1,24 @@
-// SLCAN: the byte stream from a serial adapter, split into lines and decoded.
+// SLCAN: the byte stream from a serial adapter, split into lines and decoded; and the same
+// lines as host commands to the adapter end (nav-sim's): a reply of CR, BELL or a short line,
+// frames only while open, and valid.
 #include <cstdint>
 #include <cstdlib>
 #include <string_view>
 
 #include "nav/can/slcan.hpp"
+#include "nav/can/slcan_adapter.hpp"
 
 using nav::can::SlcanKind;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   nav::can::SlcanLineSplitter splitter;
-  splitter.feed(reinterpret_cast<const char*>(data), size, [](std::string_view line, bool) {
+  nav::can::SlcanAdapterState adapter;
+  splitter.feed(reinterpret_cast<const char*>(data), size, [&](std::string_view line, bool) {
+    const bool was_open = adapter.is_open();
+    const nav::can::SlcanCommandResult r = adapter.handle(line);
+    if (r.reply_length > sizeof r.reply) std::abort();
+    if (r.malformed && !(r.reply_length == 1 && r.reply[0] == '\a')) std::abort();
+    if (r.transmit && (!was_open || !nav::can::is_valid(r.frame))) std::abort();
     if (line.size() > nav::can::SlcanLineSplitter::kMaxLine) std::abort();
     const nav::can::SlcanMessage m = nav::can::decode_slcan_line(line);
     if (m.kind == SlcanKind::malformed && m.reason == nullptr) std::abort();

@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev
   can-utils                                          # log2long etc. for log-format tests
+  python3-can                                        # tests/interop: python-can as the other end
   python3-jsonschema                                 # tests: nav-bench --json against its schema
   clang-14 libclang-rt-14-dev                        # libFuzzer harnesses (scripts/fuzz.sh)
 )

@@ -50,6 +50,7 @@ nav_test(test_can_backends SOURCES unit/test_can_backends.cpp DEPS nav::can)
 nav_test(test_can_drives SOURCES unit/test_can_drives.cpp DEPS nav::can)
 nav_test(test_can_loop SOURCES unit/test_can_loop.cpp DEPS nav::can)
 nav_test(test_can_sim_drives SOURCES unit/test_can_sim_drives.cpp DEPS nav::can)
+nav_test(test_can_conformance SOURCES unit/test_can_conformance.cpp DEPS nav::can)
 nav_test(test_render SOURCES unit/test_render.cpp
   DEPS nav::render nav::cli nav::map_offline nav::planning nav::collision nav::dwa
        PkgConfig::CAIRO)
@@ -119,3 +120,14 @@ nav_test(test_can_faults SOURCES unit/test_can_faults.cpp
 # Inputs the fuzzers found (fuzz/, docs/testing.md), as plain regression tests.
 nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
   DEPS nav::planning nav::map_offline nav::cli nav::can)
+# python-can (Debian's python3-can) as the other end of nav-sim and nav-run (tests/interop,
+# docs/can.md): its slcan bus as the host and as the drives, its log reader and writer, a
+# CANopen exchange. Skipped (exit 77) only where python3-can is missing; real time, so alone.
+foreach(t slcan_host_vs_nav_sim drives_and_logs_vs_nav_run canopen_vs_nav_sim)
+  add_test(NAME interop_${t}
+    COMMAND ${NAV_PYTHON3} -B ${CMAKE_CURRENT_SOURCE_DIR}/interop/${t}.py
+            --nav-run $<TARGET_FILE:nav-run> --nav-sim $<TARGET_FILE:nav-sim>
+            --nav-map $<TARGET_FILE:nav-map> --work ${CMAKE_CURRENT_BINARY_DIR}/interop/${t}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(interop_${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+endforeach()

@@ -209,8 +209,9 @@ class FakeCia402Drive {
   std::int32_t target_velocity = 0;
   std::uint16_t statusword = 0x0250;  // switch on disabled
   bool operational = false;
-  std::uint32_t abort_index = 0;  // reply with an abort when this object is written
-  bool mute = false;              // ignore SDO requests (timeout test)
+  std::uint32_t abort_index = 0;           // reply with an abort when this object is written
+  bool mute = false;                       // ignore SDO requests (timeout test)
+  std::uint32_t device_type = 0x00020192;  // 0x1000: CiA 402
 
   void handle(const CanFrame& f, Bus& bus) {
     const auto n = static_cast<std::uint32_t>(node_);
@@ -221,6 +222,13 @@ class FakeCia402Drive {
       CanFrame r = make_frame(0x580 + n, {0x60, f.data[1], f.data[2], f.data[3], 0, 0, 0, 0});
       if (static_cast<std::uint32_t>(index) == abort_index) {
         r = make_frame(0x580 + n, {0x80, f.data[1], f.data[2], f.data[3], 0x00, 0x00, 0x02, 0x06});
+      } else if ((f.data[0] & 0xE0) == 0x40) {
+        // An upload (the identity reads): 4 bytes, expedited; 0x1000 says CiA 402.
+        const std::uint32_t v = index == 0x1000 ? device_type : obj(index, f.data[3]);
+        r = make_frame(0x580 + n,
+                       {0x43, f.data[1], f.data[2], f.data[3], static_cast<std::uint8_t>(v),
+                        static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v >> 16),
+                        static_cast<std::uint8_t>(v >> 24)});
       } else {
         const int unused = (f.data[0] >> 2) & 3;
         std::uint32_t v = 0;
@@ -321,6 +329,8 @@ TEST(Cia402Drives, ConfiguresPdosAndWalksThePowerStateMachine) {
     EXPECT_TRUE(d->operational);
     EXPECT_EQ(d->obj(0x6060, 0), 3U) << "profile velocity mode";
     EXPECT_EQ(d->obj(0x1017, 0), 50U) << "heartbeat producer ms";
+    EXPECT_EQ(d->obj(0x1016, 1), (127U << 16) | 100U) << "consumer of the host's heartbeat";
+    EXPECT_EQ(d->obj(0x6007, 0), 3U) << "quick stop when the host is lost";
     EXPECT_EQ(d->obj(0x1600, 0), 2U);
     EXPECT_EQ(d->obj(0x1600, 1), 0x60400010U);
     EXPECT_EQ(d->obj(0x1600, 2), 0x60FF0020U);
@@ -371,6 +381,38 @@ TEST(Cia402Drives, ConfiguresPdosAndWalksThePowerStateMachine) {
   const auto frames = drain(*rig.buses.second);
   ASSERT_EQ(frames.size(), 2U);
   EXPECT_EQ(to_string(frames[0]), "203#060000000000");
+}
+
+// Issue #19, 6: the identity is read before enabling; a device that is not a CiA 402 drive
+// is not enabled; the host's heartbeat goes out every cycle for the drives' consumers.
+TEST(Cia402Drives, ReadsTheIdentityFirstAndRefusesAnotherDeviceProfile) {
+  CiaRig rig;
+  rig.right.od[{0x1018, 1}] = 0x4E415653;
+  rig.right.od[{0x1018, 4}] = 77;
+  EnableStatus s = EnableStatus::in_progress;
+  for (int i = 0; i < 100 && s == EnableStatus::in_progress; ++i) s = rig.cycle();
+  ASSERT_EQ(s, EnableStatus::enabled);
+  EXPECT_EQ(rig.drives.identity(Wheel::right).device_type, 0x00020192U);
+  EXPECT_EQ(rig.drives.identity(Wheel::right).vendor_id, 0x4E415653U);
+  EXPECT_EQ(rig.drives.identity(Wheel::right).serial, 77U);
+  rig.drives.send_velocity(0, 0);
+  int heartbeats = 0;
+  for (const CanFrame& f : drain(*rig.buses.second)) {
+    if (f.id == 0x77F) {
+      ++heartbeats;
+      EXPECT_EQ(to_string(f), "77F#05") << "operational";
+    }
+  }
+  EXPECT_EQ(heartbeats, 1) << "one a cycle";
+  EXPECT_TRUE(rig.drives.is_host_frame(make_frame(0x77F, {5})));
+
+  CiaRig other;
+  other.left.device_type = 0x00000191;  // CiA 401 I/O module
+  s = EnableStatus::in_progress;
+  for (int i = 0; i < 100 && s == EnableStatus::in_progress; ++i) s = other.cycle();
+  EXPECT_EQ(s, EnableStatus::failed);
+  EXPECT_EQ(other.drives.abort_code(Wheel::left), cia402::kNotCia402Device);
+  EXPECT_EQ(other.left.obj(0x6060, 0), 0U) << "nothing written to it";
 }
 
 TEST(Cia402Drives, SdoAbortFailsEnable) {

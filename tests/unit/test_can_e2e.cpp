@@ -6,9 +6,12 @@
 // recorded candump -L log read by can-utils' log2long and replayed with --bus log:; the same run
 // with CiA 402 and with mapped drives (--drives on both sides), and SIGKILL with CiA 402 drives.
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -349,6 +352,37 @@ class CanEndToEnd : public ::testing::Test {
 
 }  // namespace
 
+// Issue #19, 2: 80 malformed datagrams sent to nav-run mid-run are counted and reported in
+// its summary with the first reason; nav-sim reports its bus health too.
+TEST_F(CanEndToEnd, MalformedDatagramsMidRunAreReportedInTheSummary) {
+  std::string bus;
+  Process sim = start_sim_udp(bus);
+  Process run = start_run(bus);
+  Guard g{{&sim, &run}};
+  std::this_thread::sleep_for(1s);
+  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(raw, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(std::stoi(bus.substr(bus.rfind(':') + 1))));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const std::uint8_t bad[] = {2, 7, 0, 0, 0};  // op code 7
+  for (int i = 0; i < 80; ++i) {
+    ASSERT_EQ(::sendto(raw, bad, sizeof bad, 0, reinterpret_cast<sockaddr*>(&to), sizeof to), 5);
+  }
+  ::close(raw);
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
+  stop_sim(sim);
+  const std::string ro = slurp(run.output), so = slurp(sim.output);
+  std::printf("%s%s", ro.c_str(), so.c_str());
+  EXPECT_NE(ro.find(" frames received, 80 malformed (first: op code is not DATA), 0 error "
+                    "frames, 0 sequence gaps"),
+            std::string::npos);
+  EXPECT_NE(ro.find("udp0: bus health: "), std::string::npos);
+  EXPECT_NE(so.find("nav-sim: udp0: bus health: "), std::string::npos);
+  EXPECT_NE(so.find(", 0 malformed, 0 error frames, 0 sequence gaps"), std::string::npos);
+}
+
 TEST_F(CanEndToEnd, UdpReachesTheGoalWithoutContact) {
   std::string bus;
   Process sim = start_sim_udp(bus);
@@ -529,8 +563,26 @@ TEST_F(CanEndToEnd, Cia402OverUdpReachesTheGoalWithoutContact) {
     EXPECT_FALSE((f.id == 0x581 || f.id == 0x582) && f.data.substr(0, 2) == "80")
         << "SDO abort " << f.data;
   }
-  EXPECT_GE(sdo_ok[0], 24) << "every set-up write confirmed (a retry may be confirmed twice)";
-  EXPECT_GE(sdo_ok[1], 24);
+  // 24 PDO set-up writes, the heartbeat consumer (0x1016) and 0x6007 (issue #19, 6).
+  EXPECT_GE(sdo_ok[0], 26) << "every set-up write confirmed (a retry may be confirmed twice)";
+  EXPECT_GE(sdo_ok[1], 26);
+  // The identity read first: 0x1000 is the first request to each node, 0x1008 comes in
+  // segments (initiate reply 0x41), the host's heartbeat (0x77F) goes out.
+  int heartbeats = 0;
+  bool first_request[2] = {true, true}, segmented[2] = {false, false};
+  for (const Frame& f : frames) {
+    for (int n = 0; n < 2; ++n) {
+      if (f.id == 0x601U + static_cast<unsigned>(n) && first_request[n]) {
+        EXPECT_EQ(f.data.substr(0, 8), "40001000") << "first SDO request: upload of 0x1000";
+        first_request[n] = false;
+      }
+      if (f.id == 0x581U + static_cast<unsigned>(n) && f.data.substr(0, 8) == "41081000")
+        segmented[n] = true;
+    }
+    heartbeats += f.id == 0x77F ? 1 : 0;
+  }
+  EXPECT_TRUE(segmented[0] && segmented[1]) << "0x1008 uploaded in segments";
+  EXPECT_GT(heartbeats, 100) << "the host's heartbeat, once a cycle";
 }
 
 TEST_F(CanEndToEnd, MappedDrivesOverUdpReachTheGoalWithoutContact) {

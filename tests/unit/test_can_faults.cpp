@@ -1,10 +1,11 @@
 // Fault injection on the bus, in-process and in simulated time: nav-run's loop (run_mission)
-// with OdriveDrives on one end of a loopback bus wrapped in a FaultyBus, two simulated ODrive
-// axes (heartbeat, encoder estimates, command watchdog) and the robot model on the other, on
-// the Eurobot table. Each fault has its safe reaction asserted: zero on both wheels within a
-// few cycles of the fault being visible, pose integration stopped, the run reported as a drive
-// fault with the reason, the wheels at rest, and no contact (exact check of the true poses).
-// Benign faults (duplicates, small delays, a few drops) must not stop the run.
+// with the host's drives on one end of a loopback bus wrapped in a FaultyBus, two simulated
+// drives (heartbeat, feedback, command watchdog) and the robot model on the other, on the
+// Eurobot table: ODrive axes, and (issue #19) CiA 402 drives and mapped drives. Each fault has its
+// safe reaction asserted: zero on both wheels within a few cycles of the fault being visible, pose
+// integration stopped, the run reported as a drive fault with the reason, the wheels at rest, and
+// no contact (exact check of the true poses). Benign faults (duplicates, small delays, a few drops)
+// must not stop the run.
 
 #include <gtest/gtest.h>
 
@@ -19,9 +20,13 @@
 #include <string>
 #include <vector>
 
+#include "nav/can/cia402.hpp"
+#include "nav/can/cia402_sim.hpp"
 #include "nav/can/drive_config.hpp"
+#include "nav/can/drive_session.hpp"
 #include "nav/can/faulty_bus.hpp"
 #include "nav/can/loopback.hpp"
+#include "nav/can/mapped.hpp"
 #include "nav/can/odrive.hpp"
 #include "nav/can/odrive_sim.hpp"
 #include "nav/map/build.hpp"
@@ -54,21 +59,42 @@ const map::Bundle& eurobot() {
   return bundle;
 }
 
-// Records what the host sends (before the faults): the velocity setpoints per node with time.
+// Records what the host sends (before the faults): the velocity setpoints per wheel with time,
+// in the protocol's units (ODrive rev/s, CiA 402 0x60FF units, mapped mm/s).
 class SpyBus final : public can::Bus {
  public:
   struct Setpoint {
     double t_s;
-    int node;
-    float rev_s;
+    int wheel;
+    double value;
   };
-  SpyBus(can::Bus& inner, std::function<double()> now_s) : inner_(inner), now_s_(now_s) {
+  SpyBus(can::Bus& inner, const can::DriveConfig& config, std::function<double()> now_s)
+      : inner_(inner), config_(config), now_s_(now_s) {
+    if (config.protocol == can::DriveProtocolKind::mapped) {
+      decoder_ = std::make_unique<can::mapped::SimulatedDrives>(config, 0.0);
+    }
     sent.reserve(100000);
   }
   can::SendStatus try_send(const can::CanFrame& f) noexcept override {
-    float v = 0, torque = 0;
-    if (can::odrive::decode_set_input_vel(f, v, torque)) {
-      sent.push_back({now_s_(), can::odrive::node_of(f.id), v});
+    for (int i = 0; i < 2; ++i) {
+      const int node = config_.drives[static_cast<std::size_t>(i)].node;
+      float v = 0, torque = 0;
+      std::uint16_t cw = 0;
+      std::int32_t units = 0;
+      switch (config_.protocol) {
+        case can::DriveProtocolKind::odrive:
+          if (can::odrive::decode_set_input_vel(f, v, torque) && can::odrive::node_of(f.id) == node)
+            sent.push_back({now_s_(), i, v});
+          break;
+        case can::DriveProtocolKind::cia402:
+          if (can::cia402::decode_rpdo1(f, node, cw, units))
+            sent.push_back({now_s_(), i, units * 1.0});
+          break;
+        case can::DriveProtocolKind::mapped:
+          if ((decoder_->handle(f, {}) & (1U << i)) != 0)
+            sent.push_back({now_s_(), i, decoder_->setpoint_mm_s(static_cast<can::Wheel>(i))});
+          break;
+      }
     }
     return inner_.try_send(f);
   }
@@ -81,8 +107,114 @@ class SpyBus final : public can::Bus {
 
  private:
   can::Bus& inner_;
+  can::DriveConfig config_;
+  std::unique_ptr<can::mapped::SimulatedDrives> decoder_;  // the mapped setpoint layout
   std::function<double()> now_s_;
 };
+
+// The drives' side of one protocol: frames in, each wheel's setpoint (mm/s at the wheel) out,
+// the measured travel and speed in, the frames that are due sent.
+class DriveSide {
+ public:
+  virtual ~DriveSide() = default;
+  virtual void handle(const can::CanFrame& f, MonoTime t, can::Bus& bus) = 0;
+  virtual void update(MonoTime t, can::Bus& bus) = 0;
+  virtual double setpoint_mm_s(int wheel) const = 0;
+  virtual void set_measured(int wheel, double travel_mm, double speed_mm_s) = 0;
+};
+
+class OdriveSide final : public DriveSide {
+ public:
+  explicit OdriveSide(const can::DriveConfig& c) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      scales_[i] = c.scale(static_cast<can::Wheel>(i));
+      axes_.emplace_back(can::odrive::SimulatedAxisOptions{
+          c.drives[i].node, c.odrive.heartbeat_period_s, c.odrive.encoder_period_s, 0.1});
+    }
+  }
+  void handle(const can::CanFrame& f, MonoTime t, can::Bus& bus) override {
+    for (auto& a : axes_) a.handle(f, t, bus);
+  }
+  void update(MonoTime t, can::Bus& bus) override {
+    for (auto& a : axes_) a.update(t, bus);
+  }
+  double setpoint_mm_s(int w) const override {
+    const auto i = static_cast<std::size_t>(w);
+    return scales_[i].to_wheel_mm_s(axes_[i].velocity_setpoint_rev_s());
+  }
+  void set_measured(int w, double travel_mm, double speed_mm_s) override {
+    const auto i = static_cast<std::size_t>(w);
+    axes_[i].set_measured(travel_mm / scales_[i].mm_per_motor_rev,
+                          speed_mm_s / scales_[i].mm_per_motor_rev);
+  }
+  std::vector<can::odrive::SimulatedAxis> axes_;
+  std::array<can::WheelScale, 2> scales_{};
+};
+
+class Cia402Side final : public DriveSide {
+ public:
+  explicit Cia402Side(const can::DriveConfig& c) : units_(c.cia402) {
+    for (std::size_t i = 0; i < 2; ++i) {
+      scales_[i] = c.scale(static_cast<can::Wheel>(i));
+      drives_.emplace_back(can::cia402::SimulatedDriveOptions{c.drives[i].node, 0.1});
+    }
+  }
+  void handle(const can::CanFrame& f, MonoTime t, can::Bus& bus) override {
+    for (auto& d : drives_) d.handle(f, t, bus);
+  }
+  void update(MonoTime t, can::Bus& bus) override {
+    for (auto& d : drives_) d.update(t, bus);
+  }
+  double setpoint_mm_s(int w) const override {
+    const auto i = static_cast<std::size_t>(w);
+    return scales_[i].to_wheel_mm_s(drives_[i].velocity_setpoint() /
+                                    units_.velocity_units_per_rev_s);
+  }
+  void set_measured(int w, double travel_mm, double speed_mm_s) override {
+    const auto i = static_cast<std::size_t>(w);
+    drives_[i].set_measured(
+        static_cast<std::int32_t>(
+            std::lround(travel_mm / scales_[i].mm_per_motor_rev * units_.position_units_per_rev)),
+        static_cast<std::int32_t>(std::lround(speed_mm_s / scales_[i].mm_per_motor_rev *
+                                              units_.velocity_units_per_rev_s)));
+  }
+  std::vector<can::cia402::SimulatedDrive> drives_;
+  std::array<can::WheelScale, 2> scales_{};
+  can::Cia402Config units_;
+};
+
+class MappedSide final : public DriveSide {
+ public:
+  explicit MappedSide(const can::DriveConfig& c) : drives_(c, 0.1) {}
+  void handle(const can::CanFrame& f, MonoTime t, can::Bus&) override { drives_.handle(f, t); }
+  void update(MonoTime t, can::Bus& bus) override { drives_.update(t, bus); }
+  double setpoint_mm_s(int w) const override {
+    return drives_.setpoint_mm_s(static_cast<can::Wheel>(w));
+  }
+  void set_measured(int w, double travel_mm, double speed_mm_s) override {
+    // A controller that reboots counts its travel from zero again.
+    drives_.set_measured(static_cast<can::Wheel>(w),
+                         travel_mm - travel_origin_mm_[static_cast<std::size_t>(w)], speed_mm_s);
+    last_travel_mm_[static_cast<std::size_t>(w)] = travel_mm;
+  }
+  void reboot(int w) {
+    travel_origin_mm_[static_cast<std::size_t>(w)] = last_travel_mm_[static_cast<std::size_t>(w)];
+  }
+  can::mapped::SimulatedDrives drives_;
+  std::array<double, 2> travel_origin_mm_{0, 0}, last_travel_mm_{0, 0};
+};
+
+std::unique_ptr<DriveSide> make_drive_side(const can::DriveConfig& c) {
+  switch (c.protocol) {
+    case can::DriveProtocolKind::odrive:
+      return std::make_unique<OdriveSide>(c);
+    case can::DriveProtocolKind::cia402:
+      return std::make_unique<Cia402Side>(c);
+    case can::DriveProtocolKind::mapped:
+      return std::make_unique<MappedSide>(c);
+  }
+  return nullptr;
+}
 
 struct Row {
   double t_s, x, y, theta, v_left, v_right, cmd_left, cmd_right, est_x, est_y, est_theta;
@@ -116,12 +248,7 @@ class CanSimRobot final : public run::CycleClock {
     auto [host, drives] = can::make_loopback_pair(lo);
     host_end_ = std::move(host);
     drive_end_ = std::move(drives);
-    for (std::size_t i = 0; i < 2; ++i) {
-      scales_[i] = config.scale(static_cast<can::Wheel>(i));
-      axes_.emplace_back(can::odrive::SimulatedAxisOptions{config.drives[i].node,
-                                                           config.odrive.heartbeat_period_s,
-                                                           config.odrive.encoder_period_s, 0.1});
-    }
+    side_ = make_drive_side(config);
   }
 
   can::MonoTime now() override { return sim::model_time(model_); }
@@ -134,21 +261,17 @@ class CanSimRobot final : public run::CycleClock {
       const MonoTime t = now();
       drive_end_->poll(can::Duration{0}, batch_);
       for (std::size_t f = 0; f < batch_.frame_count; ++f) {
-        for (auto& a : axes_) a.handle(batch_.frames[f], t, *drive_end_);
+        side_->handle(batch_.frames[f], t, *drive_end_);
       }
-      const std::array<double, 2> sp{scales_[0].to_wheel_mm_s(axes_[0].velocity_setpoint_rev_s()),
-                                     scales_[1].to_wheel_mm_s(axes_[1].velocity_setpoint_rev_s())};
+      const std::array<double, 2> sp{side_->setpoint_mm_s(0), side_->setpoint_mm_s(1)};
       if (sp != commanded_) {
         model_.command(sp[0], sp[1]);
         commanded_ = sp;
       }
       model_.advance(kStepS);
-      for (std::size_t i = 0; i < 2; ++i) {
-        const int w = static_cast<int>(i);
-        axes_[i].set_measured(model_.encoder_mm(w) / scales_[i].mm_per_motor_rev,
-                              model_.wheel_speed_mm_s(w) / scales_[i].mm_per_motor_rev);
-        axes_[i].update(now(), *drive_end_);
-      }
+      for (int w = 0; w < 2; ++w)
+        side_->set_measured(w, model_.encoder_mm(w), model_.wheel_speed_mm_s(w));
+      side_->update(now(), *drive_end_);
     }
   }
 
@@ -156,7 +279,14 @@ class CanSimRobot final : public run::CycleClock {
   can::Bus& host_end() { return *host_end_; }
   sim::RobotModel& model() { return model_; }
   const sim::RobotModel& model() const { return model_; }
-  can::odrive::SimulatedAxis& axis(int i) { return axes_[static_cast<std::size_t>(i)]; }
+  can::odrive::SimulatedAxis& axis(int i) {
+    return dynamic_cast<OdriveSide&>(*side_).axes_[static_cast<std::size_t>(i)];
+  }
+  can::cia402::SimulatedDrive& cia402_drive(int i) {
+    return dynamic_cast<Cia402Side&>(*side_).drives_[static_cast<std::size_t>(i)];
+  }
+  MappedSide& mapped() { return dynamic_cast<MappedSide&>(*side_); }
+  can::Bus& drive_end() { return *drive_end_; }
   std::function<void(double t_s)> script;
 
  private:
@@ -175,16 +305,14 @@ class CanSimRobot final : public run::CycleClock {
   can::DriveConfig config_;
   sim::RobotModel model_;
   std::unique_ptr<can::Bus> host_end_, drive_end_;
-  std::vector<can::odrive::SimulatedAxis> axes_;
-  std::array<can::WheelScale, 2> scales_{};
+  std::unique_ptr<DriveSide> side_;
   std::array<double, 2> commanded_{0.0, 0.0};
   can::RxBatch batch_;
 };
 
 // One run start -> target across the table (about 4 s) over CAN with the given faults.
 struct FaultRun {
-  can::DriveConfig config =
-      can::load_drive_config_file(test::source_path("config/drives-odrive.yaml"));
+  can::DriveConfig config;
   geometry::Pose start{400, 500, 0};
   CanSimRobot robot{config, start};
   can::FaultyBus faulty;
@@ -196,10 +324,12 @@ struct FaultRun {
   test::ContactSummary contacts;
   double cycle_s = eurobot().map.robot.cycle_s;
 
-  explicit FaultRun(const can::FaultOptions& faults = {})
-      : faulty(robot.host_end(), with_clock(faults)),
-        spy(faulty, [this] { return robot.time_s(); }),
-        drives(std::make_unique<can::odrive::OdriveDrives>(spy, config)) {}
+  explicit FaultRun(const can::FaultOptions& faults = {},
+                    const char* drives_file = "config/drives-odrive.yaml")
+      : config(can::load_drive_config_file(test::source_path(drives_file))),
+        faulty(robot.host_end(), with_clock(faults)),
+        spy(faulty, config, [this] { return robot.time_s(); }),
+        drives(can::make_wheel_drives(spy, config)) {}
 
   can::FaultOptions with_clock(can::FaultOptions o) {
     o.clock = [this] { return robot.now(); };
@@ -271,8 +401,8 @@ void expect_safe_stop(const FaultRun& r, double visible_s, const std::string& re
   int zeros[2] = {0, 0};
   for (const SpyBus::Setpoint& s : r.spy.sent) {
     if (s.t_s < stop->t_s - 1e-9) continue;
-    EXPECT_EQ(s.rev_s, 0.0f) << "node " << s.node << " at t " << s.t_s;
-    ++zeros[s.node == r.config.drives[0].node ? 0 : 1];
+    EXPECT_EQ(s.value, 0.0) << "wheel " << s.wheel << " at t " << s.t_s;
+    ++zeros[s.wheel];
   }
   EXPECT_GE(zeros[0], 1);
   EXPECT_GE(zeros[1], 1);
@@ -361,7 +491,7 @@ TEST(CanFaults, CorruptedFramesNeverMislead) {
       ASSERT_NE(stop, nullptr);
       for (const SpyBus::Setpoint& s : r.spy.sent) {
         if (s.t_s >= stop->t_s - 1e-9) {
-          EXPECT_EQ(s.rev_s, 0.0f) << "t " << s.t_s;
+          EXPECT_EQ(s.value, 0.0) << "t " << s.t_s;
         }
       }
     }
@@ -429,4 +559,116 @@ TEST(CanFaults, EncoderEstimatesThatStopStop) {
   r.robot.script = at(2.0, [&] { r.faulty.block_received(enc1); });
   r.run();
   expect_safe_stop(r, 2.0 + r.config.odometry_stale_s(), "stale odometry");
+}
+
+// --- CiA 402 drives (config/drives-cia402.yaml: nodes 1 and 2, TPDOs every 10 ms, heartbeat
+// every 100 ms, stale after 3 periods), issue #19 ---------------------------------------------
+
+namespace {
+constexpr const char* kCia402 = "config/drives-cia402.yaml";
+constexpr const char* kMapped = "config/drives-mapped.yaml";
+}  // namespace
+
+TEST(CanFaultsCia402, NoFaultReachesTheGoal) {
+  FaultRun r({}, kCia402);
+  r.run();
+  EXPECT_EQ(r.report.outcome, run::RunOutcome::reached) << r.report.message;
+  EXPECT_EQ(r.contacts.contacts, 0);
+}
+
+TEST(CanFaultsCia402, FeedbackThatStopsStops) {
+  FaultRun r({}, kCia402);
+  const auto tpdo2 = can::cia402::kTpdo2Base + static_cast<std::uint32_t>(r.config.drives[1].node);
+  r.robot.script = at(2.0, [&] { r.faulty.block_received(tpdo2); });
+  r.run();
+  expect_safe_stop(r, 2.0 + r.config.odometry_stale_s(), "stale odometry");
+}
+
+TEST(CanFaultsCia402, DriveRebootMidRunStops) {
+  // A reset (brown-out): boot-up message, PDO mapping gone, switch on disabled.
+  FaultRun r({}, kCia402);
+  r.robot.script = at(2.0, [&] {
+    r.robot.cia402_drive(1).handle(
+        can::cia402::nmt(can::cia402::NmtCommand::reset_node, r.config.drives[1].node),
+        r.robot.now(), r.robot.drive_end());
+  });
+  r.run();
+  expect_safe_stop(r, 2.0, "drive disarmed");
+}
+
+TEST(CanFaultsCia402, HeartbeatThatStopsStops) {
+  FaultRun r({}, kCia402);
+  const auto hb = can::cia402::kHeartbeatBase + static_cast<std::uint32_t>(r.config.drives[0].node);
+  r.robot.script = at(2.0, [&] { r.faulty.block_received(hb); });
+  r.run();
+  const double last_s = seconds_of(r.drives->feedback().wheels[0].heartbeat_time);
+  EXPECT_GE(last_s, 2.0 - r.config.cia402.heartbeat_period_s - 1e-9);
+  expect_safe_stop(r, last_s + r.config.heartbeat_stale_s(), "stale heartbeat");
+}
+
+TEST(CanFaultsCia402, BusOffStopsAndTheDrivesStopThemselves) {
+  FaultRun r({}, kCia402);
+  r.robot.script = at(2.0, [&] { r.faulty.set_bus_off(true); });
+  r.run();
+  expect_safe_stop(r, 2.0, "bus off", 2);
+  // Nothing reaches the drives: their RPDO watchdog and heartbeat consumer (0x1016, written by
+  // the host) take them out of operation enabled, with the reaction the host wrote (0x6007).
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(r.robot.cia402_drive(i).power_state(), can::cia402::PowerState::quick_stop_active);
+    EXPECT_TRUE(r.robot.cia402_drive(i).watchdog_tripped());
+  }
+}
+
+// --- mapped drives (config/drives-mapped.yaml: feedback every 10 ms, the right wheel's
+// heartbeat every 100 ms) --------------------------------------------------------------------
+
+TEST(CanFaultsMapped, NoFaultReachesTheGoal) {
+  FaultRun r({}, kMapped);
+  r.run();
+  EXPECT_EQ(r.report.outcome, run::RunOutcome::reached) << r.report.message;
+  EXPECT_EQ(r.contacts.contacts, 0);
+}
+
+TEST(CanFaultsMapped, FeedbackThatStopsStops) {
+  FaultRun r({}, kMapped);
+  r.robot.script = at(2.0, [&] { r.faulty.block_received(r.config.mapped.wheels[1].velocity.id); });
+  r.run();
+  expect_safe_stop(r, 2.0 + r.config.odometry_stale_s(), "stale odometry");
+}
+
+TEST(CanFaultsMapped, ControllerRebootMidRunStops) {
+  // The left controller restarts: 10 ms without frames (well under the 30 ms staleness), then
+  // its position counts from zero. The jump must not be taken as travel.
+  FaultRun r({}, kMapped);
+  const std::uint32_t left = r.config.mapped.wheels[0].velocity.id;
+  r.robot.script = [&, reboot = at(2.01, [&] { r.robot.mapped().reboot(0); })](double t) {
+    if (t >= 2.0 && t < 2.01) {
+      r.faulty.block_received(left);
+    } else {
+      r.faulty.unblock_received();
+    }
+    reboot(t);
+  };
+  r.run();
+  expect_safe_stop(r, 2.01, "implausible odometry");
+}
+
+TEST(CanFaultsMapped, HeartbeatThatStopsStops) {
+  FaultRun r({}, kMapped);
+  const can::SignalSpec& hb = r.config.mapped.wheels[1].heartbeat;
+  r.robot.script = at(2.0, [&] { r.faulty.block_received(hb.id, can::kExtendedIdMask); });
+  r.run();
+  const double last_s = seconds_of(r.drives->feedback().wheels[1].heartbeat_time);
+  EXPECT_GE(last_s, 2.0 - hb.period_s - 1e-9);
+  expect_safe_stop(r, last_s + r.config.heartbeat_stale_s(), "stale heartbeat");
+}
+
+TEST(CanFaultsMapped, BusOffStopsAndTheDrivesStopThemselves) {
+  FaultRun r({}, kMapped);
+  r.robot.script = at(2.0, [&] { r.faulty.set_bus_off(true); });
+  r.run();
+  expect_safe_stop(r, 2.0, "bus off", 2);
+  // Their command watchdog zeroed both wheels.
+  EXPECT_TRUE(r.robot.mapped().drives_.watchdog_tripped(can::Wheel::left));
+  EXPECT_TRUE(r.robot.mapped().drives_.watchdog_tripped(can::Wheel::right));
 }

@@ -58,7 +58,7 @@ class TapBus final : public Bus {
 struct CiaRig {
   std::pair<std::unique_ptr<Bus>, std::unique_ptr<Bus>> buses = make_loopback_pair();
   TapBus drive_bus{*buses.second};
-  DriveConfig config = load_drive_config_string(nav::test::kCia402DrivesYaml, "cia.yaml");
+  DriveConfig config;
   cia402::Cia402Drives host{*buses.first, config};
   std::array<cia402::SimulatedDrive, 2> drives;
   std::array<double, 2> pos{0, 0};
@@ -69,8 +69,15 @@ struct CiaRig {
   double cmd_mm_s = 0.0;
   EnableStatus enable = EnableStatus::in_progress;
 
+  // The host writes 0x6007 (cia402.on_host_loss) at enable: the reaction under test.
+  static DriveConfig config_for(cia402::WatchdogReaction reaction) {
+    DriveConfig c = load_drive_config_string(nav::test::kCia402DrivesYaml, "cia.yaml");
+    c.cia402.on_host_loss = static_cast<int>(reaction);
+    return c;
+  }
   explicit CiaRig(cia402::WatchdogReaction reaction = cia402::WatchdogReaction::quick_stop)
-      : drives{cia402::SimulatedDrive({3, 0.1, reaction}),
+      : config(config_for(reaction)),
+        drives{cia402::SimulatedDrive({3, 0.1, reaction}),
                cia402::SimulatedDrive({4, 0.1, reaction})} {}
 
   void step() {
@@ -144,6 +151,10 @@ TEST(Cia402Device, BootsEnablesFollowsAndReportsAtItsPeriods) {
     EXPECT_EQ(d.mode_of_operation(), cia402::kProfileVelocityMode);
     EXPECT_EQ(d.power_state(), cia402::PowerState::operation_enabled);
   }
+  // The identity, read first; the device name through a segmented upload.
+  EXPECT_STREQ(rig.host.identity(Wheel::right).name.data(), "nav-sim CiA 402 drive");
+  EXPECT_EQ(rig.host.identity(Wheel::right).vendor_id, cia402::kVendorId);
+  EXPECT_EQ(rig.host.identity(Wheel::right).serial, 0x1004U);
   for (const CanFrame& f : rig.drive_bus.sent) {
     EXPECT_NE(f.data[0], 0x80) << "no SDO abort during set-up: " << to_string(f);
   }
@@ -225,10 +236,36 @@ TEST(Cia402Device, SdoServerUploadsDownloadsAndAborts) {
   EXPECT_EQ(aborted(download(0x1600, 1, 0x60400010, 4)), ac::device_state) << "count not 0";
   EXPECT_EQ(aborted(download(0x1400, 1, 0x204, 4)), 0U);
   EXPECT_EQ(aborted(download(0x1600, 0, 0, 1)), ac::device_state) << "PDO valid";
-  // Segmented transfers and unknown command specifiers.
-  CanFrame segmented = cia402::sdo_download(4, 0x1017, 0, 0, 4);
-  segmented.data[0] = 0x21;
-  EXPECT_EQ(aborted(rig.sdo(segmented, 4)), ac::unsupported_access);
+  // A segmented download of a numeric object (issue #19, 6): initiate, one last segment.
+  r = rig.sdo(cia402::sdo_download_segmented(4, 0x1017, 0, 2), 4);
+  EXPECT_EQ(r.kind, SdoReplyKind::download_ok);
+  const std::uint8_t ms[2] = {0x2C, 0x01};  // 300
+  r = rig.sdo(cia402::sdo_download_segment(4, false, ms, 2, true), 4);
+  EXPECT_EQ(r.kind, SdoReplyKind::download_segment_ok);
+  EXPECT_EQ(upload(0x1017, 0).value, 300U);
+  // A toggle bit that does not alternate aborts.
+  EXPECT_EQ(rig.sdo(cia402::sdo_download_segmented(4, 0x2000, 0, 8), 4).kind,
+            SdoReplyKind::download_ok);
+  const std::uint8_t text[7] = {'a', 'b', 'c', 'd', 'e', 'f', 'g'};
+  EXPECT_EQ(rig.sdo(cia402::sdo_download_segment(4, false, text, 7, false), 4).kind,
+            SdoReplyKind::download_segment_ok);
+  EXPECT_EQ(aborted(rig.sdo(cia402::sdo_download_segment(4, false, text, 1, true), 4)),
+            ac::toggle_bit);
+  // The device name comes in segments.
+  r = upload(0x1008, 0);
+  ASSERT_EQ(r.kind, SdoReplyKind::upload_segmented);
+  EXPECT_EQ(r.value, 21U);
+  std::string name;
+  bool toggle = false;
+  for (int i = 0; i < 5; ++i) {
+    r = rig.sdo(cia402::sdo_upload_segment_request(4, toggle), 4);
+    ASSERT_EQ(r.kind, SdoReplyKind::upload_segment);
+    EXPECT_EQ(r.toggle, toggle);
+    name.append(reinterpret_cast<const char*>(r.segment.data()), r.segment_length);
+    toggle = !toggle;
+    if (r.last) break;
+  }
+  EXPECT_EQ(name, "nav-sim CiA 402 drive");
   CanFrame bad = cia402::sdo_upload(4, 0x1000, 0);
   bad.data[0] = 0xE0;
   EXPECT_EQ(aborted(rig.sdo(bad, 4)), ac::bad_command);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <thread>
 
+#include "hex.hpp"
 #include "nav/core/error.hpp"
 
 namespace nav::can {
@@ -75,12 +76,30 @@ bool parse_candump_line(std::string_view line, LogRecord& out, const char** reas
   }
   if (text.find("##") != std::string_view::npos) return fail("CAN FD frames are not supported");
   CanFrame f;
-  if (!parse_compact(text.data(), text.size(), f)) {
-    return fail("frame must be III#DATA or IIIIIIII#DATA (hex, up to 8 bytes) or …#R");
+  bool error_frame = false;
+  // An error frame: CAN_ERR_FLAG (0x20000000) in an 8-digit id; the rest of the id is the
+  // error class. Parsed as an extended frame with the flag digit cleared.
+  char copy[64];
+  if (text.size() > 8 && text[8] == '#' && text.size() < sizeof copy) {
+    const int top = detail::hex_value(text[0]);
+    if (top >= 0 && (top & 0x2) != 0 && (top & 0xC) == 0) {
+      std::memcpy(copy, text.data(), text.size());
+      copy[0] = detail::hex_digit(static_cast<unsigned>(top & ~0x2));
+      if (!parse_compact(copy, text.size(), f) || f.rtr) {
+        return fail("error frame must be 2000CCCC#DATA (error class, up to 8 data bytes)");
+      }
+      error_frame = true;  // f.extended stays set: the class is as wide as an extended id
+    }
+  }
+  if (!error_frame && !parse_compact(text.data(), text.size(), f)) {
+    return fail(
+        "frame must be III#DATA, IIIIIIII#DATA (hex, up to 8 bytes), …#R or an error frame "
+        "2000CCCC#DATA");
   }
   out.wall_us = sec * 1000000 + us;
   out.interface.assign(iface);
   out.frame = f;
+  out.error_frame = error_frame;
   return true;
 }
 
@@ -115,9 +134,19 @@ LogWriter::~LogWriter() {
 }
 
 std::size_t LogWriter::format_line(std::int64_t wall_us, const std::string& interface,
-                                   const CanFrame& frame, char* out) {
+                                   const CanFrame& frame, char* out, bool error_frame) {
   char compact[40];
-  format_compact(frame, compact);
+  if (error_frame) {
+    // candump -e -L: the error class with CAN_ERR_FLAG, 8 digits, then the data bytes.
+    CanFrame e = frame;
+    e.id = frame.id & kExtendedIdMask;
+    e.extended = true;
+    e.rtr = false;
+    format_compact(e, compact);
+    compact[0] = detail::hex_digit(static_cast<unsigned>(detail::hex_value(compact[0]) | 0x2));
+  } else {
+    format_compact(frame, compact);
+  }
   const int n = std::snprintf(
       out, 96, "(%010lld.%06lld) %.16s %s\n", static_cast<long long>(wall_us / 1000000),
       static_cast<long long>(wall_us % 1000000), interface.c_str(), compact);
@@ -131,6 +160,20 @@ void LogWriter::write(const CanFrame& frame, const std::string& interface) noexc
       std::chrono::duration_cast<std::chrono::microseconds>(t - mono_origin_).count();
   char line[96];
   const std::size_t n = format_line(wall_us, interface, frame, line);
+  std::fwrite(line, 1, n, file_);
+}
+
+void LogWriter::write_error_frame(std::uint32_t error_class, MonoTime time,
+                                  const std::string& interface) noexcept {
+  CanFrame f;
+  f.id = error_class & kExtendedIdMask;
+  f.dlc = 8;  // CAN_ERR_DLC
+  const MonoTime t = time == MonoTime{} ? MonoClock::now() : time;
+  const std::int64_t wall_us =
+      wall_origin_us_ +
+      std::chrono::duration_cast<std::chrono::microseconds>(t - mono_origin_).count();
+  char line[96];
+  const std::size_t n = format_line(wall_us, interface, f, line, true);
   std::fwrite(line, 1, n, file_);
 }
 
@@ -151,7 +194,24 @@ SendStatus RecordingBus::try_send(const CanFrame& frame) noexcept {
 
 void RecordingBus::poll(Duration timeout, RxBatch& out) noexcept {
   inner_->poll(timeout, out);
+  // Error frames first: a batch's events were seen no later than its frames were handed out.
+  for (std::size_t i = 0; i < out.event_count; ++i) {
+    if (out.events[i].kind == BusEventKind::error_frame) {
+      writer_.write_error_frame(out.events[i].detail, out.events[i].time, inner_->name());
+    }
+  }
   for (std::size_t i = 0; i < out.frame_count; ++i) writer_.write(out.frames[i], inner_->name());
+}
+
+void LogReplayBus::deliver(std::size_t k, MonoTime time, RxBatch& out) const noexcept {
+  const LogRecord& r = records_[k];
+  if (r.error_frame) {
+    out.push_event(BusEventKind::error_frame, r.frame.id, time);
+    return;
+  }
+  CanFrame f = r.frame;
+  f.time = time;
+  out.push_frame(f);
 }
 
 LogReplayBus::LogReplayBus(const LogReplayOptions& options)
@@ -188,12 +248,8 @@ void LogReplayBus::poll(Duration timeout, RxBatch& out) noexcept {
     // The frames received before this cycle's first recorded send (the consumed sends of
     // earlier cycles in between are skipped).
     if (!in_cycle_) begin_cycle();
-    while (next_ < rx_limit_ && !out.full()) {
-      if (!is_host(next_)) {
-        CanFrame f = records_[next_].frame;
-        f.time = due(next_);
-        out.push_frame(f);
-      }
+    while (next_ < rx_limit_ && !out.full() && out.event_count < RxBatch::kMaxEvents - 1) {
+      if (!is_host(next_)) deliver(next_, due(next_), out);
       ++next_;
     }
     if (rx_limit_ == records_.size() && next_ == rx_limit_ && !end_reported_) {
@@ -214,10 +270,9 @@ void LogReplayBus::poll(Duration timeout, RxBatch& out) noexcept {
     std::this_thread::sleep_until(until);
   }
   const MonoTime t = MonoClock::now();
-  while (next_ < records_.size() && !out.full() && (!paced_ || due(next_) <= t)) {
-    CanFrame f = records_[next_].frame;
-    f.time = paced_ ? due(next_) : t;
-    out.push_frame(f);
+  while (next_ < records_.size() && !out.full() && out.event_count < RxBatch::kMaxEvents - 1 &&
+         (!paced_ || due(next_) <= t)) {
+    deliver(next_, paced_ ? due(next_) : t, out);
     ++next_;
   }
   if (next_ == records_.size() && !end_reported_) {

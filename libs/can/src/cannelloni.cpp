@@ -59,6 +59,8 @@ const char* to_string(CannelloniStatus status) {
       return "more frames than the receive buffer holds";
     case CannelloniStatus::error_frame:
       return "error frame";
+    case CannelloniStatus::too_large:
+      return "datagram larger than 2048 bytes";
   }
   return "?";
 }
@@ -188,16 +190,27 @@ class UdpBus final : public Bus {
     out.clear();
     drain_queue(out);
     if (out.frame_count == 0) detail::wait_readable(fd_.get(), timeout);
-    std::array<std::uint8_t, 2048> buf{};
+    std::array<std::uint8_t, kCannelloniMaxDatagram> buf{};
+    // Leave room for a datagram's three events (malformed, gap, error frame).
     while (queue_count_ == 0 && !out.full()) {
+      if (out.event_count + 3 > RxBatch::kMaxEvents) {
+        out.more = true;
+        break;
+      }
       sockaddr_in from{};
       socklen_t from_len = sizeof from;
-      const ssize_t r = ::recvfrom(fd_.get(), buf.data(), buf.size(), MSG_DONTWAIT,
+      // MSG_TRUNC: the datagram's real length, so a too-large one is told from a truncated one.
+      const ssize_t r = ::recvfrom(fd_.get(), buf.data(), buf.size(), MSG_DONTWAIT | MSG_TRUNC,
                                    reinterpret_cast<sockaddr*>(&from), &from_len);
       if (r < 0) break;  // EAGAIN, or a stale ICMP error: nothing to read now
       const MonoTime now = MonoClock::now();
       if (from.sin_addr.s_addr != remote_.sin_addr.s_addr) {
-        out.push_event(BusEventKind::malformed_input, 100, now);  // not from our remote
+        out.push_event(BusEventKind::malformed_input, malformed::udp_foreign_sender, now);
+        continue;
+      }
+      if (static_cast<std::size_t>(r) > buf.size()) {
+        out.push_event(BusEventKind::malformed_input,
+                       static_cast<std::uint32_t>(CannelloniStatus::too_large), now);
         continue;
       }
       const CannelloniDecoded d = decode_cannelloni(
@@ -205,6 +218,20 @@ class UdpBus final : public Bus {
       if (d.status != CannelloniStatus::ok) {
         out.push_event(BusEventKind::malformed_input, static_cast<std::uint32_t>(d.status), now);
         continue;
+      }
+      // The sender numbers its datagrams: a jump forward means some were lost on the way
+      // (0 or a number at or behind the last one: a sender restart or a duplicate, not a gap).
+      if (has_sequence_) {
+        const auto ahead = static_cast<std::uint8_t>(d.sequence - last_sequence_);
+        if (d.sequence == 0 && ahead != 1) {
+          last_sequence_ = 0;  // the sender restarted
+        } else if (ahead >= 1 && ahead < 128) {
+          if (ahead > 1) out.push_event(BusEventKind::sequence_gap, ahead - 1U, now);
+          last_sequence_ = d.sequence;
+        }
+      } else {
+        has_sequence_ = true;
+        last_sequence_ = d.sequence;
       }
       if (d.error_frame_count > 0) {
         out.push_event(BusEventKind::error_frame, d.last_error_class, now);
@@ -230,6 +257,8 @@ class UdpBus final : public Bus {
   sockaddr_in remote_{};
   std::string name_;
   std::uint8_t sequence_ = 0;
+  bool has_sequence_ = false;
+  std::uint8_t last_sequence_ = 0;
   // A datagram of up to ~1500 bytes holds at most ~300 empty frames.
   std::array<CanFrame, 512> queue_{};
   std::size_t queue_head_ = 0;

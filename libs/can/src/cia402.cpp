@@ -186,6 +186,62 @@ CanFrame sdo_abort(int node, std::uint16_t index, std::uint8_t sub, std::uint32_
   return sdo_frame(sdo_reply_id(node), 0x80, index, sub, code, 4);
 }
 
+namespace {
+
+CanFrame sdo_segment_frame(std::uint32_t id, std::uint8_t command, bool toggle,
+                           const std::uint8_t* data, std::size_t n, bool last) {
+  CanFrame f;
+  f.id = id;
+  f.dlc = 8;
+  if (n > 7) n = 7;
+  f.data[0] =
+      static_cast<std::uint8_t>(command | (toggle ? 0x10 : 0) | ((7 - n) << 1) | (last ? 0x01 : 0));
+  for (std::size_t i = 0; i < n; ++i) f.data[1 + i] = data[i];
+  return f;
+}
+
+}  // namespace
+
+CanFrame sdo_download_segmented(int node, std::uint16_t index, std::uint8_t sub,
+                                std::uint32_t size) {
+  return sdo_frame(sdo_request_id(node), 0x21, index, sub, size, 4);  // ccs=1, s=1, e=0
+}
+
+CanFrame sdo_download_segment(int node, bool toggle, const std::uint8_t* data, std::size_t n,
+                              bool last) {
+  return sdo_segment_frame(sdo_request_id(node), 0x00, toggle, data, n, last);  // ccs=0
+}
+
+CanFrame sdo_upload_segment_request(int node, bool toggle) {
+  CanFrame f;
+  f.id = sdo_request_id(node);
+  f.dlc = 8;
+  f.data[0] = static_cast<std::uint8_t>(0x60 | (toggle ? 0x10 : 0));  // ccs=3
+  return f;
+}
+
+CanFrame sdo_upload_segmented_reply(int node, std::uint16_t index, std::uint8_t sub,
+                                    std::uint32_t size) {
+  return sdo_frame(sdo_reply_id(node), 0x41, index, sub, size, 4);  // scs=2, s=1, e=0
+}
+
+CanFrame sdo_upload_segment(int node, bool toggle, const std::uint8_t* data, std::size_t n,
+                            bool last) {
+  return sdo_segment_frame(sdo_reply_id(node), 0x00, toggle, data, n, last);  // scs=0
+}
+
+CanFrame sdo_download_segment_reply(int node, bool toggle) {
+  CanFrame f;
+  f.id = sdo_reply_id(node);
+  f.dlc = 8;
+  f.data[0] = static_cast<std::uint8_t>(0x20 | (toggle ? 0x10 : 0));  // scs=1
+  return f;
+}
+
+CanFrame sdo_client_abort(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
+  return sdo_frame(sdo_request_id(node), 0x80, index, sub, code, 4);
+}
+
 CanFrame tpdo1(int node, std::uint16_t statusword) {
   CanFrame f;
   f.id = kTpdo1Base + static_cast<std::uint32_t>(node);
@@ -219,6 +275,9 @@ bool decode_sdo_reply(const CanFrame& f, int node, SdoReply& out) {
   out.abort_code = 0;
   out.value = 0;
   out.size = 0;
+  out.segment_length = 0;
+  out.toggle = (f.data[0] & 0x10) != 0;
+  out.last = false;
   const std::uint8_t scs = f.data[0] & 0xE0;
   if (f.data[0] == 0x60) {
     out.kind = SdoReplyKind::download_ok;
@@ -229,6 +288,21 @@ bool decode_sdo_reply(const CanFrame& f, int node, SdoReply& out) {
     out.kind = SdoReplyKind::upload_ok;
     out.size = (f.data[0] & 0x01) != 0 ? 4 - ((f.data[0] >> 2) & 3) : 0;
     out.value = get_le(f, 4, out.size == 0 ? 4 : out.size);
+  } else if (scs == 0x40 && f.dlc >= 8) {
+    out.kind = SdoReplyKind::upload_segmented;
+    out.value = (f.data[0] & 0x01) != 0 ? get_le(f, 4, 4) : 0;
+  } else if (scs == 0x00 && f.dlc >= 8) {
+    // Segments carry no index: the caller knows which transfer is running.
+    out.index = 0;
+    out.sub = 0;
+    out.kind = SdoReplyKind::upload_segment;
+    out.segment_length = 7 - ((f.data[0] >> 1) & 7);
+    out.last = (f.data[0] & 0x01) != 0;
+    for (std::size_t i = 0; i < out.segment_length; ++i) out.segment[i] = f.data[1 + i];
+  } else if (scs == 0x20 && (f.data[0] & 0x0F) == 0) {
+    out.index = 0;
+    out.sub = 0;
+    out.kind = SdoReplyKind::download_segment_ok;
   } else {
     out.kind = SdoReplyKind::other;
   }
@@ -247,15 +321,38 @@ bool decode_sdo_request(const CanFrame& f, int node, SdoRequest& out) {
   out = SdoRequest{};
   out.index = static_cast<std::uint16_t>(get_le(f, 1, 2));
   out.sub = f.data[3];
+  out.toggle = (f.data[0] & 0x10) != 0;
   switch (f.data[0] & 0xE0) {
     case 0x20:  // ccs=1: initiate download
       out.kind = SdoRequestKind::download;
       out.expedited = (f.data[0] & 0x02) != 0;
-      out.size = (f.data[0] & 0x01) != 0 ? 4 - ((f.data[0] >> 2) & 3) : 0;
-      out.value = get_le(f, 4, out.size == 0 ? 4 : out.size);
+      out.size_indicated = (f.data[0] & 0x01) != 0;
+      if (out.expedited) {
+        out.size = out.size_indicated ? 4 - ((f.data[0] >> 2) & 3) : 0;
+        out.value = get_le(f, 4, out.size == 0 ? 4 : out.size);
+      } else {
+        out.value = out.size_indicated ? get_le(f, 4, 4) : 0;  // the segmented size
+      }
       break;
     case 0x40:  // ccs=2: initiate upload
       out.kind = SdoRequestKind::upload;
+      break;
+    case 0x00:  // ccs=0: download segment
+      out.kind = SdoRequestKind::download_segment;
+      out.index = 0;
+      out.sub = 0;
+      out.segment_length = 7 - ((f.data[0] >> 1) & 7);
+      out.last = (f.data[0] & 0x01) != 0;
+      for (std::size_t i = 0; i < out.segment_length; ++i) out.segment[i] = f.data[1 + i];
+      break;
+    case 0x60:  // ccs=3: upload segment
+      out.kind = SdoRequestKind::upload_segment;
+      out.index = 0;
+      out.sub = 0;
+      break;
+    case 0x80:  // ccs=4: abort
+      out.kind = SdoRequestKind::abort;
+      out.value = get_le(f, 4, 4);
       break;
     default:
       out.kind = SdoRequestKind::other;
@@ -328,15 +425,45 @@ std::array<SdoWrite, kSetupWrites> setup_writes(int node, const Cia402Config& c)
   }};
 }
 
+std::size_t setup_steps(int node, const Cia402Config& c, std::array<SdoStep, kMaxSetupSteps>& out) {
+  std::size_t n = 0;
+  const auto read = [&](std::uint16_t index, std::uint8_t sub, bool optional) {
+    out[n++] = SdoStep{true, index, sub, 0, 4, optional};
+  };
+  // Identity first: a drive that is not what the configuration says is not enabled.
+  read(0x1000, 0, false);
+  read(0x1018, 1, false);
+  read(0x1018, 2, true);
+  read(0x1018, 3, true);
+  read(0x1018, 4, true);
+  read(0x1008, 0, true);  // device name: a string, usually a segmented upload
+  if (c.heartbeat_consumer_s > 0) {
+    // The drive watches the host's heartbeat: bits 16..23 node, 0..15 time in ms.
+    const std::uint32_t v =
+        (static_cast<std::uint32_t>(c.host_node) << 16) | period_ms(c.heartbeat_consumer_s);
+    out[n++] = SdoStep{false, 0x1016, 1, v, 4, false};
+  }
+  out[n++] = SdoStep{false, 0x6007, 0, static_cast<std::uint32_t>(c.on_host_loss), 2, false};
+  for (const SdoWrite& w : setup_writes(node, c)) {
+    out[n++] = SdoStep{false, w.index, w.sub, w.value, w.size, false};
+  }
+  return n;
+}
+
 Cia402Drives::Cia402Drives(Bus& bus, const DriveConfig& config)
     : BusWheelDrives(bus), config_(config) {
+  host_heartbeat_ = config.cia402.heartbeat_consumer_s > 0;
   for (std::size_t i = 0; i < 2; ++i) {
     const int id = config.drives[i].node;
     if (id < 1 || id > 127) {
       throw Error("CiA 402 node id " + std::to_string(id) + " out of range 1..127");
     }
+    if (host_heartbeat_ && id == config.cia402.host_node) {
+      throw Error("CiA 402 node id " + std::to_string(id) +
+                  " is the host's heartbeat node (cia402.host_node)");
+    }
     nodes_[i].id = id;
-    nodes_[i].writes = setup_writes(id, config.cia402);
+    nodes_[i].step_count = setup_steps(id, config.cia402, nodes_[i].steps);
     nodes_[i].scale = make_wheel_scale(config.wheel, config.drives[i].sign);
   }
   if (nodes_[0].id == nodes_[1].id) {
@@ -354,12 +481,21 @@ SendStatus Cia402Drives::send_velocity(double left_mm_s, double right_mm_s) noex
     const bool live = n.phase == Phase::enabled;
     r = worse(r, send(rpdo1(n.id, n.controlword, live ? saturate_i32(units) : 0)));
   }
+  // The host's heartbeat for the drives' consumers (0x1016), once a cycle: faster than the
+  // consumer time by design, and on the cycle's schedule so a replay sends it again as
+  // recorded.
+  if (host_heartbeat_)
+    r = worse(r, send(heartbeat(config_.cia402.host_node, NmtState::operational)));
   return r;
 }
 
 void Cia402Drives::send_write(Node& n, MonoTime now) noexcept {
-  const SdoWrite& w = n.writes[n.next_write];
-  send(sdo_download(n.id, w.index, w.sub, w.value, w.size));
+  const SdoStep& w = n.steps[n.next_write];
+  send(w.read ? sdo_upload(n.id, w.index, w.sub)
+              : sdo_download(n.id, w.index, w.sub, w.value, w.size));
+  n.segmented = false;
+  n.toggle = false;
+  n.received = 0;
   n.awaiting = true;
   n.sent_time = now;
   ++n.attempts;
@@ -372,6 +508,7 @@ EnableStatus Cia402Drives::step(Node& n, WheelFeedback& w, MonoTime now) noexcep
       n.phase = Phase::configuring;
       n.next_write = 0;
       n.attempts = 0;
+      n.identity = DriveIdentity{};
       send_write(n, now);
       w.status = AxisStatus::enabling;
       return EnableStatus::in_progress;
@@ -380,10 +517,11 @@ EnableStatus Cia402Drives::step(Node& n, WheelFeedback& w, MonoTime now) noexcep
         n.phase = Phase::failed;
         return EnableStatus::failed;
       }
-      if (n.next_write < kSetupWrites) {
+      if (n.next_write < n.step_count) {
         // Replies advance the sequence as they arrive (handle_frame); here only timeouts.
         if (now - n.sent_time >= from_seconds(config_.cia402.sdo_timeout_s)) {
           if (n.attempts > config_.cia402.sdo_retries) {
+            n.abort_code = abort_code::sdo_timeout;
             n.phase = Phase::failed;
             return EnableStatus::failed;
           }
@@ -432,9 +570,104 @@ EnableStatus Cia402Drives::enable(MonoTime now) noexcept {
   return all;
 }
 
+void Cia402Drives::handle_sdo_reply(Node& n, const SdoReply& reply, MonoTime time) noexcept {
+  if (!n.awaiting || n.phase != Phase::configuring || n.next_write >= n.step_count) return;
+  const SdoStep& want = n.steps[n.next_write];
+  if (n.segmented) {
+    // Segments carry no index: they belong to the upload in progress.
+    if (reply.kind == SdoReplyKind::abort) {
+      n.awaiting = false;
+      if (want.optional) return finish_step(n, reply, time);
+      n.abort_code = reply.abort_code == 0 ? 0xFFFFFFFFU : reply.abort_code;
+      return;
+    }
+    if (reply.kind != SdoReplyKind::upload_segment || reply.toggle != n.toggle) return;
+    if (want.index == 0x1008) {
+      for (std::size_t i = 0; i < reply.segment_length && n.received < 32; ++i) {
+        n.identity.name[n.received++] = static_cast<char>(reply.segment[i]);
+      }
+      n.identity.name[n.received] = '\0';
+    }
+    if (reply.last) {
+      n.awaiting = false;
+      return finish_step(n, reply, time);
+    }
+    n.toggle = !n.toggle;
+    send(sdo_upload_segment_request(n.id, n.toggle));
+    n.sent_time = time;
+    return;
+  }
+  if (reply.index != want.index || reply.sub != want.sub) return;
+  if (reply.kind == SdoReplyKind::abort) {
+    n.awaiting = false;
+    if (want.read && want.optional) return finish_step(n, reply, time);
+    n.abort_code = reply.abort_code == 0 ? 0xFFFFFFFFU : reply.abort_code;
+    return;
+  }
+  if (want.read && reply.kind == SdoReplyKind::upload_segmented) {
+    n.segmented = true;
+    n.toggle = false;
+    n.received = 0;
+    send(sdo_upload_segment_request(n.id, false));
+    n.sent_time = time;
+    return;
+  }
+  const bool done =
+      want.read ? reply.kind == SdoReplyKind::upload_ok : reply.kind == SdoReplyKind::download_ok;
+  if (!done) return;
+  n.awaiting = false;
+  finish_step(n, reply, time);
+}
+
+void Cia402Drives::finish_step(Node& n, const SdoReply& reply, MonoTime now) noexcept {
+  const SdoStep& done = n.steps[n.next_write];
+  if (done.read && reply.kind == SdoReplyKind::upload_ok) {
+    DriveIdentity& id = n.identity;
+    switch (done.index == 0x1018 ? 0x1018 + done.sub : done.index) {
+      case 0x1000:
+        id.device_type = reply.value;
+        if ((reply.value & 0xFFFF) != kDeviceProfile402) {
+          n.abort_code = kNotCia402Device;  // step() fails the enable
+          return;
+        }
+        break;
+      case 0x1019:
+        id.vendor_id = reply.value;
+        break;
+      case 0x101A:
+        id.product_code = reply.value;
+        break;
+      case 0x101B:
+        id.revision = reply.value;
+        break;
+      case 0x101C:
+        id.serial = reply.value;
+        break;
+      case 0x1008: {
+        // A short name comes expedited.
+        const int size = reply.size == 0 ? 4 : reply.size;
+        for (int i = 0; i < size; ++i) {
+          id.name[static_cast<std::size_t>(i)] = static_cast<char>(reply.value >> (8 * i));
+        }
+        id.name[static_cast<std::size_t>(size)] = '\0';
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  // Next step at once: set-up takes round trips, not control cycles.
+  ++n.next_write;
+  n.attempts = 0;
+  if (n.next_write < n.step_count) send_write(n, now);
+}
+
 bool Cia402Drives::is_host_frame(const CanFrame& f) const noexcept {
   if (f.extended) return false;
   if (f.id == 0x000) return true;  // NMT
+  if (host_heartbeat_ &&
+      f.id == kHeartbeatBase + static_cast<std::uint32_t>(config_.cia402.host_node))
+    return true;
   for (const Node& n : nodes_) {
     if (f.id == kSdoRequestBase + static_cast<std::uint32_t>(n.id) ||
         f.id == kRpdo1Base + static_cast<std::uint32_t>(n.id))
@@ -474,18 +707,7 @@ void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
     WheelFeedback& w = feedback_.wheels[i];
     SdoReply reply;
     if (decode_sdo_reply(f, n.id, reply)) {
-      if (!n.awaiting || n.phase != Phase::configuring) return;
-      const SdoWrite& want = n.writes[n.next_write];
-      if (reply.index != want.index || reply.sub != want.sub) return;
-      n.awaiting = false;
-      if (reply.kind == SdoReplyKind::download_ok) {
-        // Next write at once: set-up takes round trips, not control cycles.
-        ++n.next_write;
-        n.attempts = 0;
-        if (n.next_write < kSetupWrites) send_write(n, f.time);
-      } else if (reply.kind == SdoReplyKind::abort) {
-        n.abort_code = reply.abort_code == 0 ? 0xFFFFFFFFU : reply.abort_code;
-      }
+      handle_sdo_reply(n, reply, f.time);
       return;
     }
     std::uint16_t statusword = 0;
@@ -528,8 +750,10 @@ void Cia402Drives::handle_frame(const CanFrame& f) noexcept {
     std::uint16_t code = 0;
     if (decode_emcy(f, n.id, code)) {
       if (code != 0) {  // 0x0000 is "error reset / no error"
+        // The first code while latched is the cause; later ones (a heartbeat consumer firing
+        // after the RPDO watchdog) are consequences.
+        if (!w.fault || w.fault_code == 0) w.fault_code = code;
         w.fault = true;
-        w.fault_code = code;
         w.status = AxisStatus::fault;
       }
       return;

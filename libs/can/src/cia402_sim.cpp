@@ -1,5 +1,8 @@
 #include "nav/can/cia402_sim.hpp"
 
+#include <algorithm>
+#include <string>
+
 namespace nav::can::cia402 {
 namespace {
 
@@ -21,8 +24,14 @@ Entry entry(std::uint16_t index, std::uint8_t sub) {
       return only_sub0(4, true);
     case 0x1001:
       return only_sub0(1, true);
+    case 0x1016:
+      if (sub == 0) return {1, true};
+      return sub == 1 ? Entry{4, false} : Entry{-1, false};
     case 0x1017:
       return only_sub0(2, false);
+    case 0x1018:
+      if (sub == 0) return {1, true};
+      return sub <= 4 ? Entry{4, true} : Entry{-1, true};
     case 0x1400:
       if (sub == 0) return {1, true};
       if (sub == 1) return {4, false};
@@ -78,8 +87,25 @@ Layout tpdo_layout(std::size_t k) {
 
 }  // namespace
 
+std::uint32_t SimulatedDrive::identity_value(std::uint8_t sub) const noexcept {
+  switch (sub) {
+    case 1:
+      return kVendorId;
+    case 2:
+      return kProductCode;
+    case 3:
+      return kRevision;
+    default:
+      return 0x1000U + static_cast<std::uint32_t>(options_.node);  // serial number
+  }
+}
+
 void SimulatedDrive::reset_communication() noexcept {
   heartbeat_ms_ = 0;
+  consumer_ = 0;
+  consumer_seen_ = false;
+  consumer_tripped_ = false;
+  transfer_ = SdoTransfer{};
   rpdo_ = Pdo{};
   tpdo_ = {};
   booted_ = false;
@@ -106,10 +132,16 @@ std::uint32_t SimulatedDrive::read_object(std::uint16_t index, std::uint8_t sub,
       value = kDeviceType;
       break;
     case 0x1001:
-      value = power_ == PowerState::fault ? 0x01 : 0x00;  // generic error
+      value = error_register_;
+      break;
+    case 0x1016:
+      value = sub == 0 ? 1 : consumer_;
       break;
     case 0x1017:
       value = heartbeat_ms_;
+      break;
+    case 0x1018:
+      value = sub == 0 ? 4 : identity_value(sub);
       break;
     case 0x1400:
       value = pdo_comm(rpdo_);
@@ -197,6 +229,13 @@ std::uint32_t SimulatedDrive::write_object(std::uint16_t index, std::uint8_t sub
     return 0;
   };
   switch (index) {
+    case 0x1016:
+      // Heartbeat consumer: node id in bits 16..23, time in ms in bits 0..15 (0: off).
+      if ((v >> 24) != 0 || ((v >> 16) & 0xFF) > 127) return abort_code::value_range;
+      consumer_ = v;
+      consumer_seen_ = false;
+      consumer_tripped_ = false;
+      return 0;
     case 0x1017:
       heartbeat_ms_ = static_cast<std::uint16_t>(v);
       return 0;
@@ -241,7 +280,7 @@ void SimulatedDrive::apply_controlword(std::uint16_t cw) noexcept {
   if (power_ == PowerState::fault || power_ == PowerState::fault_reaction_active) {
     if (reset_edge) {
       power_ = PowerState::switch_on_disabled;
-      error_code_ = 0;
+      clear_errors();
     }
     return;
   }
@@ -281,13 +320,27 @@ void SimulatedDrive::apply_controlword(std::uint16_t cw) noexcept {
       break;
   }
   if (power_ == PowerState::operation_enabled && before != PowerState::operation_enabled) {
+    // The watchdog counts from here too: RPDOs received before (or none, when enabled over
+    // SDO) must not make it fire at once.
+    enabled_at_ = now_;
+    if (watchdog_tripped_) clear_errors();  // the host is back
     watchdog_tripped_ = false;
   }
 }
 
-void SimulatedDrive::lose_host(Bus& bus) noexcept {
-  error_code_ = kEmcyRpdoTimeout;
-  send(emcy(options_.node, kEmcyRpdoTimeout, 0x10), bus);  // error register: communication
+void SimulatedDrive::clear_errors() noexcept {
+  if (error_register_ != 0 || error_code_ != 0) pending_error_reset_ = true;
+  error_code_ = 0;
+  error_register_ = 0;
+}
+
+void SimulatedDrive::lose_host(Bus& bus, std::uint16_t code) noexcept {
+  error_code_ = code;
+  // Error register (0x1001, sent in the EMCY too): communication error, and the generic bit
+  // CiA 301 sets with any error.
+  error_register_ |= kErrorRegisterCommunication | kErrorRegisterGeneric;
+  pending_error_reset_ = false;
+  send(emcy(options_.node, code, error_register_), bus);
   target_velocity_ = 0;
   switch (reaction_) {
     case WatchdogReaction::none:
@@ -306,6 +359,7 @@ void SimulatedDrive::lose_host(Bus& bus) noexcept {
 }
 
 bool SimulatedDrive::handle(const CanFrame& f, MonoTime now, Bus& bus) noexcept {
+  now_ = now;
   NmtCommand command{};
   int target = 0;
   if (decode_nmt(f, command, target)) {
@@ -328,7 +382,7 @@ bool SimulatedDrive::handle(const CanFrame& f, MonoTime now, Bus& bus) noexcept 
         return true;
       }
       case NmtCommand::reset_communication:
-        if (power_ == PowerState::operation_enabled) lose_host(bus);
+        if (power_ == PowerState::operation_enabled) lose_host(bus, kEmcyRpdoTimeout);
         reset_communication();
         return true;
       default:
@@ -337,7 +391,7 @@ bool SimulatedDrive::handle(const CanFrame& f, MonoTime now, Bus& bus) noexcept 
     // Leaving operational loses the RPDOs: the same reaction as their timeout (0x6007).
     if (was_operational && nmt_ != NmtState::operational &&
         power_ == PowerState::operation_enabled) {
-      lose_host(bus);
+      lose_host(bus, kEmcyRpdoTimeout);
     }
     return true;
   }
@@ -345,22 +399,14 @@ bool SimulatedDrive::handle(const CanFrame& f, MonoTime now, Bus& bus) noexcept 
   if (decode_sdo_request(f, options_.node, request)) {
     // No SDO in the stopped state (and none before boot-up).
     if (nmt_ == NmtState::stopped || nmt_ == NmtState::boot_up) return true;
-    std::uint32_t abort = 0;
-    if (request.kind == SdoRequestKind::download) {
-      abort = request.expedited
-                  ? write_object(request.index, request.sub, request.value, request.size)
-                  : abort_code::unsupported_access;  // no segmented transfers
-      if (abort == 0) send(sdo_download_reply(options_.node, request.index, request.sub), bus);
-    } else if (request.kind == SdoRequestKind::upload) {
-      std::uint32_t value = 0;
-      int size = 4;
-      abort = read_object(request.index, request.sub, value, size);
-      if (abort == 0)
-        send(sdo_upload_reply(options_.node, request.index, request.sub, value, size), bus);
-    } else {
-      abort = abort_code::bad_command;
-    }
-    if (abort != 0) send(sdo_abort(options_.node, request.index, request.sub, abort), bus);
+    serve_sdo(request, bus);
+    return true;
+  }
+  NmtState host_state{};
+  if (consumer_node() != 0 && decode_heartbeat(f, consumer_node(), host_state)) {
+    consumer_seen_ = true;
+    consumer_last_ = now;
+    consumer_tripped_ = false;
     return true;
   }
   std::uint16_t cw = 0;
@@ -376,11 +422,183 @@ bool SimulatedDrive::handle(const CanFrame& f, MonoTime now, Bus& bus) noexcept 
   return false;
 }
 
+namespace {
+
+constexpr const char* kDeviceName = "nav-sim CiA 402 drive";
+constexpr const char* kHardwareVersion = "1.0";
+constexpr const char* kSoftwareVersion = "nav-sim 1";
+
+}  // namespace
+
+bool SimulatedDrive::string_object(std::uint16_t index, std::uint8_t sub, const char*& text,
+                                   std::size_t& length, bool& writable) const noexcept {
+  if (sub != 0) return false;
+  writable = false;
+  switch (index) {
+    case 0x1008:
+      text = kDeviceName;
+      break;
+    case 0x1009:
+      text = kHardwareVersion;
+      break;
+    case 0x100A:
+      text = kSoftwareVersion;
+      break;
+    case 0x2000:
+      text = reinterpret_cast<const char*>(label_.data());
+      length = label_length_;
+      writable = true;
+      return true;
+    default:
+      return false;
+  }
+  length = std::char_traits<char>::length(text);
+  return true;
+}
+
+void SimulatedDrive::serve_sdo(const SdoRequest& request, Bus& bus) noexcept {
+  const int node = options_.node;
+  SdoTransfer& t = transfer_;
+  const auto abort = [&](std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
+    t.active = false;
+    send(sdo_abort(node, index, sub, code), bus);
+  };
+  const char* text = nullptr;
+  std::size_t length = 0;
+  bool writable = false;
+  switch (request.kind) {
+    case SdoRequestKind::download: {
+      t.active = false;  // a new initiate ends any transfer in progress
+      if (string_object(request.index, request.sub, text, length, writable)) {
+        if (!writable) return abort(request.index, request.sub, abort_code::read_only);
+        if (request.expedited) {
+          // Up to 4 characters in one frame.
+          const int n = request.size == 0 ? 4 : request.size;
+          label_length_ = static_cast<std::size_t>(n);
+          for (int i = 0; i < n; ++i) {
+            label_[static_cast<std::size_t>(i)] =
+                static_cast<std::uint8_t>(request.value >> (8 * i));
+          }
+          send(sdo_download_reply(node, request.index, request.sub), bus);
+          return;
+        }
+      } else if (request.expedited) {
+        const std::uint32_t code =
+            write_object(request.index, request.sub, request.value, request.size);
+        if (code != 0) return abort(request.index, request.sub, code);
+        send(sdo_download_reply(node, request.index, request.sub), bus);
+        return;
+      } else {
+        // A segmented write of a numeric object: check it exists and is writable now.
+        const Entry e = entry(request.index, request.sub);
+        if (e.size == 0) return abort(request.index, request.sub, abort_code::no_object);
+        if (e.size < 0) return abort(request.index, request.sub, abort_code::no_sub_index);
+        if (e.read_only) return abort(request.index, request.sub, abort_code::read_only);
+      }
+      if (request.size_indicated && request.value > t.data.size()) {
+        return abort(request.index, request.sub, abort_code::too_long);
+      }
+      t = SdoTransfer{};
+      t.active = true;
+      t.upload = false;
+      t.index = request.index;
+      t.sub = request.sub;
+      t.expected = request.size_indicated ? request.value : 0;
+      t.size_indicated = request.size_indicated;
+      send(sdo_download_reply(node, request.index, request.sub), bus);
+      return;
+    }
+    case SdoRequestKind::download_segment: {
+      if (!t.active || t.upload) return abort(0, 0, abort_code::bad_command);
+      if (request.toggle != t.toggle) return abort(t.index, t.sub, abort_code::toggle_bit);
+      if (t.length + request.segment_length > t.data.size()) {
+        return abort(t.index, t.sub, abort_code::too_long);
+      }
+      for (std::size_t i = 0; i < request.segment_length; ++i) {
+        t.data[t.length++] = request.segment[i];
+      }
+      if (request.last) {
+        t.active = false;
+        if (t.size_indicated && t.length != t.expected) {
+          return abort(t.index, t.sub, abort_code::length_mismatch);
+        }
+        if (string_object(t.index, t.sub, text, length, writable)) {
+          label_ = t.data;
+          label_length_ = t.length;
+        } else {
+          if (t.length == 0 || t.length > 4) {
+            return abort(t.index, t.sub, abort_code::length_mismatch);
+          }
+          std::uint32_t v = 0;
+          for (std::size_t i = 0; i < t.length; ++i) v |= std::uint32_t{t.data[i]} << (8 * i);
+          const std::uint32_t code = write_object(t.index, t.sub, v, static_cast<int>(t.length));
+          if (code != 0) return abort(t.index, t.sub, code);
+        }
+      }
+      send(sdo_download_segment_reply(node, request.toggle), bus);
+      t.toggle = !t.toggle;
+      return;
+    }
+    case SdoRequestKind::upload: {
+      t.active = false;
+      if (string_object(request.index, request.sub, text, length, writable)) {
+        if (length >= 1 && length <= 4) {
+          std::uint32_t v = 0;
+          for (std::size_t i = 0; i < length; ++i) {
+            v |= std::uint32_t{static_cast<std::uint8_t>(text[i])} << (8 * i);
+          }
+          send(sdo_upload_reply(node, request.index, request.sub, v, static_cast<int>(length)),
+               bus);
+          return;
+        }
+        // Longer (or empty): segmented.
+        t = SdoTransfer{};
+        t.active = true;
+        t.upload = true;
+        t.index = request.index;
+        t.sub = request.sub;
+        for (std::size_t i = 0; i < length && i < t.data.size(); ++i) {
+          t.data[i] = static_cast<std::uint8_t>(text[i]);
+        }
+        t.length = std::min(length, t.data.size());
+        send(sdo_upload_segmented_reply(node, request.index, request.sub,
+                                        static_cast<std::uint32_t>(t.length)),
+             bus);
+        return;
+      }
+      std::uint32_t value = 0;
+      int size = 4;
+      const std::uint32_t code = read_object(request.index, request.sub, value, size);
+      if (code != 0) return abort(request.index, request.sub, code);
+      send(sdo_upload_reply(node, request.index, request.sub, value, size), bus);
+      return;
+    }
+    case SdoRequestKind::upload_segment: {
+      if (!t.active || !t.upload) return abort(0, 0, abort_code::bad_command);
+      if (request.toggle != t.toggle) return abort(t.index, t.sub, abort_code::toggle_bit);
+      const std::size_t n = std::min<std::size_t>(7, t.length - t.pos);
+      const bool last = t.pos + n == t.length;
+      send(sdo_upload_segment(node, t.toggle, t.data.data() + t.pos, n, last), bus);
+      t.pos += n;
+      t.toggle = !t.toggle;
+      if (last) t.active = false;
+      return;
+    }
+    case SdoRequestKind::abort:
+      t.active = false;  // the client gave up: no answer
+      return;
+    case SdoRequestKind::other:
+      return abort(request.index, request.sub, abort_code::bad_command);
+  }
+}
+
 void SimulatedDrive::raise_fault(std::uint16_t code, Bus& bus) noexcept {
   power_ = PowerState::fault;
   error_code_ = code;
+  error_register_ |= kErrorRegisterGeneric;
+  pending_error_reset_ = false;
   target_velocity_ = 0;
-  send(emcy(options_.node, code, 0x01), bus);
+  send(emcy(options_.node, code, error_register_), bus);
 }
 
 void SimulatedDrive::update(MonoTime now, Bus& bus) noexcept {
@@ -391,10 +609,29 @@ void SimulatedDrive::update(MonoTime now, Bus& bus) noexcept {
     next_heartbeat_ = now;
     next_tpdo_ = {now, now};
   }
+  now_ = now;
+  if (pending_error_reset_) {
+    pending_error_reset_ = false;
+    send(emcy(options_.node, 0x0000, 0x00), bus);  // CiA 301: error reset / no error
+  }
   if (options_.watchdog_s > 0.0 && power_ == PowerState::operation_enabled && !rpdo_timed_out_ &&
-      now - last_rpdo_ > from_seconds(options_.watchdog_s)) {
+      now - std::max(last_rpdo_, enabled_at_) > from_seconds(options_.watchdog_s)) {
     rpdo_timed_out_ = true;  // once per silence (reaction none stays enabled)
-    lose_host(bus);
+    lose_host(bus, kEmcyRpdoTimeout);
+  }
+  // Heartbeat consumer (0x1016): armed by the first heartbeat of the host, then its silence
+  // for the consumer time is a lost host, like lost RPDOs (EMCY 0x8130, the 0x6007 reaction).
+  const auto consumer_ms = static_cast<std::uint16_t>(consumer_ & 0xFFFF);
+  if (consumer_node() != 0 && consumer_ms > 0 && consumer_seen_ && !consumer_tripped_ &&
+      now - consumer_last_ > std::chrono::milliseconds(consumer_ms)) {
+    consumer_tripped_ = true;
+    if (power_ == PowerState::operation_enabled) {
+      lose_host(bus, kEmcyHeartbeatLost);
+    } else {
+      error_code_ = kEmcyHeartbeatLost;
+      error_register_ |= kErrorRegisterCommunication | kErrorRegisterGeneric;
+      send(emcy(options_.node, kEmcyHeartbeatLost, error_register_), bus);
+    }
   }
   if (heartbeat_ms_ > 0 && now >= next_heartbeat_) {
     send(heartbeat(options_.node, nmt_), bus);

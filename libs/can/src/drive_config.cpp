@@ -315,9 +315,10 @@ DriveConfig read_config(const Reader& r, const YAML::Node& root) {
     }
   }
   if (const auto* o = Reader::find(entries, "cia402")) {
-    const auto ce = r.mapping(o->value, "cia402",
-                              {"velocity_units_per_rev_s", "position_units_per_rev", "pdo_period_s",
-                               "heartbeat_period_s", "sdo_timeout_s", "sdo_retries"});
+    const auto ce = r.mapping(
+        o->value, "cia402",
+        {"velocity_units_per_rev_s", "position_units_per_rev", "pdo_period_s", "heartbeat_period_s",
+         "sdo_timeout_s", "sdo_retries", "host_node", "heartbeat_consumer_s", "on_host_loss"});
     const auto pos = [&](const char* key, double& field) {
       if (const auto* e = Reader::find(ce, key))
         field = r.positive(e->value, std::string("cia402.") + key);
@@ -329,6 +330,28 @@ DriveConfig read_config(const Reader& r, const YAML::Node& root) {
     pos("sdo_timeout_s", c.cia402.sdo_timeout_s);
     if (const auto* e = Reader::find(ce, "sdo_retries")) {
       c.cia402.sdo_retries = r.integer(e->value, "cia402.sdo_retries", 0, 20);
+    }
+    if (const auto* e = Reader::find(ce, "host_node")) {
+      c.cia402.host_node = r.integer(e->value, "cia402.host_node", 1, 127);
+      for (const auto& d : c.drives) {
+        if (d.node == c.cia402.host_node) {
+          r.fail(e->value, "cia402.host_node " + std::to_string(d.node) + " is a drive's node");
+        }
+      }
+    }
+    if (const auto* e = Reader::find(ce, "heartbeat_consumer_s")) {
+      c.cia402.heartbeat_consumer_s = r.number(e->value, "cia402.heartbeat_consumer_s");
+      const double v = c.cia402.heartbeat_consumer_s;
+      if (!(v == 0.0 || (v >= 0.001 && v <= 65.535))) {
+        r.fail(
+            e->value,
+            "cia402.heartbeat_consumer_s must be 0 (off) or 0.001..65.535 s (a 16-bit ms field)");
+      }
+    }
+    if (const auto* e = Reader::find(ce, "on_host_loss")) {
+      const std::string w = r.word(e->value, "cia402.on_host_loss",
+                                   {"none", "fault", "disable_voltage", "quick_stop"});
+      c.cia402.on_host_loss = w == "none" ? 0 : w == "fault" ? 1 : w == "disable_voltage" ? 2 : 3;
     }
     for (const char* key : {"pdo_period_s", "heartbeat_period_s"}) {
       const double v =

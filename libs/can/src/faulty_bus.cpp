@@ -88,6 +88,7 @@ void FaultyBus::poll(Duration timeout, RxBatch& out) noexcept {
   // Rebuild the batch in place: frames only ever leave it or are duplicated into spare room.
   std::array<CanFrame, RxBatch::kMaxFrames> in{};
   const std::size_t n = out.frame_count;
+  out.more = out.more || out.full();  // dropped frames must not hide a full batch
   for (std::size_t i = 0; i < n; ++i) in[i] = out.frames[i];
   out.frame_count = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -130,6 +130,8 @@ const char* to_string(BusEventKind kind) {
       return "end_of_log";
     case BusEventKind::device_lost:
       return "device_lost";
+    case BusEventKind::sequence_gap:
+      return "sequence_gap";
   }
   return "?";
 }

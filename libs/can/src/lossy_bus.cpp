@@ -21,6 +21,8 @@ SendStatus LossyBus::try_send(const CanFrame& frame) noexcept {
 
 void LossyBus::poll(Duration timeout, RxBatch& out) noexcept {
   inner_.poll(timeout, out);
+  // A full batch thinned out is no longer full: say there may be more behind it.
+  out.more = out.more || out.full();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < out.frame_count; ++i) {
     if (!drop(options_.drop_received)) out.frames[kept++] = out.frames[i];

@@ -80,7 +80,7 @@ void encode(CanFrame& f, const SignalSpec& s, double physical) {
       break;
     }
     case SignalType::float32:
-      raw = std::bit_cast<std::uint32_t>(static_cast<float>(v));
+      raw = std::bit_cast<std::uint32_t>(v == 0.0 ? 0.0f : static_cast<float>(v));  // no −0
       break;
   }
   if (s.big_endian) {

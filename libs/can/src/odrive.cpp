@@ -12,6 +12,9 @@ void put_u32(CanFrame& f, std::size_t at, std::uint32_t v) {
   for (std::size_t i = 0; i < 4; ++i) f.data[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 void put_f32(CanFrame& f, std::size_t at, float v) {
+  // −0.0f (a zero setpoint times a −1 sign) goes out as +0: the same stop, the bytes a
+  // reader of the bus (or a byte-for-byte test vector) expects for zero.
+  if (v == 0.0f) v = 0.0f;
   put_u32(f, at, std::bit_cast<std::uint32_t>(v));
 }
 std::uint32_t get_u32(const CanFrame& f, std::size_t at) {

@@ -17,14 +17,47 @@ namespace {
 
 using detail::parse_hex;
 
-SlcanMessage malformed(const char* reason) {
+SlcanMessage malformed_line(SlcanReason reason) {
   SlcanMessage m;
   m.kind = SlcanKind::malformed;
-  m.reason = reason;
+  m.reason = slcan_reason_text(reason);
+  m.reason_code = reason;
   return m;
 }
 
 }  // namespace
+
+const char* slcan_reason_text(SlcanReason reason) {
+  switch (reason) {
+    case SlcanReason::too_long:
+      return "SLCAN line over 64 characters";
+    case SlcanReason::short_frame:
+      return "SLCAN frame line too short for identifier and length";
+    case SlcanReason::id_not_hex:
+      return "SLCAN identifier is not hex";
+    case SlcanReason::id_range:
+      return "SLCAN identifier out of range";
+    case SlcanReason::bad_length:
+      return "SLCAN length is not a digit 0..8";
+    case SlcanReason::short_data:
+      return "SLCAN line has fewer data bytes than its length says";
+    case SlcanReason::data_not_hex:
+      return "SLCAN data is not hex";
+    case SlcanReason::timestamp_not_hex:
+      return "SLCAN timestamp is not hex";
+    case SlcanReason::trailing:
+      return "SLCAN line has trailing characters after the data";
+    case SlcanReason::bad_status:
+      return "SLCAN status reply is not F and two hex digits";
+    case SlcanReason::unknown_reply:
+      return "SLCAN reply not understood";
+    case SlcanReason::unknown_command:
+      return "SLCAN command not understood";
+    case SlcanReason::bad_argument:
+      return "SLCAN command argument malformed";
+  }
+  return "SLCAN input malformed";
+}
 
 SlcanMessage decode_slcan_line(std::string_view line) {
   SlcanMessage m;
@@ -46,15 +79,15 @@ SlcanMessage decode_slcan_line(std::string_view line) {
     const bool rtr = c == 'r' || c == 'R';
     const int id_digits = extended ? 8 : 3;
     const std::size_t head = 1 + static_cast<std::size_t>(id_digits) + 1;
-    if (line.size() < head) return malformed("frame line too short for identifier and length");
+    if (line.size() < head) return malformed_line(SlcanReason::short_frame);
     std::uint32_t id = 0;
-    if (!parse_hex(line.data() + 1, id_digits, id)) return malformed("identifier is not hex");
+    if (!parse_hex(line.data() + 1, id_digits, id)) return malformed_line(SlcanReason::id_not_hex);
     if (id > (extended ? kExtendedIdMask : kStandardIdMask)) {
-      return malformed("identifier out of range");
+      return malformed_line(SlcanReason::id_range);
     }
     std::uint32_t dlc = 0;
     if (!parse_hex(line.data() + 1 + id_digits, 1, dlc) || dlc > kMaxDlc) {
-      return malformed("length is not a digit 0..8");
+      return malformed_line(SlcanReason::bad_length);
     }
     CanFrame f;
     f.id = id;
@@ -63,10 +96,10 @@ SlcanMessage decode_slcan_line(std::string_view line) {
     f.dlc = static_cast<std::uint8_t>(dlc);
     std::size_t pos = head;
     if (!rtr) {
-      if (line.size() < pos + 2 * dlc) return malformed("fewer data bytes than the length says");
+      if (line.size() < pos + 2 * dlc) return malformed_line(SlcanReason::short_data);
       for (std::uint32_t i = 0; i < dlc; ++i) {
         std::uint32_t b = 0;
-        if (!parse_hex(line.data() + pos, 2, b)) return malformed("data is not hex");
+        if (!parse_hex(line.data() + pos, 2, b)) return malformed_line(SlcanReason::data_not_hex);
         f.data[i] = static_cast<std::uint8_t>(b);
         pos += 2;
       }
@@ -74,11 +107,12 @@ SlcanMessage decode_slcan_line(std::string_view line) {
     const std::size_t rest = line.size() - pos;
     if (rest == 4) {
       std::uint32_t ts = 0;
-      if (!parse_hex(line.data() + pos, 4, ts)) return malformed("timestamp is not hex");
+      if (!parse_hex(line.data() + pos, 4, ts))
+        return malformed_line(SlcanReason::timestamp_not_hex);
       m.has_timestamp = true;
       m.timestamp_ms = static_cast<std::uint16_t>(ts);
     } else if (rest != 0) {
-      return malformed("trailing characters after the data");
+      return malformed_line(SlcanReason::trailing);
     }
     m.kind = SlcanKind::frame;
     m.frame = f;
@@ -87,7 +121,7 @@ SlcanMessage decode_slcan_line(std::string_view line) {
   if (c == 'F') {
     std::uint32_t flags = 0;
     if (line.size() != 3 || !parse_hex(line.data() + 1, 2, flags)) {
-      return malformed("status reply is not F and two hex digits");
+      return malformed_line(SlcanReason::bad_status);
     }
     m.kind = SlcanKind::status;
     m.status = static_cast<std::uint8_t>(flags);
@@ -97,7 +131,7 @@ SlcanMessage decode_slcan_line(std::string_view line) {
     m.kind = SlcanKind::other;
     return m;
   }
-  return malformed("unknown reply");
+  return malformed_line(SlcanReason::unknown_reply);
 }
 
 std::size_t encode_slcan_frame(const CanFrame& frame, char* out) {
@@ -224,7 +258,9 @@ class SlcanBus final : public Bus {
       const MonoTime now = MonoClock::now();
       splitter_.feed(buf, static_cast<std::size_t>(r), [&](std::string_view line, bool too_long) {
         if (too_long) {
-          out.push_event(BusEventKind::malformed_input, 1, now);
+          out.push_event(BusEventKind::malformed_input,
+                         malformed::slcan_base + static_cast<std::uint32_t>(SlcanReason::too_long),
+                         now);
           return;
         }
         const SlcanMessage m = decode_slcan_line(line);
@@ -251,7 +287,8 @@ class SlcanBus final : public Bus {
             }
             break;
           case SlcanKind::malformed:
-            out.push_event(BusEventKind::malformed_input, 0, now);
+            out.push_event(BusEventKind::malformed_input,
+                           malformed::slcan_base + static_cast<std::uint32_t>(m.reason_code), now);
             break;
           case SlcanKind::ack:
           case SlcanKind::other:
@@ -342,7 +379,7 @@ std::unique_ptr<Bus> make_slcan_on_fd(int fd, const SlcanOptions& options) {
   return make_bus(fd, options);
 }
 
-std::unique_ptr<Bus> open_slcan(const SlcanOptions& options) {
+int open_raw_tty(const SlcanOptions& options) {
   const speed_t speed = baud_constant(options.tty_baud);
   if (speed == 0) {
     throw Error("slcan:" + options.tty + ": unsupported tty baud rate " +
@@ -370,7 +407,11 @@ std::unique_ptr<Bus> open_slcan(const SlcanOptions& options) {
     throw Error("slcan:" + options.tty + ": cannot set raw mode: " + std::strerror(e));
   }
   ::tcflush(fd, TCIOFLUSH);
-  return make_bus(fd, options);
+  return fd;
+}
+
+std::unique_ptr<Bus> open_slcan(const SlcanOptions& options) {
+  return make_bus(open_raw_tty(options), options);
 }
 
 }  // namespace nav::can

@@ -1,5 +1,7 @@
 #include "nav/can/wheel_drives.hpp"
 
+#include "nav/can/bus_health.hpp"
+
 namespace nav::can {
 
 const char* to_string(AxisStatus status) {
@@ -38,46 +40,17 @@ SendStatus BusWheelDrives::send(const CanFrame& frame) noexcept {
 }
 
 void BusWheelDrives::poll(Duration timeout) noexcept {
-  // Drain everything pending: a full batch means more may be queued.
+  // Drain everything pending: a full batch (or one the backend cut short to keep room for
+  // events) means more may be queued. Bounded, so a flood cannot hold the cycle: 64 rounds are
+  // 4096 frames, some 25 times what a 1 Mbit/s bus carries in a 20 ms cycle.
   Duration wait = timeout;
+  int rounds = 0;
   do {
     bus_.poll(wait, batch_);
     wait = Duration::zero();
-    BusHealth& h = feedback_.bus;
-    for (std::size_t i = 0; i < batch_.event_count; ++i) {
-      const BusEvent& e = batch_.events[i];
-      h.last_event_time = e.time;
-      switch (e.kind) {
-        case BusEventKind::error_frame:
-          ++h.error_frames;
-          break;
-        case BusEventKind::bus_off:
-          h.bus_off = true;
-          break;
-        case BusEventKind::restarted:
-          h.bus_off = false;
-          break;
-        case BusEventKind::error_passive:
-          ++h.error_passive_events;
-          break;
-        case BusEventKind::rx_overflow:
-          ++h.rx_overflows;
-          break;
-        case BusEventKind::malformed_input:
-          ++h.malformed_inputs;
-          break;
-        case BusEventKind::device_lost:
-          h.device_lost = true;
-          break;
-        case BusEventKind::error_warning:
-        case BusEventKind::adapter_status:
-        case BusEventKind::adapter_error:
-        case BusEventKind::end_of_log:
-          break;
-      }
-    }
+    fold_bus_events(feedback_.bus, batch_);
     for (std::size_t i = 0; i < batch_.frame_count; ++i) handle_frame(batch_.frames[i]);
-  } while (batch_.full());
+  } while ((batch_.full() || batch_.more) && ++rounds < 64);
 }
 
 }  // namespace nav::can

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "default_drives.hpp"
+#include "nav/can/bus_health.hpp"
 #include "nav/can/bus_spec.hpp"
 #include "nav/can/candump_log.hpp"
 #include "nav/can/drive_config.hpp"
@@ -158,6 +159,10 @@ int run(const Options& o, std::ostream& out, std::ostream& err,
                   bus->name().c_str(), real_clock->overruns(),
                   1e3 * real_clock->worst_lateness_s());
     text += line;
+  }
+  if (can_drives) {
+    // What the bus reported besides frames: bad input, error frames, lost datagrams.
+    text += can::describe_bus_health(bus->name(), can_drives->feedback().bus) + "\n";
   }
   if (replay != nullptr) {
     // A deterministic controller fed the recorded frames must send the recorded commands.

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "default_drives.hpp"
+#include "nav/can/bus_health.hpp"
 #include "nav/can/bus_spec.hpp"
 #include "nav/can/cia402_sim.hpp"
 #include "nav/can/drive_config.hpp"
@@ -26,6 +27,7 @@
 #include "nav/can/odrive.hpp"
 #include "nav/can/odrive_sim.hpp"
 #include "nav/can/slcan.hpp"
+#include "nav/can/slcan_adapter.hpp"
 #include "nav/core/error.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/map/load.hpp"
@@ -209,7 +211,7 @@ struct Pty {
   }
 };
 
-std::unique_ptr<can::Bus> open_pty(Pty& pty, const std::string& link) {
+std::unique_ptr<can::SlcanAdapterBus> open_pty(Pty& pty, const std::string& link) {
   const auto fail = [](const std::string& what) {
     throw Error("slcan:pty: " + what + ": " + std::strerror(errno));
   };
@@ -230,10 +232,7 @@ std::unique_ptr<can::Bus> open_pty(Pty& pty, const std::string& link) {
     ::cfmakeraw(&t);
     ::tcsetattr(pty.slave_hold, TCSANOW, &t);
   }
-  can::SlcanOptions so;
-  so.configure_adapter = false;  // we are the adapter
-  so.name = "slcan0";
-  std::unique_ptr<can::Bus> bus = can::make_slcan_on_fd(pty.master, so);
+  auto bus = std::make_unique<can::SlcanAdapterBus>(pty.master, "slcan0");  // we are the adapter
   if (!link.empty()) {
     // Atomically: a temporary symlink renamed over the link, so a waiting peer never sees a
     // half-made one.
@@ -249,6 +248,32 @@ std::unique_ptr<can::Bus> open_pty(Pty& pty, const std::string& link) {
 }
 
 const char* kWheelName[2] = {"left", "right"};
+
+// The first malformed input, error frame and sequence gap are printed when they happen (the
+// counts at the end); the first reason is what tells a wrong peer from a noisy link.
+template <typename Say>
+void report_bus_health_news(const can::BusHealth& before, const can::BusHealth& now,
+                            const std::string& bus_name, double t_s, Say&& say) {
+  char line[256];
+  if (before.malformed_inputs == 0 && now.malformed_inputs > 0) {
+    std::snprintf(line, sizeof line,
+                  "t %.3f s: %s: malformed input dropped: %s (further ones counted)", t_s,
+                  bus_name.c_str(), can::malformed_reason(now.first_malformed_detail));
+    say(line);
+  }
+  if (before.error_frames == 0 && now.error_frames > 0) {
+    std::snprintf(line, sizeof line, "t %.3f s: %s: error frame (further ones counted)", t_s,
+                  bus_name.c_str());
+    say(line);
+  }
+  if (before.sequence_gaps == 0 && now.sequence_gaps > 0) {
+    std::snprintf(line, sizeof line,
+                  "t %.3f s: %s: cannelloni sequence gap, %llu datagrams missing (further ones "
+                  "counted)",
+                  t_s, bus_name.c_str(), static_cast<unsigned long long>(now.datagrams_missing));
+    say(line);
+  }
+}
 
 int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* interrupt) {
   const map::Map m = std::filesystem::is_directory(o.map) ? map::read_bundle(o.map).map
@@ -274,14 +299,17 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
   const can::BusSpec spec = can::parse_bus_spec(o.bus);
   Pty pty;
   std::unique_ptr<can::Bus> link;
+  const can::SlcanAdapterBus* adapter = nullptr;
   if (spec.kind == can::BusKind::udp) {
     link = can::open_udp(spec.udp);
   } else if (spec.kind == can::BusKind::slcan && spec.slcan.tty == "pty") {
-    link = open_pty(pty, o.pty_link);
+    auto a = open_pty(pty, o.pty_link);
+    adapter = a.get();
+    link = std::move(a);
   } else if (spec.kind == can::BusKind::slcan) {
-    can::SlcanOptions so = spec.slcan;
-    so.configure_adapter = false;
-    link = can::open_slcan(so);
+    auto a = can::open_slcan_adapter(spec.slcan);
+    adapter = a.get();
+    link = std::move(a);
   } else {
     throw Error("nav-sim --bus '" + o.bus +
                 "': expected udp:HOST:PORT[:LOCALPORT], slcan:TTY or slcan:pty");
@@ -359,11 +387,22 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
   std::array<const char*, 2> shown{drives->state(0), drives->state(1)};
   std::array<double, 2> commanded{0.0, 0.0};
   can::RxBatch batch;
+  can::BusHealth health;
+  bool adapter_open = false;
   const can::Duration step = can::from_seconds(o.step_s);
   for (;;) {
     if (interrupt != nullptr && *interrupt != 0) break;
     bus.poll(step, batch);
     const MonoTime now = MonoClock::now();
+    const can::BusHealth before = health;
+    can::fold_bus_events(health, batch);
+    report_bus_health_news(before, health, link->name(), can::seconds(now - t0), say);
+    if (adapter != nullptr && adapter->state().is_open() != adapter_open) {
+      adapter_open = adapter->state().is_open();
+      std::snprintf(line, sizeof line, "t %.3f s: SLCAN channel %s by the host",
+                    can::seconds(now - t0), adapter_open ? "opened" : "closed");
+      say(line);
+    }
     if (o.duration_s > 0 && can::seconds(now - t0) >= o.duration_s) break;
     model.advance(can::seconds(now - last));
     last = now;
@@ -425,6 +464,18 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
                 model.time_s(), p.x_mm, p.y_mm, p.theta_rad * 180.0 / std::numbers::pi,
                 static_cast<unsigned long long>(lossy ? lossy->dropped() : 0));
   say(line);
+  say(can::describe_bus_health(link->name(), health).c_str());
+  if (adapter != nullptr) {
+    const can::SlcanAdapterCounts& c = adapter->counts();
+    std::snprintf(line, sizeof line,
+                  "%s: SLCAN adapter: %llu host commands, %llu refused (BELL), %llu frames "
+                  "transmitted, %llu not forwarded while the channel was closed",
+                  link->name().c_str(), static_cast<unsigned long long>(c.commands),
+                  static_cast<unsigned long long>(c.refused),
+                  static_cast<unsigned long long>(c.transmitted),
+                  static_cast<unsigned long long>(c.dropped_closed));
+    say(line);
+  }
   return 0;
 }
 

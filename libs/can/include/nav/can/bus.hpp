@@ -35,8 +35,20 @@ enum class BusEventKind : int {
   adapter_error = 8,    ///< the adapter rejected a command (SLCAN BELL)
   end_of_log = 9,       ///< log replay reached the end of the file
   device_lost = 10,     ///< the device or socket failed or hung up (adapter unplugged)
+  sequence_gap = 11,    ///< cannelloni sequence numbers skipped (detail: datagrams missing)
 };
 const char* to_string(BusEventKind kind);
+
+/// `malformed_input` detail codes, one numbering for every backend (malformed_reason() gives
+/// the text): 1..11 cannelloni (CannelloniStatus), 100 a datagram from another host, 200..
+/// SLCAN line errors.
+namespace malformed {
+constexpr std::uint32_t udp_foreign_sender = 100;
+constexpr std::uint32_t slcan_base = 200;  ///< + the SLCAN reason index (slcan.cpp)
+}  // namespace malformed
+
+/// The text of a `malformed_input` detail code (a static string).
+const char* malformed_reason(std::uint32_t detail);
 
 struct BusEvent {
   BusEventKind kind = BusEventKind::error_frame;
@@ -53,10 +65,14 @@ struct RxBatch {
   std::size_t frame_count = 0;
   std::array<BusEvent, kMaxEvents> events{};
   std::size_t event_count = 0;
+  /// The backend stopped early to keep room for events (a burst of bad input): poll again
+  /// at once, or good frames queued behind the burst wait a cycle (and go stale).
+  bool more = false;
 
   void clear() {
     frame_count = 0;
     event_count = 0;
+    more = false;
   }
   bool push_frame(const CanFrame& f) {
     if (frame_count == kMaxFrames) return false;

@@ -17,7 +17,16 @@ struct LogRecord {
   std::int64_t wall_us = 0;  ///< microseconds since the Unix epoch
   std::string interface;
   CanFrame frame{};
+  /// An error frame (`candump -e -L`, python-can's writer: `CAN_ERR_FLAG` 0x20000000 in an
+  /// 8-digit id, e.g. `20000080#0000000000000000`): `frame.id` holds the error class bits
+  /// (`can_id` without the flag; `frame.extended` set, the class is 29 bits wide),
+  /// `frame.data` the controller details. Not a frame on the bus:
+  /// a replay delivers it as an `error_frame` event.
+  bool error_frame = false;
 };
+
+/// Linux `CAN_ERR_FLAG`, as candump writes it in the id of an error frame.
+constexpr std::uint32_t kCanErrFlag = 0x20000000U;
 
 /// Parses one line (trailing newline allowed); returns false and sets `reason` (a static
 /// string) when it is not a candump -L line of a classic frame.
@@ -38,11 +47,17 @@ class LogWriter {
   LogWriter& operator=(const LogWriter&) = delete;
 
   void write(const CanFrame& frame, const std::string& interface) noexcept;
+  /// An error frame as candump -e -L writes it: `2000CCCC#` + 8 data bytes (zero: a bus event
+  /// carries only the error class).
+  void write_error_frame(std::uint32_t error_class, MonoTime time,
+                         const std::string& interface) noexcept;
   void flush() noexcept;
 
   /// The `(SECONDS.MICROS) IFACE FRAME\n` line for a wall-clock stamp, into `out` (>= 96 bytes).
+  /// With `error_frame`, `frame.id` is the error class and the id is written with
+  /// `CAN_ERR_FLAG` in 8 digits.
   static std::size_t format_line(std::int64_t wall_us, const std::string& interface,
-                                 const CanFrame& frame, char* out);
+                                 const CanFrame& frame, char* out, bool error_frame = false);
 
  private:
   std::FILE* file_ = nullptr;
@@ -50,7 +65,8 @@ class LogWriter {
   std::int64_t wall_origin_us_ = 0;
 };
 
-/// Wraps a bus and logs every frame sent successfully and every frame received.
+/// Wraps a bus and logs every frame sent successfully, every frame received and every
+/// `error_frame` event (as an error frame line).
 class RecordingBus final : public Bus {
  public:
   RecordingBus(std::unique_ptr<Bus> inner, const std::string& log_path);
@@ -120,7 +136,11 @@ class LogReplayBus final : public Bus {
 
  private:
   MonoTime due(std::size_t k) const;
-  bool is_host(std::size_t k) const noexcept { return is_host_(host_context_, records_[k].frame); }
+  bool is_host(std::size_t k) const noexcept {
+    return !records_[k].error_frame && is_host_(host_context_, records_[k].frame);
+  }
+  /// Delivers record k (a frame, or an error frame as an event) stamped `time`.
+  void deliver(std::size_t k, MonoTime time, RxBatch& out) const noexcept;
   std::size_t next_host(std::size_t from) const noexcept;
 
   std::vector<LogRecord> records_;

@@ -34,7 +34,9 @@ enum class CannelloniStatus : int {
   trailing_bytes = 8,    ///< bytes left after `count` frames
   too_many_frames = 9,   ///< more frames than the output span holds
   error_frame = 10,      ///< (per frame) an error frame: reported as a bus event, not a frame
+  too_large = 11,        ///< a datagram larger than the 2048-byte receive buffer (not decoded)
 };
+constexpr std::size_t kCannelloniMaxDatagram = 2048;
 const char* to_string(CannelloniStatus status);
 
 /// Linux can_id word (id plus EFF/RTR flags) of a frame, as cannelloni puts it on the wire.
@@ -67,7 +69,9 @@ struct UdpOptions {
 
 /// A UDP socket bound to local_port that sends one frame per datagram to the remote (no
 /// batching delay: a control cycle's setpoints leave at once) and accepts datagrams only from
-/// the remote host, like cannelloni. Throws nav::Error on set-up failure.
+/// the remote host, like cannelloni. Sequence numbers that skip (after the first datagram) are
+/// reported as `sequence_gap` events (detail: datagrams missing; a repeated or older number is
+/// not a gap). Throws nav::Error on set-up failure.
 std::unique_ptr<Bus> open_udp(const UdpOptions& options);
 
 }  // namespace nav::can

@@ -49,6 +49,13 @@ struct Cia402Config {
   double heartbeat_period_s = 0.1;        ///< producer heartbeat time (0x1017)
   double sdo_timeout_s = 0.05;
   int sdo_retries = 3;
+  /// The host's own node id: its heartbeat (0x700 + host_node, sent every control cycle) is
+  /// what the drives' heartbeat consumers (0x1016) watch.
+  int host_node = 127;
+  double heartbeat_consumer_s = 0.1;  ///< 0x1016 consumer time; 0: not configured, no heartbeat
+  /// 0x6007 abort connection option code: what a drive does when it loses the host (RPDO
+  /// timeout, heartbeat consumer): 0 none, 1 fault, 2 disable voltage, 3 quick stop.
+  int on_host_loss = 3;
 };
 
 enum class SignalType : int { unsigned_int = 0, signed_int = 1, float32 = 2 };

@@ -34,6 +34,25 @@ struct SlcanStatus {
   static constexpr std::uint8_t bus_error = 0x80;
 };
 
+/// Why a line was not understood; `malformed::slcan_base + reason` is the `malformed_input`
+/// detail.
+enum class SlcanReason : std::uint8_t {
+  too_long = 0,
+  short_frame = 1,
+  id_not_hex = 2,
+  id_range = 3,
+  bad_length = 4,
+  short_data = 5,
+  data_not_hex = 6,
+  timestamp_not_hex = 7,
+  trailing = 8,
+  bad_status = 9,
+  unknown_reply = 10,
+  unknown_command = 11,  ///< adapter side: a host command it does not know
+  bad_argument = 12,     ///< adapter side: S/s/Z with a malformed argument
+};
+const char* slcan_reason_text(SlcanReason reason);
+
 struct SlcanMessage {
   SlcanKind kind = SlcanKind::malformed;
   CanFrame frame{};            ///< kind == frame
@@ -41,6 +60,7 @@ struct SlcanMessage {
   bool has_timestamp = false;  ///< the adapter appended a 16-bit millisecond stamp
   std::uint16_t timestamp_ms = 0;
   const char* reason = "";  ///< kind == malformed: a static string
+  SlcanReason reason_code = SlcanReason::unknown_reply;
 };
 
 /// Decodes one line. Tolerant of dialects: lowercase hex, an optional 4-digit timestamp,
@@ -107,6 +127,10 @@ struct SlcanOptions {
 /// Opens the tty (raw mode, non-blocking) and sends `C`, `Sn`, `O`. Throws nav::Error when the
 /// tty cannot be opened or configured.
 std::unique_ptr<Bus> open_slcan(const SlcanOptions& options);
+
+/// Opens the tty in raw mode, non-blocking, at `tty_baud`; returns the descriptor. Throws
+/// nav::Error like open_slcan. (Shared with the adapter end, slcan_adapter.hpp.)
+int open_raw_tty(const SlcanOptions& options);
 
 /// Runs SLCAN over an already-open descriptor (takes ownership); for ptys and tests.
 std::unique_ptr<Bus> make_slcan_on_fd(int fd, const SlcanOptions& options);

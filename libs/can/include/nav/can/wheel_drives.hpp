@@ -36,13 +36,21 @@ struct WheelFeedback {
   std::uint32_t fault_code = 0;  ///< protocol-specific (ODrive axis_error, CiA 402 EMCY code)
 };
 
+/// What a bus reported besides the frames, counted (fold_bus_events in bus_health.hpp;
+/// describe_bus_health prints it).
 struct BusHealth {
   bool bus_off = false;      ///< set by a bus-off event or send, cleared by a restart event
   bool device_lost = false;  ///< adapter unplugged / socket failed: permanent
+  std::uint64_t frames_received = 0;
   std::uint32_t error_frames = 0;
   std::uint32_t malformed_inputs = 0;
+  std::uint32_t first_malformed_detail = 0;  ///< malformed_reason() of the first one
   std::uint32_t rx_overflows = 0;
   std::uint32_t error_passive_events = 0;
+  std::uint32_t bus_off_events = 0;
+  std::uint32_t sequence_gaps = 0;      ///< cannelloni: times the sequence skipped
+  std::uint64_t datagrams_missing = 0;  ///< cannelloni: sequence numbers skipped in all
+  std::uint32_t adapter_errors = 0;     ///< SLCAN BELL replies
   MonoTime last_event_time{};
 };
 
