@@ -459,3 +459,27 @@ right: {node: 1, sign: 1}
   EXPECT_EQ(drives.feedback().bus.malformed_inputs, 80U);
   EXPECT_TRUE(drives.feedback()[Wheel::right].has_odometry) << "in the same poll";
 }
+
+// More error frames in a row than a batch has room for events: all counted in one poll, the
+// frame after them not held back.
+TEST(CandumpErrorFrames, ARunOfErrorFramesIsCountedWhole) {
+  const fs::path log = temp_dir() / "many-errors.log";
+  {
+    std::ofstream out(log);
+    for (int i = 0; i < 40; ++i) out << "(1700000000.000000) can0 20000080#0000000000000000\n";
+    out << "(1700000000.000100) can0 029#0000803F0000003F\n";  // node 1 encoder estimates
+  }
+  LogReplayBus replay({log.string(), false, ""});
+  const DriveConfig c = load_drive_config_string(R"(format: tablenav-drives/1
+protocol: odrive
+wheel: {diameter_mm: 72}
+left: {node: 0, sign: -1}
+right: {node: 1, sign: 1}
+)",
+                                                 "odrive.yaml");
+  odrive::OdriveDrives drives(replay, c);
+  drives.poll(Duration::zero());
+  EXPECT_EQ(drives.feedback().bus.error_frames, 40U);
+  EXPECT_EQ(drives.feedback().bus.frames_received, 1U);
+  EXPECT_TRUE(drives.feedback()[Wheel::right].has_odometry);
+}

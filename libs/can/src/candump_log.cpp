@@ -248,7 +248,11 @@ void LogReplayBus::poll(Duration timeout, RxBatch& out) noexcept {
     // The frames received before this cycle's first recorded send (the consumed sends of
     // earlier cycles in between are skipped).
     if (!in_cycle_) begin_cycle();
-    while (next_ < rx_limit_ && !out.full() && out.event_count < RxBatch::kMaxEvents - 1) {
+    while (next_ < rx_limit_ && !out.full()) {
+      if (out.event_count + 1 >= RxBatch::kMaxEvents) {
+        out.more = true;  // a run of error frames: the rest at the next poll
+        break;
+      }
       if (!is_host(next_)) deliver(next_, due(next_), out);
       ++next_;
     }
@@ -270,8 +274,11 @@ void LogReplayBus::poll(Duration timeout, RxBatch& out) noexcept {
     std::this_thread::sleep_until(until);
   }
   const MonoTime t = MonoClock::now();
-  while (next_ < records_.size() && !out.full() && out.event_count < RxBatch::kMaxEvents - 1 &&
-         (!paced_ || due(next_) <= t)) {
+  while (next_ < records_.size() && !out.full() && (!paced_ || due(next_) <= t)) {
+    if (out.event_count + 1 >= RxBatch::kMaxEvents) {
+      out.more = true;
+      break;
+    }
     deliver(next_, paced_ ? due(next_) : t, out);
     ++next_;
   }

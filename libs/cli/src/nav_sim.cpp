@@ -491,13 +491,15 @@ int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       "  odrive: ODrive CAN Simple axes: heartbeat and encoder estimates at their rates, "
       "Set_Axis_State / Set_Controller_Mode / Set_Input_Vel / Clear_Errors; the watchdog sets "
       "WATCHDOG_TIMER_EXPIRED and IDLE.\n"
-      "  cia402: CANopen profile velocity: boot-up, NMT, SDO server (expedited download and "
-      "upload, abort codes), controlword/statusword state machine, 0x60FF in RPDO1, statusword "
+      "  cia402: CANopen profile velocity: boot-up, NMT, SDO server (expedited and segmented "
+      "download and upload, abort codes), heartbeat consumer (0x1016), controlword/statusword "
+      "state machine, 0x60FF in RPDO1, statusword "
       "and 0x6064/0x606C in TPDO1/TPDO2 on their event timers, heartbeat producer; the "
       "watchdog sends EMCY 0x8250 and leaves operation enabled (--cia402-watchdog-reaction).\n"
       "  mapped: the YAML signals: setpoints decoded, velocity/position/fault/heartbeat frames "
       "encoded and sent at their period_s; the watchdog zeroes the wheel until the next "
       "setpoint.\n"
+      "On slcan: it is the USB adapter, answering the host's commands as a Lawicel CANUSB.\n"
       "Runs until SIGINT/SIGTERM or --duration-s. Exit codes: 0 stopped, 2 bad input.",
       "nav-sim"};
   Options o;

@@ -1,7 +1,8 @@
 #pragma once
-// CANopen CiA 402 drives in profile velocity mode: NMT, expedited SDO writes that set up the
-// PDOs, the controlword/statusword power state machine, 0x60FF target velocity out, 0x6064
-// position and 0x606C velocity actual back, heartbeat consumer, EMCY faults.
+// CANopen CiA 402 drives in profile velocity mode: NMT, SDO reads of the identity (segmented
+// where long), expedited SDO writes that set up the heartbeat consumer, 0x6007 and the PDOs, the
+// controlword/statusword power state machine, 0x60FF target velocity out, 0x6064 position and
+// 0x606C velocity actual back, heartbeat consumer, EMCY faults.
 //
 // PDO layout configured at enable (node n):
 //   RPDO1 0x200+n: controlword 0x6040 (u16), target velocity 0x60FF (i32)
