@@ -469,11 +469,13 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
     const can::SlcanAdapterCounts& c = adapter->counts();
     std::snprintf(line, sizeof line,
                   "%s: SLCAN adapter: %llu host commands, %llu refused (BELL), %llu frames "
-                  "transmitted, %llu not forwarded while the channel was closed",
+                  "transmitted, %llu not forwarded while the channel was closed, %llu while the "
+                  "host did not read",
                   link->name().c_str(), static_cast<unsigned long long>(c.commands),
                   static_cast<unsigned long long>(c.refused),
                   static_cast<unsigned long long>(c.transmitted),
-                  static_cast<unsigned long long>(c.dropped_closed));
+                  static_cast<unsigned long long>(c.dropped_closed),
+                  static_cast<unsigned long long>(c.dropped_overflow));
     say(line);
   }
   return 0;
