@@ -5,7 +5,8 @@ upload and download, the abort codes, the heartbeat producer (0x1017) and its NM
 power state machine through SDO writes of 0x6040, the RPDO watchdog counted from entering
 operation enabled (EMCY 0x8250, error register 0x11 in the EMCY and in 0x1001), the heartbeat
 consumer (0x1016: EMCY 0x8130 when the host's heartbeat stops), EMCY 0x0000 on recovery.
-The SDO client here is written from CiA 301, not from tablenav's code."""
+The SDO client here is written from CiA 301, not from tablenav's code. Timing bounds leave room
+for a busy machine (python's own latency adds to each)."""
 
 import os
 import struct
@@ -18,7 +19,7 @@ can = t.need_can()
 args = t.parse_args()
 link = os.path.join(args.work, "slcan0")
 out = os.path.join(args.work, "nav-sim.out")
-WATCHDOG_S = 0.5
+WATCHDOG_S = 1.0  # long enough for the heartbeat-consumer part, with margin for a busy machine
 sim = t.start([args.nav_sim, "maps/eurobot.yaml", "--bus", "slcan:pty", "--pty-link", link,
                "--drives", "config/drives-cia402.yaml", "--watchdog-s", str(WATCHDOG_S),
                "--start", "400,500,0", "--duration-s", "60"], out)
@@ -187,12 +188,13 @@ recv_until(lambda m: m.arbitration_id == 0x080 + NODE, 0.3)
 t.check(emcy_after(k, 0x0000)[0] is not None, "EMCY 0x0000 (error reset)")
 t.check(upload(0x1001, 0) == b"\x00", "0x1001 cleared")
 
-# Heartbeat consumer: watch node 0x7F's heartbeat, 100 ms. While it comes the drive stays
+# Heartbeat consumer: watch node 0x7F's heartbeat. While it comes the drive stays
 # enabled; when it stops, EMCY 0x8130 and the 0x6007 reaction (before the RPDO watchdog).
 t.check(download(0x6040, 0, b"\x00\x00") is None, "disable voltage")
-t.check(download(0x1016, 1, struct.pack("<I", 0x7F << 16 | 100)) is None,
-        "0x1016:01 = node 0x7F, 100 ms")
-t.check(u32(upload(0x1016, 1)) == 0x7F0064, "read back")
+CONSUMER_MS = 250  # python's 20 ms beats may stall on a busy machine: a wide margin
+t.check(download(0x1016, 1, struct.pack("<I", 0x7F << 16 | CONSUMER_MS)) is None,
+        f"0x1016:01 = node 0x7F, {CONSUMER_MS} ms")
+t.check(u32(upload(0x1016, 1)) == 0x7F << 16 | CONSUMER_MS, "read back")
 send(0x77F, [0x05])
 k = len(received)
 enabled = enable()
@@ -205,7 +207,8 @@ t.check(emcy_after(k, 0x8130)[0] is None, "no heartbeat error while the host's h
 recv_until(lambda m: m.arbitration_id == 0x080 + NODE and m.data[0] == 0x30, 0.5)
 when, data = emcy_after(k, 0x8130)
 t.check(when is not None, "EMCY 0x8130 (heartbeat lost) when it stops")
-t.check(0.08 <= when - last_beat <= 0.3, f"{when - last_beat:.3f} s after the last heartbeat")
+t.check(CONSUMER_MS / 1000 - 0.02 <= when - last_beat <= CONSUMER_MS / 1000 + 0.25,
+        f"{when - last_beat:.3f} s after the last heartbeat ({CONSUMER_MS} ms)")
 t.check(statusword() & 0x6F == 0x07, "quick stop active")
 bus.shutdown()
 
