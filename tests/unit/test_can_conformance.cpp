@@ -172,6 +172,12 @@ TEST(BusHealthReport, CountsMalformedErrorFramesAndGapsWithTheFirstReason) {
             "error frames, 1 sequence gaps (3 datagrams missing)");
   EXPECT_EQ(describe_bus_health("slcan0", BusHealth{}),
             "slcan0: bus health: 0 frames received, 0 malformed, 0 error frames, 0 sequence gaps");
+  // nav-sim's lines at the time: the first of each kind only.
+  const auto news = bus_health_news(BusHealth{}, h, "udp0");
+  ASSERT_EQ(news.size(), 3U);
+  EXPECT_EQ(news[0], "udp0: malformed input dropped: op code is not DATA (further ones counted)");
+  EXPECT_EQ(news[2], "udp0: cannelloni sequence gap, 3 datagrams missing (further ones counted)");
+  EXPECT_TRUE(bus_health_news(h, h, "udp0").empty());
   EXPECT_STREQ(malformed_reason(malformed::slcan_base +
                                 static_cast<std::uint32_t>(SlcanReason::unknown_reply)),
                "SLCAN reply not understood");

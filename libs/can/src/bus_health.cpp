@@ -94,4 +94,22 @@ std::string describe_bus_health(const std::string& bus_name, const BusHealth& h)
   return s;
 }
 
+std::vector<std::string> bus_health_news(const BusHealth& before, const BusHealth& now,
+                                         const std::string& bus_name) {
+  std::vector<std::string> news;
+  if (before.malformed_inputs == 0 && now.malformed_inputs > 0) {
+    news.push_back(bus_name + ": malformed input dropped: " +
+                   malformed_reason(now.first_malformed_detail) + " (further ones counted)");
+  }
+  if (before.error_frames == 0 && now.error_frames > 0) {
+    news.push_back(bus_name + ": error frame (further ones counted)");
+  }
+  if (before.sequence_gaps == 0 && now.sequence_gaps > 0) {
+    news.push_back(bus_name + ": cannelloni sequence gap, " +
+                   std::to_string(now.datagrams_missing) +
+                   " datagrams missing (further ones counted)");
+  }
+  return news;
+}
+
 }  // namespace nav::can

@@ -249,32 +249,6 @@ std::unique_ptr<can::SlcanAdapterBus> open_pty(Pty& pty, const std::string& link
 
 const char* kWheelName[2] = {"left", "right"};
 
-// The first malformed input, error frame and sequence gap are printed when they happen (the
-// counts at the end); the first reason is what tells a wrong peer from a noisy link.
-template <typename Say>
-void report_bus_health_news(const can::BusHealth& before, const can::BusHealth& now,
-                            const std::string& bus_name, double t_s, Say&& say) {
-  char line[256];
-  if (before.malformed_inputs == 0 && now.malformed_inputs > 0) {
-    std::snprintf(line, sizeof line,
-                  "t %.3f s: %s: malformed input dropped: %s (further ones counted)", t_s,
-                  bus_name.c_str(), can::malformed_reason(now.first_malformed_detail));
-    say(line);
-  }
-  if (before.error_frames == 0 && now.error_frames > 0) {
-    std::snprintf(line, sizeof line, "t %.3f s: %s: error frame (further ones counted)", t_s,
-                  bus_name.c_str());
-    say(line);
-  }
-  if (before.sequence_gaps == 0 && now.sequence_gaps > 0) {
-    std::snprintf(line, sizeof line,
-                  "t %.3f s: %s: cannelloni sequence gap, %llu datagrams missing (further ones "
-                  "counted)",
-                  t_s, bus_name.c_str(), static_cast<unsigned long long>(now.datagrams_missing));
-    say(line);
-  }
-}
-
 int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* interrupt) {
   const map::Map m = std::filesystem::is_directory(o.map) ? map::read_bundle(o.map).map
                                                           : map::load_map_file(o.map);
@@ -396,7 +370,10 @@ int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* i
     const MonoTime now = MonoClock::now();
     const can::BusHealth before = health;
     can::fold_bus_events(health, batch);
-    report_bus_health_news(before, health, link->name(), can::seconds(now - t0), say);
+    for (const std::string& news : can::bus_health_news(before, health, link->name())) {
+      std::snprintf(line, sizeof line, "t %.3f s: %s", can::seconds(now - t0), news.c_str());
+      say(line);
+    }
     if (adapter != nullptr && adapter->state().is_open() != adapter_open) {
       adapter_open = adapter->state().is_open();
       std::snprintf(line, sizeof line, "t %.3f s: SLCAN channel %s by the host",

@@ -5,6 +5,7 @@
 // summary text (allocates: for the end of a run).
 
 #include <string>
+#include <vector>
 
 #include "nav/can/bus.hpp"
 #include "nav/can/wheel_drives.hpp"
@@ -18,5 +19,11 @@ void fold_bus_events(BusHealth& health, const RxBatch& batch) noexcept;
 /// frames, 2 sequence gaps (5 datagrams missing)` — overflows, error-passive, bus-off, adapter
 /// errors and a lost device only when they happened.
 std::string describe_bus_health(const std::string& bus_name, const BusHealth& health);
+
+/// What is new between two snapshots worth a line at once: the first malformed input (with its
+/// reason), the first error frame, the first sequence gap (later ones are only counted). Empty
+/// (no allocation) when there is nothing new.
+std::vector<std::string> bus_health_news(const BusHealth& before, const BusHealth& now,
+                                         const std::string& bus_name);
 
 }  // namespace nav::can
