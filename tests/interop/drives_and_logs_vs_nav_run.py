@@ -46,8 +46,17 @@ commands = {"set_axis_state": 0, "set_input_vel": 0, "set_controller_mode": 0}
 
 run_log = os.path.join(args.work, "run.log")
 out = os.path.join(args.work, "nav-run.out")
+# The default drive configuration, but stale after 10 periods instead of 3: python's loop may
+# stall for tens of ms on a busy machine, and a stale stop is not what this test is about.
+drives = os.path.join(args.work, "drives.yaml")
+with open("config/drives-odrive.yaml") as f:
+    text = f.read()
+if "stale_periods: 3" not in text:
+    t.fail("config/drives-odrive.yaml has no 'stale_periods: 3'")
+with open(drives, "w") as f:
+    f.write(text.replace("stale_periods: 3", "stale_periods: 10"))
 nav_run = t.start([args.nav_run, bundle, "--start", "400,500,0", "--goal", "target", "--bus",
-                   "slcan:" + slave_path, "--can-log", run_log], out)
+                   "slcan:" + slave_path, "--drives", drives, "--can-log", run_log], out)
 
 
 def send(node, cmd, data):
@@ -152,8 +161,8 @@ t.check(written.count("20000080#") == added["error"] and added["error"] > 3,
         f"python-can wrote {added['error']} error frames as 20000080#")
 replay_log = os.path.join(args.work, "replay.log")
 r = subprocess.run([args.nav_run, bundle, "--start", "400,500,0", "--goal", "target", "--bus",
-                    "log:" + replay_in, "--can-log", replay_log], capture_output=True, text=True,
-                   timeout=120)
+                    "log:" + replay_in, "--drives", drives, "--can-log", replay_log],
+                   capture_output=True, text=True, timeout=120)
 print(r.stdout + r.stderr)
 t.check(r.returncode == 0, f"nav-run replays python-can's log (exit {r.returncode})")
 m = re.search(r"replay: (\d+) of (\d+) recorded cycles sent as recorded \((\d+) of (\d+) frames "
