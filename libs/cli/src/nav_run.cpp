@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "default_drives.hpp"
+#include "nav/can/bus_health.hpp"
 #include "nav/can/bus_spec.hpp"
 #include "nav/can/candump_log.hpp"
 #include "nav/can/drive_config.hpp"
@@ -149,6 +150,10 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
                   bus->name().c_str(), robot.real_clock->overruns(),
                   1e3 * robot.real_clock->worst_lateness_s());
     text += line;
+  }
+  if (robot.drives) {
+    // What the bus reported besides frames: bad input, error frames, lost datagrams.
+    text += can::describe_bus_health(bus->name(), robot.drives->feedback().bus) + "\n";
   }
   if (replay != nullptr) {
     // A deterministic controller fed the recorded frames must send the recorded commands.

@@ -18,12 +18,14 @@
 #include <string>
 
 #include "default_drives.hpp"
+#include "nav/can/bus_health.hpp"
 #include "nav/can/bus_spec.hpp"
 #include "nav/can/cia402_sim.hpp"
 #include "nav/can/drive_config.hpp"
 #include "nav/can/lossy_bus.hpp"
 #include "nav/can/sim_drive_side.hpp"
 #include "nav/can/slcan.hpp"
+#include "nav/can/slcan_adapter.hpp"
 #include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
 #include "nav/geometry/parse.hpp"
@@ -66,7 +68,7 @@ struct Pty {
   }
 };
 
-std::unique_ptr<can::Bus> open_pty(Pty& pty, const std::string& link) {
+std::unique_ptr<can::SlcanAdapterBus> open_pty(Pty& pty, const std::string& link) {
   const auto fail = [](const std::string& what) {
     throw Error("slcan:pty: " + what + ": " + std::strerror(errno));
   };
@@ -87,10 +89,7 @@ std::unique_ptr<can::Bus> open_pty(Pty& pty, const std::string& link) {
     ::cfmakeraw(&t);
     ::tcsetattr(pty.slave_hold, TCSANOW, &t);
   }
-  can::SlcanOptions so;
-  so.configure_adapter = false;  // we are the adapter
-  so.name = "slcan0";
-  std::unique_ptr<can::Bus> bus = can::make_slcan_on_fd(pty.master, so);
+  auto bus = std::make_unique<can::SlcanAdapterBus>(pty.master, "slcan0");  // we are the adapter
   if (!link.empty()) {
     // Atomically: a temporary symlink renamed over the link, so a waiting peer never sees a
     // half-made one.
@@ -136,6 +135,35 @@ std::array<std::string, 2> drive_names(const can::DriveConfig& config,
   return who;
 }
 
+// nav-sim's end of the bus: a cannelloni UDP socket, or the USB adapter's end of an SLCAN
+// link (a pty it creates, or a tty).
+std::unique_ptr<can::Bus> open_link(const can::BusSpec& spec, const NavSimOptions& o, Pty& pty,
+                                    const can::SlcanAdapterBus*& adapter) {
+  if (spec.kind == can::BusKind::udp) return can::open_udp(spec.udp);
+  if (spec.kind == can::BusKind::slcan) {
+    auto a =
+        spec.slcan.tty == "pty" ? open_pty(pty, o.pty_link) : can::open_slcan_adapter(spec.slcan);
+    adapter = a.get();
+    return a;
+  }
+  throw Error("nav-sim --bus '" + o.bus +
+              "': expected udp:HOST:PORT[:LOCALPORT], slcan:TTY or slcan:pty");
+}
+
+std::string adapter_summary(const std::string& name, const can::SlcanAdapterCounts& c) {
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "%s: SLCAN adapter: %llu host commands, %llu refused (BELL), %llu frames "
+                "transmitted, %llu not forwarded while the channel was closed, %llu while the "
+                "host did not read",
+                name.c_str(), static_cast<unsigned long long>(c.commands),
+                static_cast<unsigned long long>(c.refused),
+                static_cast<unsigned long long>(c.transmitted),
+                static_cast<unsigned long long>(c.dropped_closed),
+                static_cast<unsigned long long>(c.dropped_overflow));
+  return line;
+}
+
 int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomic_t* interrupt) {
   // The options first, before any file is read or the bus opened.
   const can::cia402::WatchdogReaction reaction = parse_reaction(o.cia402_reaction);
@@ -152,19 +180,8 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
   // The bus: nav-sim is the drives' side (and, on SLCAN, the adapter's).
   const can::BusSpec spec = can::parse_bus_spec(o.bus);
   Pty pty;
-  std::unique_ptr<can::Bus> link;
-  if (spec.kind == can::BusKind::udp) {
-    link = can::open_udp(spec.udp);
-  } else if (spec.kind == can::BusKind::slcan && spec.slcan.tty == "pty") {
-    link = open_pty(pty, o.pty_link);
-  } else if (spec.kind == can::BusKind::slcan) {
-    can::SlcanOptions so = spec.slcan;
-    so.configure_adapter = false;
-    link = can::open_slcan(so);
-  } else {
-    throw Error("nav-sim --bus '" + o.bus +
-                "': expected udp:HOST:PORT[:LOCALPORT], slcan:TTY or slcan:pty");
-  }
+  const can::SlcanAdapterBus* adapter = nullptr;
+  const std::unique_ptr<can::Bus> link = open_link(spec, o, pty, adapter);
   if (!o.pty_link.empty() && pty.master < 0) throw Error("--pty-link needs --bus slcan:pty");
   std::unique_ptr<can::LossyBus> lossy;
   if (o.drop_rate > 0.0) {
@@ -208,11 +225,25 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
   std::array<const char*, 2> shown{drives->state(0), drives->state(1)};
   std::array<double, 2> commanded{0.0, 0.0};
   can::RxBatch batch;
+  can::BusHealth health;
+  bool adapter_open = false;
   const can::Duration step = can::from_seconds(o.step_s);
   for (;;) {
     if (interrupt != nullptr && *interrupt != 0) break;
     bus.poll(step, batch);
     const MonoTime now = MonoClock::now();
+    const can::BusHealth before = health;
+    can::fold_bus_events(health, batch);
+    for (const std::string& news : can::bus_health_news(before, health, link->name())) {
+      std::snprintf(line, sizeof line, "t %.3f s: %s", can::seconds(now - t0), news.c_str());
+      say(line);
+    }
+    if (adapter != nullptr && adapter->state().is_open() != adapter_open) {
+      adapter_open = adapter->state().is_open();
+      std::snprintf(line, sizeof line, "t %.3f s: SLCAN channel %s by the host",
+                    can::seconds(now - t0), adapter_open ? "opened" : "closed");
+      say(line);
+    }
     if (o.duration_s > 0 && can::seconds(now - t0) >= o.duration_s) break;
     model.advance(can::seconds(now - last));
     last = now;
@@ -274,6 +305,8 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
                 model.time_s(), p.x_mm, p.y_mm, p.theta_rad * 180.0 / std::numbers::pi,
                 static_cast<unsigned long long>(lossy ? lossy->dropped() : 0));
   say(line);
+  say(can::describe_bus_health(link->name(), health).c_str());
+  if (adapter != nullptr) say(adapter_summary(link->name(), adapter->counts()).c_str());
   return code(ExitCode::ok);
 }
 
@@ -294,13 +327,15 @@ int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       "  odrive: ODrive CAN Simple axes: heartbeat and encoder estimates at their rates, "
       "Set_Axis_State / Set_Controller_Mode / Set_Input_Vel / Clear_Errors; the watchdog sets "
       "WATCHDOG_TIMER_EXPIRED and IDLE.\n"
-      "  cia402: CANopen profile velocity: boot-up, NMT, SDO server (expedited download and "
-      "upload, abort codes), controlword/statusword state machine, 0x60FF in RPDO1, statusword "
+      "  cia402: CANopen profile velocity: boot-up, NMT, SDO server (expedited and segmented "
+      "download and upload, abort codes), heartbeat consumer (0x1016), controlword/statusword "
+      "state machine, 0x60FF in RPDO1, statusword "
       "and 0x6064/0x606C in TPDO1/TPDO2 on their event timers, heartbeat producer; the "
       "watchdog sends EMCY 0x8250 and leaves operation enabled (--cia402-watchdog-reaction).\n"
       "  mapped: the YAML signals: setpoints decoded, velocity/position/fault/heartbeat frames "
       "encoded and sent at their period_s; the watchdog zeroes the wheel until the next "
       "setpoint.\n"
+      "On slcan: it is the USB adapter, answering the host's commands as a Lawicel CANUSB.\n"
       "Runs until SIGINT/SIGTERM or --duration-s. Exit codes: 0 stopped, 2 bad input.",
       "nav-sim"};
   NavSimOptions o;
