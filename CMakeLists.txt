@@ -15,6 +15,10 @@ option(BUILD_BENCHMARKS "Build the Google Benchmark kernels" OFF)
 option(NAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NAV_LONG_TESTS "Run the randomized tests at their full (opt-in) counts" OFF)
 option(NAV_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+# OFF: the robot's build (scripts/cross.sh, docs/deployment.md): the runtime only, no CGAL, no
+# Cairo. Leaves out nav-map, nav-render, nav::geometry_exact, nav::map_offline, nav::render and
+# nav-bench's decompose and scaling subcommands; the tests are then tests/cross.
+option(NAV_OFFLINE_TOOLS "Build the offline tools (nav-map, nav-render; CGAL, Cairo)" ON)
 
 include(GNUInstallDirs)
 include(cmake/NavTarget.cmake)
@@ -22,7 +26,12 @@ include(cmake/NavTarget.cmake)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CGAL REQUIRED)   # offline only: linked by nav::geometry_exact, never by runtime libs
+if(NAV_OFFLINE_TOOLS)
+  find_package(CGAL REQUIRED) # offline only: linked by nav::geometry_exact, never by runtime libs
+endif()
+# 1 or 0: the few runtime sources with an offline-only path (a map YAML as input, nav-bench's
+# CGAL subcommands) test it with #if.
+add_compile_definitions(NAV_OFFLINE_TOOLS=$<BOOL:${NAV_OFFLINE_TOOLS}>)
 
 if(NAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -46,21 +55,31 @@ add_subdirectory(libs/map)
 add_subdirectory(libs/planning)
 add_subdirectory(libs/collision)
 add_subdirectory(libs/dwa)
-add_subdirectory(libs/render)
+if(NAV_OFFLINE_TOOLS)
+  add_subdirectory(libs/render)
+endif()
 add_subdirectory(libs/bench)
 add_subdirectory(libs/can)
 add_subdirectory(libs/sim)
 add_subdirectory(libs/run)
 add_subdirectory(libs/cli)
-add_subdirectory(apps/nav-map)
+if(NAV_OFFLINE_TOOLS)
+  add_subdirectory(apps/nav-map)
+endif()
 add_subdirectory(apps/nav-run)
 add_subdirectory(apps/nav-sim)
-add_subdirectory(apps/nav-render)
+if(NAV_OFFLINE_TOOLS)
+  add_subdirectory(apps/nav-render)
+endif()
 add_subdirectory(apps/nav-bench)
 
 if(BUILD_TESTING)
   enable_testing()
-  add_subdirectory(tests)
+  if(NAV_OFFLINE_TOOLS)
+    add_subdirectory(tests)
+  else()
+    add_subdirectory(tests/cross)  # the runtime's tests, under QEMU when cross-compiled
+  endif()
 endif()
 if(BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
@@ -80,3 +99,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tablenavConfigVersi
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tablenavConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/tablenavConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tablenav)
+
+# Debian packages (tablenav-runtime, tablenav-tools) and the systemd unit: docs/deployment.md.
+include(cmake/Packaging.cmake)

@@ -19,6 +19,9 @@ packages=(
   clang-14 libclang-rt-14-dev                        # libFuzzer harnesses (scripts/fuzz.sh)
 )
 
+# The cross builds for the robot (arm64, armhf: multiarch libraries, qemu-user) install their
+# own packages: scripts/cross.sh.
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

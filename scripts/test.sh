@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it: install packages, then build and test twice — Release, and
-# ASan+UBSan — with every warning an error, then a short fuzz smoke of every input parser
-# (scripts/fuzz.sh: clang-14 libFuzzer harnesses, 10 s each). Exits non-zero on the first failure.
+# ASan+UBSan — with every warning an error, the arm64 cross build of the runtime with its tests
+# under QEMU (scripts/cross.sh), then a short fuzz smoke of every input parser (scripts/fuzz.sh:
+# clang-14 libFuzzer harnesses, 10 s each). Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -21,6 +22,10 @@ run_suite() {  # NAME, then CMake arguments
 mkdir -p build
 start=$(date +%s)
 run_suite release -DCMAKE_BUILD_TYPE=Release
+# The robot's build (docs/deployment.md): the runtime cross-compiled for arm64 and its tests
+# under qemu-aarch64, the bundles and the native side of the comparison from build/release.
+# armhf costs as much again and runs apart: bash scripts/cross.sh armhf.
+NAV_HOST_BUILD_DIR=build/release bash scripts/cross.sh arm64
 # Sanitizers on an optimised build with line tables (-g1): fast enough, reports have line
 # numbers, and it compiles a quarter faster than full debug info (-g).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

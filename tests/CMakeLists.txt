@@ -119,3 +119,13 @@ nav_test(test_can_faults SOURCES unit/test_can_faults.cpp
 # Inputs the fuzzers found (fuzz/, docs/testing.md), as plain regression tests.
 nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
   DEPS nav::planning nav::map_offline nav::cli nav::can)
+# The Debian packages (cmake/Packaging.cmake): cpack, their Depends, tablenav-runtime unpacked
+# into a scratch root running nav-run --help and a simulated run (tests/cross/deb_test.sh; the
+# cross builds run it too). Not under the sanitizers: the packages are Release builds.
+if(NOT NAV_SANITIZE)
+  add_test(NAME package_deb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross/deb_test.sh ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/deb $<TARGET_FILE:nav-map> ""
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_deb PROPERTIES TIMEOUT 300)
+endif()

@@ -1,8 +1,10 @@
 # nav::cli: the tools' command lines as library functions (apps are thin mains over these).
+if(NAV_OFFLINE_TOOLS)
 nav_library(cli
   SOURCES src/nav_map.cpp src/nav_map_planning.cpp src/nav_render.cpp
   DEPS nav::core
   PRIVATE_DEPS nav::map nav::render nav::map_offline nav::planning nav::geometry nav::geometry_exact CLI11::CLI11 nlohmann_json::nlohmann_json)
+endif()
 
 # nav::cli_run: nav-run's command line, apart so the robot's binary links only runtime
 # libraries (no CGAL, no map validation).
@@ -24,8 +26,11 @@ target_link_libraries(nav_cli_run PRIVATE nav::can)
 nav_library(cli_sim
   SOURCES src/nav_sim.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::run nav::sim nav::can nav::map nav::map_offline CLI11::CLI11)
+  PRIVATE_DEPS nav::run nav::sim nav::can nav::map CLI11::CLI11)
 target_include_directories(nav_cli_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+if(NAV_OFFLINE_TOOLS)
+  target_link_libraries(nav_cli_sim PRIVATE nav::map_offline)  # a map YAML as input
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml
               ${PROJECT_SOURCE_DIR}/config/drives-cia402.yaml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tablenav/config)
@@ -33,7 +38,11 @@ install(FILES ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml
 # nav::cli_bench: nav-bench's command line (timing figures, scaling sweeps).
 nav_library(cli_bench
   SOURCES src/nav_bench.cpp src/nav_bench_main.cpp src/nav_bench_report.cpp
-          src/nav_bench_scaling.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::bench nav::map nav::map_offline nav::planning nav::collision nav::dwa
-               nav::geometry nav::geometry_exact CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nav::bench nav::map nav::planning nav::collision nav::dwa
+               nav::geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
+# decompose (CGAL references) and scaling (builds bundles): offline only.
+if(NAV_OFFLINE_TOOLS)
+  target_sources(nav_cli_bench PRIVATE src/nav_bench_scaling.cpp)
+  target_link_libraries(nav_cli_bench PRIVATE nav::map_offline nav::geometry_exact)
+endif()

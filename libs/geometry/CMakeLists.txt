@@ -4,6 +4,10 @@ nav_library(geometry
           src/expansion.cpp
   DEPS nav::core)
 
+if(NOT NAV_OFFLINE_TOOLS)
+  return()  # the robot's build: no CGAL
+endif()
+
 # nav::geometry_exact: the offline half (map validation, decomposition, oracles). CGAL stays in
 # its .cpp files, never in its headers, and the runtime libraries do not link it.
 nav_library(geometry_exact

@@ -6,6 +6,10 @@ nav_library(map
   DEPS nav::geometry nav::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json OpenSSL::Crypto)
 
+if(NOT NAV_OFFLINE_TOOLS)
+  return()  # the robot's build: bundles only, no map YAML, no CGAL
+endif()
+
 # nav::map_offline — map YAML loading and validation (exact predicates) and bundle building
 # (decomposition, expansion). Links CGAL through nav::geometry_exact.
 nav_library(map_offline

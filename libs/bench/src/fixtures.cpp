@@ -11,8 +11,10 @@
 #include "nav/collision/free_distance.hpp"
 #include "nav/core/error.hpp"
 #include "nav/geometry/expansion.hpp"
+#if NAV_OFFLINE_TOOLS
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
+#endif
 #include "nav/planning/nav_function.hpp"
 
 namespace nav::bench {
@@ -24,15 +26,23 @@ map::Bundle load_bundle_or_map(const std::string& path) {
   if (!fs::is_regular_file(path, ec)) {
     throw Error("'" + path + "': no such bundle directory or map file");
   }
+#if NAV_OFFLINE_TOOLS
   std::ifstream in(path, std::ios::binary);
   std::ostringstream bytes;
   bytes << in.rdbuf();
   return map::build_bundle(map::load_map_file(path), path, bytes.str());
+#else
+  throw Error("'" + path +
+              "': a map file needs the offline tools (CGAL), which this runtime-only build "
+              "(NAV_OFFLINE_TOOLS=OFF) leaves out; give a bundle directory made by nav-map build");
+#endif
 }
 
+#if NAV_OFFLINE_TOOLS
 map::Bundle build_bundle_of(const map::Map& map, const std::string& name) {
   return map::build_bundle(map, name, "");
 }
+#endif
 
 std::vector<CollisionQuery> random_collision_queries(const collision::CollisionWorld& world,
                                                      const map::Map& map, std::size_t count,

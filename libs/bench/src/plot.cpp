@@ -1,6 +1,8 @@
 #include "nav/bench/plot.hpp"
 
+#if NAV_OFFLINE_TOOLS
 #include <cairo.h>
+#endif
 
 #include <unistd.h>
 #include <algorithm>
@@ -23,6 +25,9 @@ extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
 #endif
 
 namespace nav::bench {
+// The plots need Cairo: offline tools only (nav-bench scaling); the robot's build keeps
+// write_file_atomically.
+#if NAV_OFFLINE_TOOLS
 namespace {
 
 constexpr int kWidth = 900, kHeight = 600;
@@ -224,6 +229,8 @@ void write_plot_png(const Plot& plot, const std::string& path) {
     throw Error("cannot write '" + path + "': " + ec.message());
   }
 }
+
+#endif
 
 void write_file_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());

@@ -343,6 +343,7 @@ void nf(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostrea
               {"dijkstra8_max_excess_pct", worst}};
 }
 
+#if NAV_OFFLINE_TOOLS
 void decompose(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ostream& err) {
   std::vector<const geometry::Polygon*> polygons;
   double vertices = 0, concave = 0;
@@ -378,6 +379,7 @@ void decompose(const BenchOptions& o, const map::Bundle& bundle, Report& r, std:
   r.add_ratio("keil-snoeyink", "cgal-optimal");
   r.add_ratio("keil-snoeyink", "hertel-mehlhorn");
 }
+#endif
 
 void check_common(const BenchOptions& o) {
   if (o.iterations < 0) {
@@ -409,12 +411,16 @@ int run_bench(const BenchOptions& options, std::ostream& out, std::ostream& err)
   try {
     check_common(options);
     using Fn = void (*)(const BenchOptions&, const map::Bundle&, Report&, std::ostream&);
-    const std::pair<const char*, Fn> table[] = {{"collision", collision},
-                                                {"samplers", samplers},
-                                                {"cycle", cycle},
-                                                {"graph", graph},
-                                                {"nf", nf},
-                                                {"decompose", decompose}};
+    const std::pair<const char*, Fn> table[] = {
+      {"collision", collision},
+      {"samplers", samplers},
+      {"cycle", cycle},
+      {"graph", graph},
+      {"nf", nf},
+#if NAV_OFFLINE_TOOLS
+      {"decompose", decompose},
+#endif
+    };
     Fn fn = nullptr;
     for (const auto& [name, f] : table) {
       if (options.benchmark == name) fn = f;

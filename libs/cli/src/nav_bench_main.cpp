@@ -1,6 +1,7 @@
 #include <CLI/CLI.hpp>
 
 #include <ostream>
+#include <string>
 
 #include "nav/cli/nav_bench.hpp"
 #include "nav/cli/nav_map.hpp"
@@ -34,11 +35,33 @@ constexpr Subcommand kSubcommands[] = {
      "fast marching (what nav-map build runs: the tangent-graph nodes as secondary sources), the "
      "same without the sources, and the reference Dijkstra on the 8-connected grid; counts "
      "include how much longer the 8-connected distances are."},
+#if NAV_OFFLINE_TOOLS
     {"decompose",
      "Convex decomposition of every obstacle of the map: Keil-Snoeyink (what nav-map build "
      "runs) against the references CGAL optimal partition and Hertel-Mehlhorn; pieces and "
      "invalid partitions (exact check) per method."},
+#endif
 };
+
+#if NAV_OFFLINE_TOOLS
+constexpr const char* kInputHelp =
+    "bundle directory (nav-map build -o) or map file (tablenav-map/1 YAML, built in memory first)";
+constexpr const char* kExamples =
+    "  nav-bench cycle maps/eurobot.yaml --sampling radial --resolution 21\n"
+    "  nav-bench collision BUNDLE_DIR --json -o collision.json\n"
+    "  nav-bench scaling maps/eurobot.yaml -o scaling/\n";
+#else
+// The robot's build (NAV_OFFLINE_TOOLS=OFF): no CGAL, so no map YAML, no decompose (its
+// references are CGAL's) and no scaling (it builds bundles of random tables).
+constexpr const char* kInputHelp = "bundle directory (nav-map build -o, on the laptop)";
+constexpr const char* kExamples =
+    "  nav-bench cycle BUNDLE_DIR --sampling radial --resolution 21\n"
+    "  nav-bench collision BUNDLE_DIR --json -o collision.json\n"
+    "This runtime-only build (NAV_OFFLINE_TOOLS=OFF) has no decompose and scaling subcommands "
+    "and reads bundle directories only: those need CGAL, which stays on the laptop "
+    "(tablenav-tools).\n";
+constexpr const char* kOfflineOnly[] = {"decompose", "scaling"};
+#endif
 
 }  // namespace
 
@@ -52,11 +75,8 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
       "the in-run reference (> 1: faster than it) and what a call counts. Short calls are timed "
       "in batches: percentiles are then over batch means. Runs over a second show a progress "
       "bar on stderr.\n"
-      "Examples:\n"
-      "  nav-bench cycle maps/eurobot.yaml --sampling radial --resolution 21\n"
-      "  nav-bench collision BUNDLE_DIR --json -o collision.json\n"
-      "  nav-bench scaling maps/eurobot.yaml -o scaling/\n"
-      "Exit codes: 0 done, 2 bad input or usage.",
+      "Examples:\n" +
+          std::string(kExamples) + "Exit codes: 0 done, 2 bad input or usage.",
       "nav-bench"};
   app.require_subcommand(1, 1);
 
@@ -64,10 +84,7 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
   std::vector<CLI::App*> benches;
   for (const Subcommand& s : kSubcommands) {
     CLI::App* cmd = app.add_subcommand(s.name, s.help);
-    cmd->add_option("INPUT", o.input,
-                    "bundle directory (nav-map build -o) or map file (tablenav-map/1 YAML, built "
-                    "in memory first)")
-        ->required();
+    cmd->add_option("INPUT", o.input, kInputHelp)->required();
     cmd->add_flag("--json", o.json,
                   "print one JSON document (schema: docs/nav-bench.schema.json): machine, "
                   "results [{name, median_ns, p90_ns, p99_ns, max_ns, iterations, batch}], "
@@ -111,6 +128,7 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
     benches.push_back(cmd);
   }
 
+#if NAV_OFFLINE_TOOLS
   ScalingOptions so;
   CLI::App* scaling = app.add_subcommand(
       "scaling",
@@ -130,9 +148,20 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
                       "for slow points");
   scaling->add_flag("--quick", so.quick, "two sizes per sweep and few iterations (a smoke test)");
   scaling->add_flag("-q,--quiet", so.quiet, "no progress lines");
+#else
+  for (const char* name : kOfflineOnly) {
+    if (argc >= 2 && std::string(argv[1]) == name) {
+      err << "nav-bench: error: '" << name
+          << "' is not in this runtime-only build (NAV_OFFLINE_TOOLS=OFF: no CGAL on the "
+             "robot); run it with the laptop's nav-bench (tablenav-tools)\n";
+      return static_cast<int>(ExitCode::bad_input);
+    }
+  }
+#endif
 
   // An unknown subcommand is named as such (CLI11 would only say that one is required).
-  bool known = argc < 2 || argv[1][0] == '-' || std::string(argv[1]) == "scaling";
+  bool known =
+      argc < 2 || argv[1][0] == '-' || (NAV_OFFLINE_TOOLS && std::string(argv[1]) == "scaling");
   for (const Subcommand& s : kSubcommands) known = known || std::string(argv[1]) == s.name;
   if (!known) {
     err << "nav-bench: error: unknown benchmark '" << argv[1]
@@ -146,7 +175,9 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
     const int rc = app.exit(e, out, err);
     return rc == 0 ? static_cast<int>(ExitCode::ok) : static_cast<int>(ExitCode::bad_input);
   }
+#if NAV_OFFLINE_TOOLS
   if (scaling->parsed()) return run_scaling(so, out, err);
+#endif
   for (CLI::App* cmd : benches) {
     if (cmd->parsed()) {
       o.benchmark = cmd->get_name();

@@ -28,7 +28,9 @@
 #include "nav/can/slcan.hpp"
 #include "nav/core/error.hpp"
 #include "nav/map/bundle.hpp"
+#if NAV_OFFLINE_TOOLS
 #include "nav/map/load.hpp"
+#endif
 #include "nav/run/runner.hpp"
 #include "nav/sim/robot_model.hpp"
 
@@ -251,8 +253,17 @@ std::unique_ptr<can::Bus> open_pty(Pty& pty, const std::string& link) {
 const char* kWheelName[2] = {"left", "right"};
 
 int run(const Options& o, std::ostream& out, const volatile std::sig_atomic_t* interrupt) {
+#if NAV_OFFLINE_TOOLS
   const map::Map m = std::filesystem::is_directory(o.map) ? map::read_bundle(o.map).map
                                                           : map::load_map_file(o.map);
+#else
+  if (!std::filesystem::is_directory(o.map)) {
+    throw Error("'" + o.map +
+                "': this runtime-only build (NAV_OFFLINE_TOOLS=OFF) reads bundle directories "
+                "only; make one with nav-map build on the laptop");
+  }
+  const map::Map m = map::read_bundle(o.map).map;
+#endif
   const geometry::Pose start = parse_start(o.start, m);
   const can::DriveConfig config =
       o.drives.empty() ? can::load_drive_config_string(kDefaultDrivesYaml, kDefaultDrivesName)
