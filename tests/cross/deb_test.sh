@@ -56,7 +56,9 @@ rc=0
   set -a
   # shellcheck disable=SC1091
   . "$root/etc/default/tablenav"
+  # shellcheck disable=SC2034 # exported: set -a
   TABLENAV_BUNDLE=$work/bundle TABLENAV_BUS=sim TABLENAV_LOG_DIR=$work/logs
+  # shellcheck disable=SC2034
   TABLENAV_NAV_RUN=$work/nav-run
   exec sh "$root/usr/lib/tablenav/tablenav-nav-start"
 ) >"$work/run.out" 2>&1 || rc=$?
@@ -67,6 +69,22 @@ ls "$work"/logs/run-*.csv >/dev/null || fail "no trajectory log in TABLENAV_LOG_
 rc=0
 env -i TABLENAV_BUNDLE="$work/bundle" sh "$root/usr/lib/tablenav/tablenav-nav-start" \
   >"$work/bad.out" 2>&1 || rc=$?
-[ "$rc" -eq 2 ] && grep -q "TABLENAV_BUS is not set" "$work/bad.out" ||
+if [ "$rc" -ne 2 ] || ! grep -q "TABLENAV_BUS is not set" "$work/bad.out"; then
   fail "start script without TABLENAV_BUS: exit $rc, $(cat "$work/bad.out")"
-echo "ok: $(cd "$work/out" && ls ./*.deb | tr '\n' ' ')"
+fi
+
+# The unit parses without a warning (systemd-analyze verify; its paths pointed into the
+# scratch root, where the start script and the settings are).
+if command -v systemd-analyze >/dev/null; then
+  mkdir -p "$work/unit"
+  sed "s|=/usr/lib/tablenav/|=$root/usr/lib/tablenav/|; s|=/etc/default/tablenav|=$root/etc/default/tablenav|" \
+    "$root/usr/lib/systemd/system/tablenav-nav.service" >"$work/unit/tablenav-nav.service"
+  rc=0
+  systemd-analyze verify "$work/unit/tablenav-nav.service" >"$work/verify.out" 2>&1 || rc=$?
+  if [ "$rc" -ne 0 ] || [ -s "$work/verify.out" ]; then
+    fail "systemd-analyze verify tablenav-nav.service: exit $rc, $(cat "$work/verify.out")"
+  fi
+else
+  echo "(no systemd-analyze here: the unit file is not verified)"
+fi
+echo "ok: $(cd "$work/out" && echo ./*.deb)"
