@@ -127,5 +127,5 @@ if(NOT NAV_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross/deb_test.sh ${PROJECT_BINARY_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/deb $<TARGET_FILE:nav-map> ""
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(package_deb PROPERTIES TIMEOUT 300)
+  set_tests_properties(package_deb PROPERTIES TIMEOUT 900)  # dpkg-shlibdeps is slow on a busy machine
 endif()

@@ -99,7 +99,7 @@ set_tests_properties(cross_nav_sim_map_yaml_needs_a_bundle PROPERTIES
 add_test(NAME cross_package_deb
   COMMAND bash ${src}/deb_test.sh ${PROJECT_BINARY_DIR} ${out}/deb ${host_nav_map} "${emu}"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(cross_package_deb PROPERTIES TIMEOUT 300)
+set_tests_properties(cross_package_deb PROPERTIES TIMEOUT 900)  # dpkg-shlibdeps: slow when busy
 
 # Resident memory of a simulated run on the target under its 64 MB budget (docs/deployment.md).
 # Under qemu-user the figure includes the emulator and its translated code (about 23 MB for

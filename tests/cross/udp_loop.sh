@@ -3,8 +3,13 @@
 # nav-sim (the simulated ODrive axes and robot) and nav-run as two processes talking
 # cannelloni over UDP on 127.0.0.1, both under EMULATOR (qemu-user; "" natively), in real time:
 # nav-run must reach the map's goal "target" from "start" and nav-sim stop cleanly on SIGTERM.
+# Under an emulator both use drives-emulated.yaml (wider real-time margins: it says why).
 set -eu
 emu=$1 run=$2 sim=$3 bundle=$4 out=$5
+margins=
+[ -z "$emu" ] || margins="--drives $(dirname "$0")/drives-emulated.yaml"
+sim_margins=
+[ -z "$emu" ] || sim_margins="$margins --watchdog-s 0.5"
 rm -rf "$out"
 mkdir -p "$out"
 # Two free UDP ports from the kernel.
@@ -15,7 +20,7 @@ print(" ".join(str(x.getsockname()[1]) for x in s))')
 run_port=${ports% *} sim_port=${ports#* }
 # shellcheck disable=SC2086
 $emu "$sim" "$bundle" --bus "udp:127.0.0.1:$run_port:$sim_port" --start start \
-  --log "$out/true.csv" --duration-s 60 >"$out/sim.out" 2>&1 &
+  --log "$out/true.csv" --duration-s 60 $sim_margins >"$out/sim.out" 2>&1 &
 sim_pid=$!
 trap 'kill "$sim_pid" 2>/dev/null || true' EXIT
 i=0
@@ -29,7 +34,7 @@ done
 rc=0
 # shellcheck disable=SC2086
 $emu "$run" "$bundle" --bus "udp:127.0.0.1:$sim_port:$run_port" --start 400,500,0 --goal target \
-  --log "$out/run.csv" >"$out/run.out" 2>&1 || rc=$?
+  --log "$out/run.csv" $margins >"$out/run.out" 2>&1 || rc=$?
 cat "$out/run.out"
 kill -TERM "$sim_pid"
 sim_rc=0
