@@ -29,8 +29,17 @@ set(bundle ${out}/bundles/eurobot)
 # double arithmetic, run by the native suite); their suites' other cases run.
 set(gtest_filter_test_expansion --gtest_filter=-Expansion.CircumscribedPolygonOvershoot)
 set(gtest_filter_test_planning --gtest_filter=-NavFunction.MatchesExactGeodesicsOnRandomTables)
-foreach(t test_expansion test_planning test_can_codecs test_can_backends test_can_drives
-          test_can_loop test_can_sim_drives)
+# By default (CI: scripts/test.sh) the byte-level ones, where the architecture could show:
+# frame codecs (little-endian fields, floats), the bus back-ends (SLCAN, cannelloni, candump)
+# and the drive protocols. NAV_CROSS_ALL_UNIT_TESTS=ON adds the geometry, planning and loop
+# programs (compiling them costs about a fifth of the cross build; the first-cycles comparison
+# below exercises the same code end to end).
+option(NAV_CROSS_ALL_UNIT_TESTS "tests/cross: every runtime unit test program, not only the byte-level ones" OFF)
+set(cross_unit_tests test_can_codecs test_can_backends test_can_drives)
+if(NAV_CROSS_ALL_UNIT_TESTS)
+  list(APPEND cross_unit_tests test_expansion test_planning test_can_loop test_can_sim_drives)
+endif()
+foreach(t ${cross_unit_tests})
   add_executable(${t} ${PROJECT_SOURCE_DIR}/tests/unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE GTest::gtest GTest::gtest_main)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -40,10 +49,14 @@ foreach(t test_expansion test_planning test_can_codecs test_can_backends test_ca
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cross_${t} PROPERTIES TIMEOUT 300)
 endforeach()
-target_link_libraries(test_expansion PRIVATE nav::geometry)
-target_link_libraries(test_planning PRIVATE nav::planning)
-foreach(t test_can_codecs test_can_backends test_can_drives test_can_loop test_can_sim_drives)
-  target_link_libraries(${t} PRIVATE nav::can)
+foreach(t ${cross_unit_tests})
+  if(t STREQUAL test_expansion)
+    target_link_libraries(${t} PRIVATE nav::geometry)
+  elseif(t STREQUAL test_planning)
+    target_link_libraries(${t} PRIVATE nav::planning)
+  else()
+    target_link_libraries(${t} PRIVATE nav::can)
+  endif()
 endforeach()
 
 # The bundle, made on the build machine (x86-64) as on the team's laptop.
