@@ -143,3 +143,13 @@ foreach(t slcan_host_vs_nav_sim drives_and_logs_vs_nav_run canopen_vs_nav_sim)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(interop_${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
 endforeach()
+# The Debian packages (cmake/Packaging.cmake): cpack, their Depends, tablenav-runtime unpacked
+# into a scratch root running nav-run --help and a simulated run (tests/cross/deb_test.sh; the
+# cross builds run it too). Not under the sanitizers: the packages are Release builds.
+if(NOT NAV_SANITIZE)
+  add_test(NAME package_deb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross/deb_test.sh ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/deb $<TARGET_FILE:nav-map> ""
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_deb PROPERTIES TIMEOUT 900)  # dpkg-shlibdeps is slow on a busy machine
+endif()

@@ -1,6 +1,8 @@
 #include "nav/bench/plot.hpp"
 
+#if NAV_OFFLINE_TOOLS
 #include <cairo.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -23,6 +25,8 @@ extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
 #endif
 
 namespace nav::bench {
+// The plots need Cairo: offline tools only (nav-bench scaling).
+#if NAV_OFFLINE_TOOLS
 namespace {
 
 constexpr int kWidth = 900, kHeight = 600;
@@ -222,5 +226,7 @@ void write_plot_png(const Plot& plot, const std::string& path) {
   }
   write_file_atomic(path, png);
 }
+
+#endif
 
 }  // namespace nav::bench

@@ -30,7 +30,9 @@
 #include "nav/core/error.hpp"
 #include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
+#if NAV_OFFLINE_TOOLS
 #include "nav/map/load.hpp"
+#endif
 #include "nav/sim/robot_model.hpp"
 #include "nav/trajectory/log.hpp"
 #include "tool.hpp"
@@ -135,6 +137,21 @@ std::array<std::string, 2> drive_names(const can::DriveConfig& config,
   return who;
 }
 
+// The robot nav-sim plays: a bundle's map, or (with the offline tools) a map file.
+map::Map read_map(const std::string& path) {
+#if NAV_OFFLINE_TOOLS
+  return std::filesystem::is_directory(path) ? map::read_bundle(path).map
+                                             : map::load_map_file(path);
+#else
+  if (!std::filesystem::is_directory(path)) {
+    throw Error("'" + path +
+                "': this runtime-only build (NAV_OFFLINE_TOOLS=OFF) reads bundle directories "
+                "only; make one with nav-map build on the laptop");
+  }
+  return map::read_bundle(path).map;
+#endif
+}
+
 // nav-sim's end of the bus: a cannelloni UDP socket, or the USB adapter's end of an SLCAN
 // link (a pty it creates, or a tty).
 std::unique_ptr<can::Bus> open_link(const can::BusSpec& spec, const NavSimOptions& o, Pty& pty,
@@ -170,8 +187,7 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
   if (!(o.drop_rate >= 0.0 && o.drop_rate < 1.0)) throw Error("--drop-rate must be in [0, 1)");
   if (!(o.step_s > 0.0 && o.step_s <= 0.01)) throw Error("--step-s must be in (0, 0.01]");
   if (!(o.log_period_s > 0.0)) throw Error("--log-period-s must be positive");
-  const map::Map m = std::filesystem::is_directory(o.map) ? map::read_bundle(o.map).map
-                                                          : map::load_map_file(o.map);
+  const map::Map m = read_map(o.map);
   const geometry::Pose start = parse_start(o.start, m);
   const can::DriveConfig config =
       o.drives.empty() ? can::load_drive_config_string(kDefaultDrivesYaml, kDefaultDrivesName)
