@@ -119,3 +119,4 @@ nav_test(test_can_faults SOURCES unit/test_can_faults.cpp
 # Inputs the fuzzers found (fuzz/, docs/testing.md), as plain regression tests.
 nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
   DEPS nav::planning nav::map_offline nav::cli nav::can)
+nav_test(test_estimate SOURCES unit/test_estimate.cpp DEPS nav::estimate)
