@@ -120,3 +120,4 @@ nav_test(test_can_faults SOURCES unit/test_can_faults.cpp
 nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
   DEPS nav::planning nav::map_offline nav::cli nav::can)
 nav_test(test_estimate SOURCES unit/test_estimate.cpp DEPS nav::estimate)
+nav_test(test_tracker SOURCES unit/test_tracker.cpp DEPS nav::estimate)

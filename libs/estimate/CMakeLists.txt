@@ -3,5 +3,5 @@
 # construction. The project's first Eigen user. See docs/sensing.md.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 nav_library(estimate
-  SOURCES src/pose_filter.cpp
+  SOURCES src/pose_filter.cpp src/tracker.cpp
   DEPS nav::geometry Eigen3::Eigen)
