@@ -121,3 +121,4 @@ nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
   DEPS nav::planning nav::map_offline nav::cli nav::can)
 nav_test(test_estimate SOURCES unit/test_estimate.cpp DEPS nav::estimate)
 nav_test(test_tracker SOURCES unit/test_tracker.cpp DEPS nav::estimate)
+nav_test(test_sensing SOURCES unit/test_sensing.cpp DEPS nav::sensing)
