@@ -36,7 +36,13 @@ put("map_yaml", "tiny-map.yaml", read("fuzz/corpus/tiny-map.yaml"))
 
 # Drive configurations: the shipped ones and a mapped one.
 for p in files_in("config"):
-    put("drive_config", os.path.basename(p), read(p))
+    if os.path.basename(p).startswith("drives-"):
+        put("drive_config", os.path.basename(p), read(p))
+
+# Sensors files (tablenav-sensors/1): the shipped ones.
+for p in files_in("config"):
+    if os.path.basename(p).startswith("sensors-"):
+        put("sensors_yaml", os.path.basename(p), read(p))
 put("drive_config", "mapped.yaml", """format: tablenav-drives/1
 protocol: mapped
 left: {sign: -1}
@@ -158,6 +164,27 @@ def cannelloni(seq, frames):
 put("cannelloni", "data", b"\x08" + cannelloni(1, [(0x123, b"\x11\x22"), (0x80012345, b"\x01"),
                                                   (0x40000456, b"\x00" * 4)]))
 put("cannelloni", "error-frame", b"\x08" + cannelloni(7, [(0x20000040, b"\x00" * 8)]))
+
+# UDP sensor messages (one JSON object per datagram).
+put("sensor_json", "pose", '{"type":"pose","t":12.5,"x":1500,"y":1000.25,"theta":-0.5,'
+                           '"sigma_xy":5,"sigma_theta":0.01}')
+put("sensor_json", "pose-age", '{"type":"pose","age":0.05,"x":4,"y":-3,"sigma_xy":2e1}')
+put("sensor_json", "robots", '{"type":"robots","t":3,"robots":[{"id":1,"x":2200,"y":900,'
+                             '"radius":160,"vx":300,"vy":-20},{"x":500,"y":500,"radius":150}]}')
+put("sensor_json", "robots-empty", '{"type":"robots","age":0,"robots":[]}')
+put("sensor_json", "bad-escape", '{"type":"po\\u0073e","t":1}')
+
+# Sensor CAN frames for fuzz_sensor_can's fixed configuration: 14-byte records.
+def sensor_record(id_, data, dt=10, extended=False, rtr=False):
+    word = id_ | (0x80000000 if extended else 0) | (0x40000000 if rtr else 0)
+    return struct.pack("<IB", word, len(data)) + data.ljust(8, b"\x00") + bytes([dt])
+
+put("sensor_can", "pose-and-robots",
+    sensor_record(0x310, struct.pack("<hhhBB", 12345, -3000, 5000, 20, 50)) +
+    sensor_record(0x320, struct.pack("<hhIBB", 2000, 900, 0x00F0_0096, 1, 0)) +
+    sensor_record(0x18FF0321, struct.pack("<h", 1500) + struct.pack(">f", 800.0) + b"\x02",
+                  extended=True) +
+    sensor_record(0x320, b"\x00" * 8) + sensor_record(0x310, b"\x01\x02", rtr=True))
 
 # Command lines (one argument a line; byte 0 is the tool) over fuzz_cli's fixture files.
 cli = {

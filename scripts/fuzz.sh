@@ -14,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build/fuzz
 harnesses=(map_yaml bundle npy run_inputs drive_config drive_frames trajectory_csv candump slcan
-           cannelloni cli)
+           cannelloni cli sensors_yaml sensor_json sensor_can)
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

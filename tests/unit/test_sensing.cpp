@@ -262,6 +262,19 @@ TEST(SensorsConfig, LoadsTheExample) {
   EXPECT_EQ(c.tracker.max_speed_mm_s, 1200.0);
 }
 
+TEST(SensorsConfig, TheShippedExamplesLoad) {
+  const SensorsConfig udp =
+      load_sensors_config_file(std::string(NAV_SOURCE_DIR) + "/config/sensors-udp.yaml");
+  EXPECT_TRUE(udp.udp.enabled);
+  EXPECT_EQ(udp.udp.port, 5800);
+  EXPECT_EQ(udp.tracker.stale_s, 0.5);
+  const SensorsConfig can =
+      load_sensors_config_file(std::string(NAV_SOURCE_DIR) + "/config/sensors-can.yaml");
+  EXPECT_TRUE(can.can_pose.present);
+  EXPECT_EQ(can.can_robot_count, 2u);
+  EXPECT_FALSE(can.udp.enabled);
+}
+
 std::string error_of(const std::string& yaml) {
   try {
     load_sensors_config_string(yaml, "s.yaml");
