@@ -122,3 +122,4 @@ nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
 nav_test(test_estimate SOURCES unit/test_estimate.cpp DEPS nav::estimate)
 nav_test(test_tracker SOURCES unit/test_tracker.cpp DEPS nav::estimate)
 nav_test(test_sensing SOURCES unit/test_sensing.cpp DEPS nav::sensing)
+nav_test(test_sim_sensors SOURCES unit/test_sim_sensors.cpp DEPS nav::sensing)
