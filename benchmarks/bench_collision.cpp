@@ -1,6 +1,8 @@
 // Collision check per query on the Eurobot table (maps/eurobot.yaml, shape `default`): the
 // three-step check, the same exact check on every edge (no steps 1-2), and a sampled-footprint
-// check as costmap planners do it (31 poses along the motion, first touching pose wins). The
+// check as costmap planners do it (31 poses along the motion, first touching pose wins), and
+// with two opponents: as today's standing 16-gons, and as discs moving at 1 m/s checked in 8
+// time slices (moving_discs.hpp; each query's motion taken at constant speed over 1 s). The
 // queries are 4096 seeded random dynamic-window samples from free poses: wheel speeds within the
 // map's limits, maximum progress v·T + v²/(2a) (the arc the dynamic window admits). One
 // iteration is one query; the table after the run gives the median of the repetitions' CPU time
@@ -11,8 +13,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -20,6 +25,7 @@
 #include "nav/bench/machine.hpp"
 #include "nav/collision/free_distance.hpp"
 #include "nav/collision/motion.hpp"
+#include "nav/collision/moving_discs.hpp"
 #include "nav/collision/world.hpp"
 
 namespace {
@@ -30,6 +36,9 @@ struct Setup {
   nav::map::Bundle bundle;
   nav::collision::CollisionWorld world;
   std::vector<CollisionQuery> queries;
+  /// Two opponents per query, 300-700 mm from its start, 1 m/s in seeded random directions.
+  std::vector<std::array<nav::collision::MovingDisc, 2>> discs;
+  std::vector<std::array<std::array<nav::geometry::Vec2, 16>, 2>> disc_polygons;
 };
 
 const Setup& setup() {
@@ -38,6 +47,21 @@ const Setup& setup() {
     out.bundle = nav::bench::load_bundle_or_map(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
     out.world = nav::collision::make_collision_world(out.bundle, "default");
     out.queries = nav::bench::random_collision_queries(out.world, out.bundle.map, 4096, 4242);
+    std::mt19937_64 rng(16);
+    std::uniform_real_distribution<double> angle(-3.141592653589793, 3.141592653589793);
+    std::uniform_real_distribution<double> dist(300.0, 700.0);
+    for (const CollisionQuery& q : out.queries) {
+      auto& d = out.discs.emplace_back();
+      auto& poly = out.disc_polygons.emplace_back();
+      for (std::size_t k = 0; k < 2; ++k) {
+        const double a = angle(rng), r = dist(rng), heading = angle(rng);
+        d[k].center_mm =
+            q.motion.start.position() + nav::geometry::Vec2{r * std::cos(a), r * std::sin(a)};
+        d[k].radius_mm = 150.0;
+        d[k].velocity_mm_s = {1000.0 * std::cos(heading), 1000.0 * std::sin(heading)};
+        nav::collision::disc_polygon(d[k].center_mm, d[k].radius_mm, 16, poly[k]);
+      }
+    }
     return out;
   }();
   return s;
@@ -96,7 +120,39 @@ void footprint_31(benchmark::State& state) {
   }
 }
 
+// Today's way to give two opponents: standing 16-gons in QueryOptions::moving.
+void two_standing_polygons(benchmark::State& state) {
+  const Setup& s = setup();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & 4095;
+    const CollisionQuery& q = s.queries[k];
+    const nav::collision::MovingObstacle moving[2] = {{s.disc_polygons[k][0]},
+                                                      {s.disc_polygons[k][1]}};
+    nav::collision::QueryOptions options;
+    options.moving = moving;
+    benchmark::DoNotOptimize(
+        nav::collision::free_distance_along(s.world, q.motion, q.max_progress, options));
+  }
+}
+
+// The same two as discs moving at 1 m/s: the static check plus 8 time slices of capsules.
+void two_moving_discs(benchmark::State& state) {
+  const Setup& s = setup();
+  static const nav::collision::MovingDiscCheck check(s.world);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & 4095;
+    const CollisionQuery& q = s.queries[k];
+    const nav::collision::MotionTiming timing{q.max_progress, 0.0, 1.0};
+    benchmark::DoNotOptimize(nav::collision::free_distance_with_discs(
+        s.world, check, q.motion, q.max_progress, timing, s.discs[k]));
+  }
+}
+
 BENCHMARK(three_step)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(two_standing_polygons)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(two_moving_discs)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(three_step_plain)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(all_edges)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(footprint_31)->Repetitions(9)->ReportAggregatesOnly(true);
@@ -132,6 +188,9 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("  without fast filters    %9.1f   %.2fx the three-step time\n", tp, tp / t3);
     std::printf("  all edges, exact        %9.1f   %.1fx the three-step time\n", ta, ta / t3);
     std::printf("  footprint, 31 poses     %9.1f   %.1fx the three-step time\n", tf, tf / t3);
+    const double ts = get("two_standing_polygons"), tm = get("two_moving_discs");
+    std::printf("  + 2 standing 16-gons    %9.1f   %.2fx the three-step time\n", ts, ts / t3);
+    std::printf("  + 2 moving discs, K=8   %9.1f   %.2fx the three-step time\n", tm, tm / t3);
   }
 
  private:

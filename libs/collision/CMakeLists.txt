@@ -4,4 +4,5 @@ nav_library(collision
   SOURCES src/motion.cpp
           src/world.cpp
           src/free_distance.cpp
+          src/moving_discs.cpp
   DEPS nav::map nav::geometry nav::core)
