@@ -12,10 +12,12 @@
 #include <vector>
 
 #include "nav/can/frame.hpp"
+#include "nav/can/loopback.hpp"
 #include "nav/core/error.hpp"
 #include "nav/sensing/can_codec.hpp"
 #include "nav/sensing/convert.hpp"
 #include "nav/sensing/json_codec.hpp"
+#include "nav/sensing/sensor_tap_bus.hpp"
 #include "nav/sensing/sensors_config.hpp"
 #include "nav/sensing/udp.hpp"
 
@@ -411,6 +413,43 @@ TEST(SensorCan, MalformedFramesAreCountedNotFatal) {
   EXPECT_EQ(codec.stats().malformed, 4u);
   EXPECT_EQ(codec.stats().first_error, CanDecodeError::too_short);
   EXPECT_EQ(codec.stats().last_error, CanDecodeError::bad_radius);
+}
+
+TEST(SensorTapBus, TakesSensorFramesOutAndPassesTheRest) {
+  const SensorsConfig c = load_sensors_config_string(kSensors, "sensors.yaml");
+  CanSensorCodec codec(c);
+  auto [host, node] = nav::can::make_loopback_pair();
+  SensorTapBus tap(*host, codec);
+  EXPECT_EQ(tap.fd(), host->fd());
+  nav::can::CanFrame pose, robot;
+  codec.encode_pose({1.0, 100.0, 200.0, true, 0.1, 4.0, 0.0}, 1.0, pose);
+  codec.encode_robot(0, {-1, 1500.0, 1000.0, 150.0, true, 10.0, 0.0}, 1.0, 1.0, robot);
+  const nav::can::CanFrame drive = nav::can::make_frame(0x009, {1, 2, 3, 4});
+  ASSERT_EQ(node->try_send(drive), nav::can::SendStatus::ok);
+  ASSERT_EQ(node->try_send(pose), nav::can::SendStatus::ok);
+  ASSERT_EQ(node->try_send(drive), nav::can::SendStatus::ok);
+  ASSERT_EQ(node->try_send(robot), nav::can::SendStatus::ok);
+  nav::can::RxBatch batch;
+  tap.poll(nav::can::Duration{0}, batch);
+  ASSERT_EQ(batch.frame_count, 2u);  // only the drive frames go on
+  EXPECT_EQ(batch.frames[0].id, 0x009u);
+  EXPECT_EQ(batch.frames[1].id, 0x009u);
+  std::array<Message, 4> inbox{};
+  ASSERT_EQ(tap.take(inbox), 2u);
+  EXPECT_EQ(inbox[0].kind, MessageKind::pose);
+  EXPECT_NEAR(inbox[0].pose.x_mm, 100.0, 0.05);
+  EXPECT_EQ(inbox[1].kind, MessageKind::robots);
+  EXPECT_EQ(tap.take(inbox), 0u);
+  // A full inbox keeps the newest messages.
+  for (int i = 0; i < static_cast<int>(SensorTapBus::kInbox) + 3; ++i) {
+    codec.encode_pose({1.0, 10.0 * i, 200.0, true, 0.1, 4.0, 0.0}, 1.0, pose);
+    ASSERT_EQ(node->try_send(pose), nav::can::SendStatus::ok);
+    tap.poll(nav::can::Duration{0}, batch);
+  }
+  EXPECT_EQ(tap.overflowed(), 3u);
+  std::array<Message, SensorTapBus::kInbox> all{};
+  ASSERT_EQ(tap.take(all), SensorTapBus::kInbox);
+  EXPECT_NEAR(all[0].pose.x_mm, 30.0, 0.05);
 }
 
 // What runs in the control cycle (receive, parse, decode, filter, track) allocates nothing.
