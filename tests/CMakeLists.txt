@@ -153,3 +153,8 @@ if(NOT NAV_SANITIZE)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(package_deb PROPERTIES TIMEOUT 900)  # dpkg-shlibdeps is slow on a busy machine
 endif()
+nav_test(test_estimate SOURCES unit/test_estimate.cpp DEPS nav::estimate)
+nav_test(test_tracker SOURCES unit/test_tracker.cpp DEPS nav::estimate)
+nav_test(test_sensing SOURCES unit/test_sensing.cpp DEPS nav::sensing)
+nav_test(test_sim_sensors SOURCES unit/test_sim_sensors.cpp DEPS nav::sensing)
+nav_test(test_moving_discs SOURCES unit/test_moving_discs.cpp DEPS nav::collision)
