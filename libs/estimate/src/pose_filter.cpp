@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "nav/geometry/kinematics.hpp"
+
 namespace nav::estimate {
 
 const char* to_string(MeasurementVerdict verdict) {
@@ -51,7 +53,7 @@ double chi_square_quantile(int dof, double probability) {
 
 namespace {
 
-double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+using geometry::wrap_angle;
 
 bool finite(const OdometryIncrement& i) {
   return std::isfinite(i.t_s) && std::isfinite(i.left_mm) && std::isfinite(i.right_mm);
@@ -79,7 +81,7 @@ bool update(geometry::Pose& pose, Eigen::Matrix3d& cov, const PoseMeasurement& m
   nu(1) = m.y_mm - pose.y_mm;
   r(0, 0) = r(1, 1) = m.sigma_xy_mm * m.sigma_xy_mm;
   if constexpr (N == 3) {
-    nu(2) = wrap(m.theta_rad - pose.theta_rad);
+    nu(2) = wrap_angle(m.theta_rad - pose.theta_rad);
     r(2, 2) = m.sigma_theta_rad * m.sigma_theta_rad;
   }
   const MatN s = cov.template topLeftCorner<N, N>() + r;
@@ -94,7 +96,7 @@ bool update(geometry::Pose& pose, Eigen::Matrix3d& cov, const PoseMeasurement& m
   const Eigen::Vector3d dx = k * nu;
   pose.x_mm += dx(0);
   pose.y_mm += dx(1);
-  pose.theta_rad = wrap(pose.theta_rad + dx(2));
+  pose.theta_rad = wrap_angle(pose.theta_rad + dx(2));
   // Joseph form: stays symmetric positive semi-definite under rounding.
   Eigen::Matrix3d ikh = Eigen::Matrix3d::Identity();
   ikh.template leftCols<N>() -= k;
@@ -123,7 +125,7 @@ void PoseFilter::reset(const geometry::Pose& start, double t_s) noexcept {
 void PoseFilter::reset(const geometry::Pose& start, const Eigen::Matrix3d& covariance,
                        double t_s) noexcept {
   pose_ = start;
-  pose_.theta_rad = wrap(start.theta_rad);
+  pose_.theta_rad = wrap_angle(start.theta_rad);
   cov_ = covariance;
   t_s_ = t_s;
   last_odometry_t_s_ = t_s;
@@ -160,8 +162,9 @@ void PoseFilter::apply_odometry(State& s, const OdometryIncrement& inc,
   const double b = params_.wheel_base_mm;
   const double ds = 0.5 * (dl + dr);
   const double dth = (dr - dl) / b;
-  // The midpoint rule on the arc, as nav::run::Odometry: exact for constant wheel speeds, so
-  // two fractions of one increment compose into the whole increment.
+  // The pose moves by the odometry's exact arc (geometry::advance_arc, exact for constant wheel
+  // speeds, so two fractions of one increment compose into the whole); its Jacobians need the
+  // same chord and mean heading.
   const double mid = s.pose.theta_rad + 0.5 * dth;
   const double chord = std::abs(dth) > 1e-12 ? ds * std::sin(0.5 * dth) / (0.5 * dth) : ds;
   const double c = std::cos(mid), sn = std::sin(mid);
@@ -181,9 +184,7 @@ void PoseFilter::apply_odometry(State& s, const OdometryIncrement& inc,
   Eigen::Matrix3d p = f * s.cov * f.transpose() + g * wheel_var.asDiagonal() * g.transpose();
   p(2, 2) += params_.turn_variance_rad2_per_rad * std::abs(dth);
   s.cov = 0.5 * (p + p.transpose());
-  s.pose.x_mm += chord * c;
-  s.pose.y_mm += chord * sn;
-  s.pose.theta_rad = wrap(s.pose.theta_rad + dth);
+  s.pose = geometry::advance_arc(s.pose, ds, dth);  // the odometry's pose step
 }
 
 bool PoseFilter::apply_measurement(State& s, const PoseMeasurement& m) const noexcept {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "nav/can/signal_yaml.hpp"
 #include "nav/core/error.hpp"
 #include "nav/yamlio/reader.hpp"
 
@@ -63,40 +64,7 @@ can::SignalSpec read_signal(const Reader& r, const Reader::Entry& e, const Frame
   s.id = frame.id;
   s.extended = frame.extended;
   s.dlc = frame.dlc;
-  if (const auto* x = Reader::find(entries, "offset_bits")) {
-    s.offset_bits = r.integer(x->value, what + ".offset_bits", 0, 63);
-  }
-  if (const auto* x = Reader::find(entries, "type")) {
-    const std::string t = r.word(x->value, what + ".type", {"unsigned", "signed", "float32"});
-    s.type = t == "unsigned" ? can::SignalType::unsigned_int
-             : t == "signed" ? can::SignalType::signed_int
-                             : can::SignalType::float32;
-  }
-  if (s.type == can::SignalType::float32) s.bits = 32;
-  if (const auto* x = Reader::find(entries, "bits")) {
-    s.bits = r.integer(x->value, what + ".bits", 1, 32);
-    if (s.type == can::SignalType::float32 && s.bits != 32) {
-      r.fail(x->value, what + ": float32 has 32 bits");
-    }
-  }
-  if (const auto* x = Reader::find(entries, "endian")) {
-    s.big_endian = r.word(x->value, what + ".endian", {"little", "big"}) == "big";
-  }
-  if ((s.big_endian || s.type == can::SignalType::float32) &&
-      (s.offset_bits % 8 != 0 || s.bits % 8 != 0)) {
-    r.fail(e.value, what +
-                        ": big-endian and float32 signals must be byte-aligned (offset_bits "
-                        "and bits multiples of 8)");
-  }
-  if (s.offset_bits + s.bits > s.dlc * 8) {
-    r.fail(e.value, what + ": bits " + std::to_string(s.offset_bits) + ".." +
-                        std::to_string(s.offset_bits + s.bits - 1) + " do not fit in dlc " +
-                        std::to_string(s.dlc));
-  }
-  if (const auto* x = Reader::find(entries, "scale")) {
-    s.scale = r.number(x->value, what + ".scale");
-    if (s.scale == 0.0) r.fail(x->value, what + ".scale must not be 0");
-  }
+  can::read_signal_layout(r, e.value, entries, what, s);
   return s;
 }
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "nav/geometry/kinematics.hpp"
+
 namespace nav::sensing {
 
 namespace {
@@ -109,7 +111,7 @@ bool SimLocalisation::step(double now_s, const geometry::Pose& truth, PoseMessag
     // probability leaves the others' streams alone.
     const double lost = uniform_(rng_), wild = uniform_(rng_), dir = uniform_(rng_);
     const double nx = unit_(rng_), ny = unit_(rng_), nt = unit_(rng_);
-    if (lost < params_.dropout || params_.outage.contains(now_s) || count_ == kQueue) {
+    if (lost < params_.dropout || params_.outage.contains(now_s) || queue_.full()) {
       ++stats_.dropped;
     } else {
       PoseMessage m;
@@ -117,8 +119,7 @@ bool SimLocalisation::step(double now_s, const geometry::Pose& truth, PoseMessag
       m.x_mm = truth.x_mm + params_.sigma_mm * nx;
       m.y_mm = truth.y_mm + params_.sigma_mm * ny;
       m.has_theta = params_.theta;
-      m.theta_rad =
-          std::remainder(truth.theta_rad + params_.sigma_deg * kDeg * nt, 2.0 * std::numbers::pi);
+      m.theta_rad = geometry::wrap_angle(truth.theta_rad + params_.sigma_deg * kDeg * nt);
       m.sigma_xy_mm = params_.sigma_mm;
       m.sigma_theta_rad = params_.sigma_deg * kDeg;
       if (wild < params_.outliers || params_.outlier_burst.contains(now_s)) {
@@ -127,18 +128,12 @@ bool SimLocalisation::step(double now_s, const geometry::Pose& truth, PoseMessag
         m.x_mm += params_.outlier_mm * std::cos(a);
         m.y_mm += params_.outlier_mm * std::sin(a);
       }
-      queue_[(head_ + count_) % kQueue] = m;
-      ++count_;
+      queue_.push(m);
     }
   }
-  if (count_ > 0 && queue_[head_].t_s + params_.latency_s <= now_s + 1e-9) {
-    out = queue_[head_];
-    head_ = (head_ + 1) % kQueue;
-    --count_;
-    ++stats_.delivered;
-    return true;
-  }
-  return false;
+  if (!queue_.pop_due(now_s, params_.latency_s, out)) return false;
+  ++stats_.delivered;
+  return true;
 }
 
 SimDetector::SimDetector(const DetectorSimParams& params, std::uint64_t seed)
@@ -168,21 +163,11 @@ bool SimDetector::step(double now_s, std::span<const SimRobot> truth, RobotsMess
       r.vx_mm_s = params_.velocity ? s.vx_mm_s + params_.sigma_velocity_mm_s * nvx : 0.0;
       r.vy_mm_s = params_.velocity ? s.vy_mm_s + params_.sigma_velocity_mm_s * nvy : 0.0;
     }
-    if (count_ == kQueue) {
-      ++stats_.dropped;
-    } else {
-      queue_[(head_ + count_) % kQueue] = m;
-      ++count_;
-    }
+    if (!queue_.push(m)) ++stats_.dropped;
   }
-  if (count_ > 0 && queue_[head_].t_s + params_.latency_s <= now_s + 1e-9) {
-    out = queue_[head_];
-    head_ = (head_ + 1) % kQueue;
-    --count_;
-    ++stats_.delivered;
-    return true;
-  }
-  return false;
+  if (!queue_.pop_due(now_s, params_.latency_s, out)) return false;
+  ++stats_.delivered;
+  return true;
 }
 
 }  // namespace nav::sensing

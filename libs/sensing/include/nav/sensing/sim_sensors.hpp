@@ -89,6 +89,33 @@ struct SimSensorStats {
   std::uint64_t missed = 0;  ///< detector: robots left out of a report
 };
 
+/// Messages on their way from a simulated sensor: each is delivered latency_s after the time it
+/// was taken (t_s), oldest first. Fixed capacity, no allocation.
+template <class Message, std::size_t N>
+class DelayLine {
+ public:
+  bool full() const noexcept { return count_ == N; }
+  /// Queues `m`; false (and nothing queued) when full.
+  bool push(const Message& m) noexcept {
+    if (full()) return false;
+    queue_[(head_ + count_) % N] = m;
+    ++count_;
+    return true;
+  }
+  /// The oldest message into `out` once latency_s has passed since it was taken.
+  bool pop_due(double now_s, double latency_s, Message& out) noexcept {
+    if (count_ == 0 || queue_[head_].t_s + latency_s > now_s + 1e-9) return false;
+    out = queue_[head_];
+    head_ = (head_ + 1) % N;
+    --count_;
+    return true;
+  }
+
+ private:
+  std::array<Message, N> queue_{};
+  std::size_t head_ = 0, count_ = 0;
+};
+
 class SimLocalisation {
  public:
   SimLocalisation(const LocalisationSimParams& params, std::uint64_t seed);
@@ -100,14 +127,12 @@ class SimLocalisation {
   const SimSensorStats& stats() const noexcept { return stats_; }
 
  private:
-  static constexpr std::size_t kQueue = 64;
   LocalisationSimParams params_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   double next_sample_s_ = -1.0;
-  std::array<PoseMessage, kQueue> queue_{};
-  std::size_t head_ = 0, count_ = 0;
+  DelayLine<PoseMessage, 64> queue_;
   SimSensorStats stats_;
 };
 
@@ -120,14 +145,12 @@ class SimDetector {
   const SimSensorStats& stats() const noexcept { return stats_; }
 
  private:
-  static constexpr std::size_t kQueue = 32;
   DetectorSimParams params_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   double next_sample_s_ = -1.0;
-  std::array<RobotsMessage, kQueue> queue_{};
-  std::size_t head_ = 0, count_ = 0;
+  DelayLine<RobotsMessage, 32> queue_;
   SimSensorStats stats_;
 };
 
