@@ -19,9 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!nav::can::is_valid(record.frame)) std::abort();
       if (record.interface.size() <= 16) {  // LogWriter writes at most 16 characters
         char line[160];
-        const std::size_t n =
-            nav::can::LogWriter::format_line(record.wall_us, record.interface, record.frame,
-                                             line, record.error_frame);
+        const std::size_t n = nav::can::LogWriter::format_line(
+            record.wall_us, record.interface, record.frame, line, record.error_frame);
         nav::can::LogRecord back;
         if (!nav::can::parse_candump_line(std::string_view(line, n), back, &reason) ||
             back.wall_us != record.wall_us || back.interface != record.interface ||

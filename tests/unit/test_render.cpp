@@ -785,11 +785,10 @@ TEST_P(RenderMap, SamplesViewDrawsEveryExaminedSample) {
     dwa::CycleInput in;
     in.pose = pose;
     in.measured = {120, 160};
-    const std::size_t target =
-        path && path.waypoints.size() > 1
-            ? planning::next_waypoint(path.waypoints, 1, pose.position(),
-                                      planning::kDefaultWaypointSwitch_mm)
-            : 1;
+    const std::size_t target = path && path.waypoints.size() > 1
+                                   ? planning::next_waypoint(path.waypoints, 1, pose.position(),
+                                                             planning::kDefaultWaypointSwitch_mm)
+                                   : 1;
     in.target = path && path.waypoints.size() > 1 ? path.waypoints[target] : goal.pose.position();
     in.stop_at_target = !path || target + 1 >= path.waypoints.size();
     const dwa::CycleResult res = controller.cycle(in);

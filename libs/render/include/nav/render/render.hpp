@@ -8,9 +8,9 @@
 #include <string_view>
 #include <vector>
 
+#include "nav/collision/world.hpp"
 #include "nav/geometry/box.hpp"
 #include "nav/geometry/vec2.hpp"
-#include "nav/collision/world.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/planning/path_planner.hpp"
 #include "nav/trajectory/log.hpp"
