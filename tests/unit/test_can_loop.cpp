@@ -35,22 +35,8 @@ using namespace nav::can;
 using namespace nav::drive;
 using namespace std::chrono_literals;
 
-// Counts heap allocations while `g_counting` is set: the per-cycle paths must not allocate.
-// The replacement new/delete pair malloc and free on purpose; g++ cannot see that they match.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  void* p = std::malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// The per-cycle paths must not allocate.
+#include "alloc_counter.hpp"
 
 namespace {
 

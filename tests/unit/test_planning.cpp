@@ -23,20 +23,8 @@ using geometry::Vec2;
 using planning::PathPlanner;
 using planning::PathStatus;
 
-// Counts heap allocations while armed: the per-cycle paths must not allocate. (g++ 12 reports
-// a false -Wmismatched-new-delete on replaced global operators that use malloc/free.)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-int g_allocations = 0;
-bool g_count_allocations = false;
-}  // namespace
-void* operator new(std::size_t size) {
-  if (g_count_allocations) ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// The per-cycle paths must not allocate.
+#include "alloc_counter.hpp"
 
 namespace {
 
@@ -129,7 +117,7 @@ TEST(PathPlanner, QueriesAndOpponentInsertionDoNotAllocate) {
   grid.values.assign(100, 1.0f);
   planner.plan({100, 100}, {1400, 900});  // warm-up: the heap reaches its working size
   g_allocations = 0;
-  g_count_allocations = true;
+  g_counting = true;
   double sum = 0;
   for (int k = 0; k < 50; ++k) {
     planner.set_moving_obstacles(opponents);
@@ -137,8 +125,8 @@ TEST(PathPlanner, QueriesAndOpponentInsertionDoNotAllocate) {
     sum += r ? r.length_mm : 0.0;
     sum += planning::nav_value(grid, {12.5, 37.5});
   }
-  g_count_allocations = false;
-  EXPECT_EQ(g_allocations, 0);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_GT(sum, 0.0);
 }
 

@@ -27,38 +27,7 @@
 #include "nav/sim/model_drives.hpp"
 #include "nav/sim/robot_model.hpp"
 
-// Counts every allocation of the process: the loop's cycles must make none. The replacement
-// new/delete pair malloc and free on purpose; g++ cannot see that they match.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-// The nothrow forms too (std::stable_sort's temporary buffer uses them): every allocation then
-// pairs malloc with free, whichever form the library picks.
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "alloc_counter.hpp"
 
 namespace {
 
@@ -286,6 +255,7 @@ class CountingClock final : public run::CycleClock {
 
 TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
   const map::Bundle& b = eurobot();
+  g_counting = true;  // every cycle of the runs below is counted
   const long before = g_allocations.load();
   ::operator delete(::operator new(16));  // the counter itself works (not elidable)
   ASSERT_EQ(g_allocations.load(), before + 1);
@@ -337,6 +307,7 @@ TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
     }
     EXPECT_LE(allocating, 1) << dwa::to_string(ranking) << ": " << r.message;
   }
+  g_counting = false;
 }
 
 }  // namespace

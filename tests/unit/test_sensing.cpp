@@ -21,22 +21,7 @@
 #include "nav/sensing/sensors_config.hpp"
 #include "nav/sensing/udp.hpp"
 
-// Counting replacement of the global operator new (as test_can_loop.cpp; g++ 12 reports a
-// false -Wmismatched-new-delete on replaced global operators that use malloc/free).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  void* p = std::malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "alloc_counter.hpp"
 
 namespace {
 
