@@ -33,6 +33,11 @@ endif()
 # CGAL subcommands) test it with #if.
 add_compile_definitions(NAV_OFFLINE_TOOLS=$<BOOL:${NAV_OFFLINE_TOOLS}>)
 
+# NAV_SANITIZED: the sanitizer runtime is in (either option): slower programs, leak suppressions.
+if(NAV_SANITIZE OR NAV_FUZZ)
+  set(NAV_SANITIZED_BUILD ON)
+  add_compile_definitions(NAV_SANITIZED=1)
+endif()
 if(NAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
@@ -42,7 +47,8 @@ if(NAV_FUZZ)
     message(FATAL_ERROR "NAV_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
   # Every library is instrumented for coverage and the sanitizers; only the harnesses link the
-  # libFuzzer driver (fuzz/CMakeLists.txt).
+  # libFuzzer driver (fuzz/CMakeLists.txt). With BUILD_TESTING the same tree is the sanitizer
+  # build of the tests (scripts/test.sh): one build for both.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

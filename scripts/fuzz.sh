@@ -12,7 +12,8 @@
 # fuzz/corpus/NAME are read, never written).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=build/fuzz
+# FUZZ_BUILD_DIR: another NAV_FUZZ tree (scripts/test.sh uses its sanitizer build, build/asan).
+build=${FUZZ_BUILD_DIR:-build/fuzz}
 harnesses=(map_yaml bundle npy run_inputs drive_config drive_frames trajectory_csv candump slcan
            cannelloni cli sensors_yaml sensor_json sensor_can)
 

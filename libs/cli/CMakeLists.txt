@@ -32,9 +32,9 @@ target_link_libraries(nav_cli_run PRIVATE nav::can)
 
 # nav::cli_sim: nav-sim's command line (simulated drives on a real bus, the robot model behind).
 nav_library(cli_sim
-  SOURCES src/nav_sim.cpp
+  SOURCES src/nav_sim.cpp src/sim_sensor_link.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::cli_tool nav::run nav::sim nav::can nav::map CLI11::CLI11)
+  PRIVATE_DEPS nav::cli_tool nav::run nav::sim nav::can nav::sensing nav::map CLI11::CLI11)
 target_include_directories(nav_cli_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 if(NAV_OFFLINE_TOOLS)
   target_link_libraries(nav_cli_sim PRIVATE nav::map_offline)  # a map YAML as input

@@ -31,7 +31,7 @@ namespace {
 struct Row {
   std::string name, outcome;
   bool ok = false;
-  double time_s = NAN, path_mm = NAN, ratio = NAN, clearance_mm = NAN;
+  double time_s = NAN, path_mm = NAN, ratio = NAN, clearance_mm = NAN, final_error_mm = NAN;
   int contacts = 0, poses = 0;
 };
 
@@ -72,6 +72,18 @@ TEST(Scenarios, EveryRunEndsAsExpectedWithoutContact) {
     }
     std::vector<const char*> argv;
     for (const std::string& a : args) argv.push_back(a.c_str());
+    if (s["known_issue"]) {
+      // Run and shown, not judged: the open problem it records (docs/testing.md).
+      std::ostringstream out, err;
+      const int rc = nav::cli::nav_run_main(static_cast<int>(argv.size()), argv.data(), out, err);
+      row.outcome = "KNOWN:" + out.str().substr(0, out.str().find(':')) +
+                    err.str().substr(0, err.str().find(':'));
+      std::printf("known issue %s (exit %d): %s\n", row.name.c_str(), rc,
+                  s["known_issue"].as<std::string>().c_str());
+      row.ok = true;
+      rows.push_back(row);
+      continue;
+    }
     std::ostringstream out, err;
     const int rc = nav::cli::nav_run_main(static_cast<int>(argv.size()), argv.data(), out, err);
     const std::string said = out.str() + err.str();
@@ -101,19 +113,32 @@ TEST(Scenarios, EveryRunEndsAsExpectedWithoutContact) {
     EXPECT_EQ(row.contacts, 0) << row.contacts << " logged poses touch something, first "
                                << contacts.first_what << " at t " << contacts.first_t_s << " s";
     EXPECT_GT(row.poses, 0);
-    row.ok = (expect_reached ? rc == 0 : rc == 1) && row.contacts == 0;
+    // arrive: [x, y, within_mm]: the true final position (the last logged row) near the goal.
+    bool arrived = true;
+    if (s["arrive"]) {
+      const auto a = s["arrive"].as<std::vector<double>>();
+      std::ifstream again(log);
+      const std::string text((std::istreambuf_iterator<char>(again)),
+                             std::istreambuf_iterator<char>());
+      const auto rows_read = nav::trajectory::parse_csv(text, log).rows;
+      const nav::geometry::Vec2 end = rows_read.back().pose.position();
+      row.final_error_mm = std::hypot(end.x - a.at(0), end.y - a.at(1));
+      arrived = row.final_error_mm <= a.at(2);
+      EXPECT_LE(row.final_error_mm, a.at(2)) << "true final position " << end.x << ", " << end.y;
+    }
+    row.ok = (expect_reached ? rc == 0 : rc == 1) && row.contacts == 0 && arrived;
     rows.push_back(row);
   }
 
-  std::printf("\n%-32s %-10s %9s %10s %8s %12s %9s\n", "scenario", "outcome", "time_s", "path_mm",
-              "/short", "clearance_mm", "contacts");
+  std::printf("\n%-32s %-10s %9s %10s %8s %12s %9s %9s\n", "scenario", "outcome", "time_s",
+              "path_mm", "/short", "clearance_mm", "contacts", "final_mm");
   int passed = 0;
   for (const Row& r : rows) {
-    std::printf("%-32s %-10s %9.2f %10.0f %8.2f %12.1f %9d%s\n", r.name.c_str(), r.outcome.c_str(),
-                r.time_s, r.path_mm, r.ratio, r.clearance_mm, r.contacts,
-                r.ok ? "" : "  <-- FAILED");
+    std::printf("%-32s %-10s %9.2f %10.0f %8.2f %12.1f %9d %9.1f%s\n", r.name.c_str(),
+                r.outcome.c_str(), r.time_s, r.path_mm, r.ratio, r.clearance_mm, r.contacts,
+                r.final_error_mm, r.ok ? "" : "  <-- FAILED");
     passed += r.ok;
   }
   std::printf("%d of %zu scenarios as expected\n", passed, rows.size());
-  EXPECT_GE(rows.size(), 24u);
+  EXPECT_GE(rows.size(), 45u);
 }

@@ -55,3 +55,27 @@ scenarios:
   - {name: wedged-in-margin-gdwa, map: eurobot, args: [--start, "1932,1516,64", --goal, "422,981,101", --ranking, gdwa-rhc, --sampling, stochastic-radial, --seed, "4", --params, tests/scenarios/params/soak.yaml, --time-limit-s, "30"]}
   # ... and no path with an opponent on the table is reported at once, not at the time limit.
   - {name: no-path-with-opponent, map: tests/scenarios/maps/enclosed, expect: failed, message: "no path from (500, 1000) to the goal at (2200, 1000)", args: [--start, "500,1000,0", --goal, inside, --opponent, tests/scenarios/opponent-patrol-enclosed.yaml, --time-limit-s, "5"]}
+  # The match's sensors (params/sensing.yaml, docs/sensing.md): localisation at 10 Hz fused with
+  # odometry, the opponents seen only through the simulated detector (10 Hz, 15 mm, 80 ms late,
+  # 10 % missed) and predicted at their estimated velocity. `arrive` checks the true final
+  # position against the goal.
+  - {name: sensing-two-opponents-crossing, map: eurobot, known_issue: "the robot gets cornered between a giving-way opponent and a wall and touches the wall while evading (docs/testing.md)", arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-cross-a.yaml, --opponent, tests/scenarios/opponent-cross-b.yaml]}
+  - {name: sensing-head-on-corridor-dwa, map: tests/scenarios/maps/corridor, arrive: [2650, 1000, 20], args: [--start, "350,1000,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-head-on.yaml]}
+  - {name: sensing-head-on-corridor-gdwa, map: tests/scenarios/maps/corridor, arrive: [2650, 1000, 20], args: [--start, "350,1000,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-head-on.yaml]}
+  - {name: sensing-never-yields-dwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
+  - {name: sensing-never-yields-gdwa, map: eurobot, known_issue: "evading a reversing opponent, the robot turns into the middle wall (docs/testing.md)", arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
+  # A localisation outage of 3 s mid-run (dead reckoning, the margin widens), and a lying
+  # localisation: 2 % outliers and a 1 s burst of them, refused by the χ² gate.
+  - {name: sensing-localisation-outage, map: eurobot, arrive: [2550, 1750, 20], args: [--start, "400,500,0", --goal, far_right, --params, tests/scenarios/params/outage.yaml]}
+  - {name: sensing-outlier-burst, map: eurobot, arrive: [2550, 1750, 20], args: [--start, "400,500,0", --goal, far_right, --params, tests/scenarios/params/outliers.yaml]}
+  # A harsher robot than noisy.yaml (params/harsh.yaml: 60 ms latency, 8 ticks/mm, 1 % slip),
+  # with localisation, on tables it was not tuned on: a double U-trap, a slalom of walls touching
+  # the edges, a dense table; both rankings; and an opponent that never gives way.
+  - {name: harsh-double-utrap-dwa, map: tests/scenarios/maps/double-utrap, arrive: [2700, 1000, 20], args: [--start, "400,1000,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/harsh.yaml]}
+  - {name: harsh-double-utrap-gdwa, map: tests/scenarios/maps/double-utrap, arrive: [2700, 1000, 20], args: [--start, "400,1000,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/harsh.yaml]}
+  - {name: harsh-slalom-dwa, map: tests/scenarios/maps/slalom, arrive: [2650, 1650, 20], args: [--start, "350,350,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/harsh.yaml]}
+  - {name: harsh-slalom-gdwa, map: tests/scenarios/maps/slalom, arrive: [2650, 1650, 20], args: [--start, "350,350,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/harsh.yaml]}
+  - {name: harsh-dense-dwa, map: tests/scenarios/maps/dense, arrive: [2750, 1000, 20], args: [--start, "300,1000,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/harsh.yaml]}
+  - {name: harsh-dense-gdwa, map: tests/scenarios/maps/dense, arrive: [2750, 1000, 20], args: [--start, "300,1000,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/harsh.yaml]}
+  - {name: harsh-never-yields-dwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/harsh.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
+  - {name: harsh-never-yields-gdwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/harsh.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}

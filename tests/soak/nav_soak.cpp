@@ -1,5 +1,7 @@
 // nav-soak: seeded closed-loop runs on the bundled maps and on random tables, noise and latency
-// on, an opponent on half of them, through the same loop nav-run --bus sim drives
+// on, the match's sensors on (simulated localisation and detector, --no-sensing: off), one or two
+// opponents on half of them (one in three never gives way), nav-run's default parameters,
+// through the same loop nav-run --bus sim drives
 // (nav::run::run_simulated). Each run's true poses are checked for contact independently of the
 // controller (tests/support/true_contact.hpp). Prints every run that did not reach its goal with
 // why, and a summary; exit 0 when there was no contact, every miss is explained and at least
@@ -52,14 +54,18 @@ struct Options {
   std::string log_dir;
   std::string maps_dir = "maps";
   double time_limit_s = 40.0;
-  double min_reached_pct = 98.0;
+  double min_reached_pct = 99.0;
   int tables = 0;  ///< random tables in the pool (0: one per 10 runs, at least 2)
   bool verbose = false;
   bool rude_opponents = false;  ///< opponents that never give way (to measure why they must)
-  /// The controller's safety margin. nav-run's default, 10 mm, is for a table crossing at 0.5 %
-  /// slip; the soak's paths run up to 4.5 m, where the dead-reckoning error reaches 35-45 mm
-  /// (docs/testing.md: contacts at 10 and 25 mm).
-  double margin_mm = 40.0;
+  /// The controller's base safety margin: nav-run's default. Without sensing (--no-sensing) the
+  /// soak's paths run up to 4.5 m, where the dead-reckoning error reaches 35-45 mm; it was
+  /// contact-free there only at 40 mm (docs/testing.md).
+  double margin_mm = nav::run::RunParams{}.safety_margin_mm;
+  /// The match's sensors (tests/scenarios/params/sensing.yaml): localisation fused with
+  /// odometry, opponents seen through the simulated detector. Off: dead reckoning, opponents
+  /// seen as they are (the soak before docs/sensing.md).
+  bool sensing = true;
 };
 
 std::uint64_t mix(std::uint64_t x) {  // splitmix64: independent streams per run
@@ -160,7 +166,7 @@ struct Run {
   Pose start, goal;
   nav::dwa::Ranking ranking = nav::dwa::Ranking::dwa;
   nav::dwa::SamplerKind sampler = nav::dwa::SamplerKind::grid;
-  std::optional<nav::run::OpponentScript> opponent;
+  std::vector<nav::run::OpponentScript> opponents;  ///< 0-2
   bool path_exists = false;
   double shortest_mm = 0.0;
   bool route_cuts_every_path = false;  ///< the opponent's route crosses every way (below)
@@ -270,6 +276,13 @@ nav::run::RunParams soak_params(const Run& r, const Options& o) {
   p.controller.sampler.seed = r.seed;
   p.time_limit_s = o.time_limit_s;
   p.safety_margin_mm = o.margin_mm;
+  p.max_safety_margin_mm = std::max(p.max_safety_margin_mm, o.margin_mm);
+  if (o.sensing) {  // as tests/scenarios/params/sensing.yaml
+    p.sim_sensors.localisation_enabled = true;
+    p.sim_sensors.localisation = nav::sensing::LocalisationSimParams{};  // 10 Hz, 5 mm, 50 ms
+    p.sim_sensors.detector_enabled = true;
+    p.sim_sensors.detector = nav::sensing::DetectorSimParams{};  // 10 Hz, 15 mm, 80 ms, 10 %
+  }
   return p;
 }
 
@@ -281,7 +294,7 @@ Outcome execute(const Run& r, const Options& o) {
   setup.mission.legs.push_back(leg);
   setup.start = r.start;
   setup.params = soak_params(r, o);
-  if (r.opponent) setup.opponent = &*r.opponent;
+  setup.opponents = r.opponents;
   std::stringstream log;
   setup.log = &log;
   Outcome out;
@@ -318,7 +331,7 @@ Outcome execute(const Run& r, const Options& o) {
     out.explained = got == RunOutcome::no_path || got == RunOutcome::timed_out;
   } else if (got == RunOutcome::timed_out) {
     char b[160];
-    if (r.opponent && out.waiting_share >= 0.5 && r.route_cuts_every_path) {
+    if (!r.opponents.empty() && out.waiting_share >= 0.5 && r.route_cuts_every_path) {
       // The planner found no way past the opponent for most of the run, and the opponent's
       // route crosses every way: it patrols across the only passage. No path existed most of
       // the time.
@@ -327,10 +340,11 @@ Outcome execute(const Run& r, const Options& o) {
                     100.0 * out.waiting_share);
     } else {
       std::snprintf(b, sizeof b, "time limit%s (waited for a path %.0f %% of the time)",
-                    r.opponent ? ", opponent on the table" : "", 100.0 * out.waiting_share);
+                    r.opponents.empty() ? "" : ", opponents on the table",
+                    100.0 * out.waiting_share);
     }
     out.explanation = b;
-  } else if (got == RunOutcome::no_path && r.opponent) {
+  } else if (got == RunOutcome::no_path && !r.opponents.empty()) {
     out.explanation = "no path at the time (opponent)";
   } else {
     out.explanation = std::string("UNEXPLAINED ") + nav::run::to_string(got);
@@ -350,7 +364,7 @@ int usage(const char* why) {
   std::fprintf(stderr,
                "nav-soak: %s\nusage: nav-soak [--runs N] [--seed S] [--only I] [--log-dir DIR]\n"
                "  [--maps DIR] [--time-limit-s T] [--min-reached-pct P] [--tables K] "
-               "[--verbose]\n  [--rude-opponents] [--margin-mm M]\n",
+               "[--verbose]\n  [--rude-opponents] [--margin-mm M] [--no-sensing]\n",
                why);
   return 2;
 }
@@ -383,6 +397,8 @@ int main(int argc, char** argv) {
       o.tables = std::atoi(value());
     } else if (a == "--margin-mm") {
       o.margin_mm = std::atof(value());
+    } else if (a == "--no-sensing") {
+      o.sensing = false;
     } else if (a == "--rude-opponents") {
       o.rude_opponents = true;
     } else if (a == "--verbose") {
@@ -429,6 +445,8 @@ int main(int argc, char** argv) {
   int done = 0, with_path = 0, reached = 0, no_path = 0, timeouts = 0, contact_runs = 0;
   int contact_poses = 0, unexplained = 0, opponent_runs = 0, other_misses = 0, blocked = 0;
   int route_cuts = 0, route_cuts_reached = 0;  // opponent runs whose route crosses every way
+  int two_opponent_runs = 0, rude_opponents = 0;
+  std::vector<double> final_errors;  // true final position error of the reached runs
   double slowest_ms = 0.0, sim_s = 0.0;
   int slowest_run = -1;
   long long cycles = 0;
@@ -472,8 +490,16 @@ int main(int argc, char** argv) {
     r.start = {s->x, s->y, nav::test::uniform(rng, -kPi, kPi)};
     r.goal = {g->x, g->y, nav::test::uniform(rng, -kPi, kPi)};
     if (with_opponent) {
-      r.opponent = random_opponent(rng, *r.world, r);
-      if (r.opponent && o.rude_opponents) r.opponent->give_way_mm = 0.0;
+      // One or two opponents; with sensing on, one in three never gives way (the controller
+      // predicts their motion and must keep out of their way).
+      const int count = o.sensing ? nav::test::uniform_int(rng, 1, 2) : 1;
+      for (int k = 0; k < count; ++k) {
+        std::optional<nav::run::OpponentScript> opp = random_opponent(rng, *r.world, r);
+        if (!opp) continue;
+        const bool rude = o.rude_opponents || (o.sensing && nav::test::uniform_int(rng, 0, 2) == 0);
+        if (rude) opp->give_way_mm = 0.0;
+        r.opponents.push_back(*opp);
+      }
     }
     {
       nav::planning::PathPlanner planner(*r.world->graph, r.world->radius_mm);
@@ -484,16 +510,21 @@ int main(int argc, char** argv) {
 
     Outcome out;
     try {
-      r.route_cuts_every_path =
-          r.opponent && r.path_exists &&
-          route_cuts_every_path(*r.world, *r.opponent, r.start.position(), r.goal.position());
+      for (const nav::run::OpponentScript& opp : r.opponents) {
+        r.route_cuts_every_path =
+            r.route_cuts_every_path ||
+            (r.path_exists &&
+             route_cuts_every_path(*r.world, opp, r.start.position(), r.goal.position()));
+      }
       out = execute(r, o);
     } catch (const nav::Error& e) {
       out.explanation = std::string("UNEXPLAINED set-up error: ") + e.what();
       out.explained = false;
     }
     ++done;
-    opponent_runs += r.opponent ? 1 : 0;
+    opponent_runs += r.opponents.empty() ? 0 : 1;
+    two_opponent_runs += r.opponents.size() > 1 ? 1 : 0;
+    for (const nav::run::OpponentScript& opp : r.opponents) rude_opponents += opp.give_way_mm == 0;
     const bool ok = out.report.outcome == nav::run::RunOutcome::reached;
     blocked += out.blocked_by_opponent;
     route_cuts += r.route_cuts_every_path;
@@ -509,6 +540,7 @@ int main(int argc, char** argv) {
     unexplained += !out.explained;
     cycles += out.report.cycles;
     drifts.push_back(out.drift_mm);
+    if (ok) final_errors.push_back(out.final_error_mm);
     sim_s += out.report.time_s;
     if (out.report.worst_cycle_ms > slowest_ms) {
       slowest_ms = out.report.worst_cycle_ms;
@@ -519,7 +551,8 @@ int main(int argc, char** argv) {
           "run %d (%s, %s/%s%s): start %s goal %s: %s: %s | shortest %.0f mm | %.1f s | %.0f mm "
           "from the goal | drift %.0f mm | %s",
           i, r.world->name.c_str(), nav::dwa::to_string(r.ranking), nav::dwa::to_string(r.sampler),
-          r.opponent ? ", opponent" : "", pose_text(r.start).c_str(), pose_text(r.goal).c_str(),
+          r.opponents.empty() ? "" : (r.opponents.size() > 1 ? ", 2 opponents" : ", opponent"),
+          pose_text(r.start).c_str(), pose_text(r.goal).c_str(),
           nav::run::to_string(out.report.outcome), out.report.message.c_str(), r.shortest_mm,
           out.report.time_s, out.final_error_mm, out.drift_mm,
           out.explanation.empty() ? "ok" : out.explanation.c_str());
@@ -537,12 +570,13 @@ int main(int argc, char** argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const double pct = with_path > 0 ? 100.0 * reached / with_path : 100.0;
   std::printf(
-      "summary: %d runs (%d with an opponent) | %d with a path, %d reached (%.2f %%) | "
-      "%d no path | %d blocked by the opponent | %d timed out | %d other misses | "
-      "contacts %d (%d runs) | unexplained %d | slowest cycle %.2f ms (run %d) | "
-      "%lld cycles, %.0f s simulated, %.0f s wall\n",
-      done, opponent_runs, with_path, reached, pct, no_path, blocked, timeouts, other_misses,
-      contact_poses, contact_runs, unexplained, slowest_ms, slowest_run, cycles, sim_s, wall_s);
+      "summary: %d runs (%d with opponents, %d with two; %d opponents never give way) | %d with "
+      "a path, %d reached (%.2f %%) | %d no path | %d blocked by an opponent | %d timed out | "
+      "%d other misses | contacts %d (%d runs) | unexplained %d | slowest cycle %.2f ms (run "
+      "%d) | %lld cycles, %.0f s simulated, %.0f s wall | sensing %s, margin %.0f mm\n",
+      done, opponent_runs, two_opponent_runs, rude_opponents, with_path, reached, pct, no_path,
+      blocked, timeouts, other_misses, contact_poses, contact_runs, unexplained, slowest_ms,
+      slowest_run, cycles, sim_s, wall_s, o.sensing ? "on" : "off", o.margin_mm);
   std::printf(
       "opponent routes crossing every way from start to goal: %d runs, %d of them reached (the "
       "robot got through while the way was free)\n",
@@ -550,9 +584,15 @@ int main(int argc, char** argv) {
   if (!drifts.empty()) {
     std::sort(drifts.begin(), drifts.end());
     std::printf(
-        "dead reckoning: largest estimate error per run: median %.1f mm, 99th percentile "
-        "%.1f mm, max %.1f mm (safety margin %.0f mm)\n",
-        drifts[drifts.size() / 2], drifts[drifts.size() * 99 / 100], drifts.back(), o.margin_mm);
+        "%s: largest estimate error per run: median %.1f mm, 99th percentile %.1f mm, max "
+        "%.1f mm (base safety margin %.0f mm)\n",
+        o.sensing ? "localisation" : "dead reckoning", drifts[drifts.size() / 2],
+        drifts[drifts.size() * 99 / 100], drifts.back(), o.margin_mm);
+  }
+  if (!final_errors.empty()) {
+    std::sort(final_errors.begin(), final_errors.end());
+    std::printf("true final position error of the reached goals: median %.1f mm, max %.1f mm\n",
+                final_errors[final_errors.size() / 2], final_errors.back());
   }
   const bool pass = contact_runs == 0 && unexplained == 0 && pct >= o.min_reached_pct;
   std::printf("%s\n", pass ? "PASS" : "FAIL");

@@ -52,10 +52,11 @@ inline bool polygons_meet(const geometry::Polygon& r, const geometry::Polygon& o
 }
 
 /// What the true robot touches at one pose: "" for nothing, else the obstacle's name,
-/// "table edge" or "opponent". The opponent is a disc of opponent_radius_mm (NaN centre: none).
+/// "table edge" or "opponent". The opponents are discs of opponent_radius_mm (NaN centre: none).
 inline std::string touched_at(const map::Map& m, const std::string& shape_name,
                               const geometry::Pose& pose, geometry::Vec2 opponent = {NAN, NAN},
-                              double opponent_radius_mm = 150.0) {
+                              double opponent_radius_mm = 150.0,
+                              geometry::Vec2 opponent2 = {NAN, NAN}) {
   const map::RobotShape* shape = m.robot.find_shape(shape_name);
   if (shape == nullptr) return "unknown shape '" + shape_name + "'";
   geometry::Polygon robot;
@@ -68,10 +69,12 @@ inline std::string touched_at(const map::Map& m, const std::string& shape_name,
   for (const map::Obstacle& o : m.obstacles) {
     if (polygons_meet(robot, o.polygon)) return o.name;
   }
-  if (std::isfinite(opponent.x) && std::isfinite(opponent.y) &&
-      (geometry::distance_to_boundary(robot, opponent) <= opponent_radius_mm ||
-       geometry::locate(robot, opponent) != geometry::Side::outside)) {
-    return "opponent";
+  for (const geometry::Vec2 c : {opponent, opponent2}) {
+    if (std::isfinite(c.x) && std::isfinite(c.y) &&
+        (geometry::distance_to_boundary(robot, c) <= opponent_radius_mm ||
+         geometry::locate(robot, c) != geometry::Side::outside)) {
+      return "opponent";
+    }
   }
   return "";
 }
@@ -95,7 +98,9 @@ inline ContactSummary check_log_contacts(const map::Map& m, std::istream& log,
     if (m.robot.find_shape(r.shape) == nullptr) continue;
     ++s.poses;
     const geometry::Vec2 opponent = r.opponent.value_or(geometry::Vec2{NAN, NAN});
-    const std::string what = touched_at(m, r.shape, r.pose, opponent, opponent_radius_mm);
+    const geometry::Vec2 opponent2 = r.opponent2.value_or(geometry::Vec2{NAN, NAN});
+    const std::string what =
+        touched_at(m, r.shape, r.pose, opponent, opponent_radius_mm, opponent2);
     if (what.empty()) continue;
     if (s.contacts++ == 0) {
       s.first_t_s = r.t_s;

@@ -310,7 +310,7 @@ class CanEndToEnd : public ::testing::Test {
     stop_sim(sim);
     const std::string out = slurp(sim.output);
     // + one nav-sim step and its poll; under the sanitizers nav-sim's steps are slower.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(NAV_SANITIZED)
     constexpr double kSlack = 0.05;
 #else
     constexpr double kSlack = 0.0;
@@ -497,7 +497,7 @@ TEST_F(CanEndToEnd, TenPercentFrameLossStillCompletesSafely) {
     EXPECT_EQ(rc, 1);
     EXPECT_NE(slurp(run.output).find("drives stopped"), std::string::npos);
   }
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(NAV_SANITIZED)
   // Under the sanitizers a cycle is several times slower: with 10 % of setpoints lost the axes'
   // 0.1 s watchdog may then disarm them, and the safe stop above is the right outcome.
   EXPECT_EQ(rc, 0) << "expected to complete";

@@ -909,6 +909,16 @@ TEST(RenderTrajectory, BadLogsAreClearErrors) {
   EXPECT_EQ(message(header + "0,1,nan,3,4,5\n"),
             "run.csv:2:5: error: column 'y_mm': 'nan' is not a finite number");
   EXPECT_EQ(message(header + "0,1,2,3,4,5\r\n\n0.1,1,2,3,4,5\n"), "");
+  // The fuzzer's find: a leg of 1e300 was cast to int (undefined behaviour).
+  const std::string with_leg = "t_s,x_mm,y_mm,theta_rad,v_left_mm_s,v_right_mm_s,leg\n";
+  EXPECT_EQ(
+      message(with_leg + "0,1,2,3,4,5,1e300\n"),
+      "run.csv:2:13: error: column 'leg': '1e300' is not a leg index (a whole number from 0)");
+  EXPECT_EQ(message(with_leg + "0,1,2,3,4,5,-1\n").substr(0, 38),
+            "run.csv:2:13: error: column 'leg': '-1");
+  EXPECT_EQ(message(with_leg + "0,1,2,3,4,5,1.5\n").substr(0, 39),
+            "run.csv:2:13: error: column 'leg': '1.5");
+  EXPECT_EQ(trajectory::parse_csv(with_leg + "0,1,2,3,4,5,3\n", "r.csv").rows[0].leg, 3);
   // Columns by name, in any order, extra ones ignored.
   const render::Trajectory t = trajectory::parse_csv(
       "extra,v_right_mm_s,v_left_mm_s,theta_rad,y_mm,x_mm,t_s\nz,1,2,3,4,5,6\n", "r.csv");

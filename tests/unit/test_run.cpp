@@ -22,6 +22,7 @@
 #include "nav/run/leg_follower.hpp"
 #include "nav/run/opponents.hpp"
 #include "nav/run/runner.hpp"
+#include "nav/run/sensor_feed.hpp"
 #include "nav/run/shapes.hpp"
 #include "nav/run/simulated.hpp"
 #include "nav/sim/model_drives.hpp"
@@ -253,6 +254,8 @@ class CountingClock final : public run::CycleClock {
   long start_ = 0;
 };
 
+// Also with the match's sensors: the pose filter, two tracked robots as moving discs, the
+// margin following σ.
 TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
   const map::Bundle& b = eurobot();
   g_counting = true;  // every cycle of the runs below is counted
@@ -270,43 +273,63 @@ TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
   opponent.speed_mm_s = 250;
   opponent.loop = true;
   opponent.give_way_mm = 400;
-  for (const dwa::Ranking ranking : {dwa::Ranking::dwa, dwa::Ranking::gdwa_rhc}) {
-    params.controller.ranking = ranking;
-    run::RunSetup setup;
-    setup.bundle = &b;
-    run::Leg leg;
-    leg.goal = {2500, 400, 0};  // a coordinate goal: its NF computed at set-up
-    run::Leg back;
-    back.goal_name = "start";
-    back.goal = b.map.find_goal("start")->pose;
-    setup.mission.legs = {leg, back};
-    setup.start = b.map.find_goal("start")->pose;
-    setup.params = params;
-    setup.opponent = &opponent;
-    sim::RobotModel model(run::simulated_robot_params(b, params), setup.start);
-    sim::ModelDrives drives(model);
-    CountingClock clock(model);
-    clock.per_cycle.reserve(100000);
-    std::ofstream log("/dev/null");
-    setup.drives = &drives;
-    setup.clock = &clock;
-    setup.truth = &model;
-    setup.log = &log;
-    setup.supervisor.odometry_stale_s = 3 * b.map.robot.cycle_s;
-    setup.supervisor.heartbeat_stale_s = 10 * b.map.robot.cycle_s;
-    const run::RunReport r = run::run_mission(setup);
-    ASSERT_GT(clock.per_cycle.size(), 100u) << r.message;
-    EXPECT_GT(r.legs_reached, 0) << r.message;
-    // The cycle that ends the run writes its one-line message; no other cycle allocates.
-    int allocating = 0;
-    for (std::size_t i = 0; i < clock.per_cycle.size(); ++i) {
-      if (clock.per_cycle[i] != 0) {
-        ++allocating;
-        EXPECT_LE(clock.per_cycle[i], 1) << "cycle " << i;
+  run::OpponentScript second;  // and one that never gives way, far from the robot's way
+  second.waypoints = {{2200, 1700}, {2700, 1700}};
+  second.speed_mm_s = 300;
+  second.loop = true;
+  const run::OpponentScript both[] = {opponent, second};
+  for (const bool sensing : {false, true})
+    for (const dwa::Ranking ranking : {dwa::Ranking::dwa, dwa::Ranking::gdwa_rhc}) {
+      SCOPED_TRACE(sensing ? "sensing" : "no sensing");
+      params.controller.ranking = ranking;
+      params.sim_sensors.localisation_enabled = sensing;
+      params.sim_sensors.detector_enabled = sensing;
+      run::RunSetup setup;
+      setup.bundle = &b;
+      run::Leg leg;
+      leg.goal = {2500, 400, 0};  // a coordinate goal: its NF computed at set-up
+      run::Leg back;
+      back.goal_name = "start";
+      back.goal = b.map.find_goal("start")->pose;
+      setup.mission.legs = {leg, back};
+      setup.start = b.map.find_goal("start")->pose;
+      setup.params = params;
+      setup.opponents = sensing ? std::span<const run::OpponentScript>(both)
+                                : std::span<const run::OpponentScript>(&opponent, 1);
+      sim::RobotModel model(run::simulated_robot_params(b, params), setup.start);
+      run::SimSensorFeed feed(params.sim_sensors, model, params.seed);
+      if (sensing) {
+        setup.sensors = &feed;
+        setup.opponents_from_sensors = true;
+        setup.margin_follows_sigma = true;
+      }
+      sim::ModelDrives drives(model);
+      CountingClock clock(model);
+      clock.per_cycle.reserve(100000);
+      std::ofstream log("/dev/null");
+      setup.drives = &drives;
+      setup.clock = &clock;
+      setup.truth = &model;
+      setup.log = &log;
+      setup.supervisor.odometry_stale_s = 3 * b.map.robot.cycle_s;
+      setup.supervisor.heartbeat_stale_s = 10 * b.map.robot.cycle_s;
+      const run::RunReport r = run::run_mission(setup);
+      ASSERT_GT(clock.per_cycle.size(), 100u) << r.message;
+      EXPECT_GT(r.legs_reached, 0) << r.message;
+      // The cycle that ends the run writes its one-line message; no other cycle allocates.
+      int allocating = 0;
+      for (std::size_t i = 0; i < clock.per_cycle.size(); ++i) {
+        if (clock.per_cycle[i] != 0) {
+          ++allocating;
+          EXPECT_LE(clock.per_cycle[i], 1) << "cycle " << i;
+        }
+      }
+      EXPECT_LE(allocating, 1) << dwa::to_string(ranking) << ": " << r.message;
+      if (sensing) {
+        EXPECT_GE(r.tracks_started, 2u);
+        EXPECT_GT(r.localisation.accepted, 10u);
       }
     }
-    EXPECT_LE(allocating, 1) << dwa::to_string(ranking) << ": " << r.message;
-  }
   g_counting = false;
 }
 

@@ -15,7 +15,7 @@
 #include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(NAV_SANITIZED)
 // Fontconfig (through Cairo's text) keeps its caches until the process ends, by design;
 // LeakSanitizer would report them in every sanitizer-build program that plots. Weak, so that a
 // program linking nav::render too (which defines the same suppression) keeps one definition.

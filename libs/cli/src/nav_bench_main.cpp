@@ -119,6 +119,10 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
                       "safety margin: the controller checks the outline grown by this, as nav-run "
                       "does (0: the exact outline)")
           ->capture_default_str();
+      cmd->add_option("--robots", o.robots,
+                      "tracked robots (0-4) moving round each state, checked as moving discs "
+                      "as nav-run does with --sensors")
+          ->capture_default_str();
     }
     if (std::string(s.name) == "nf") {
       cmd->add_option("--resolution-mm", o.resolution_mm,

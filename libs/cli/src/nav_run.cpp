@@ -19,11 +19,14 @@
 #include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/run/mission.hpp"
+#include "nav/run/opponents.hpp"
 #include "nav/run/params.hpp"
 #include "nav/run/realtime_clock.hpp"
 #include "nav/run/replay_clock.hpp"
 #include "nav/run/runner.hpp"
+#include "nav/run/sensor_feed.hpp"
 #include "nav/run/simulated.hpp"
+#include "nav/sensing/sensors_config.hpp"
 #include "tool.hpp"
 
 namespace nav::cli {
@@ -34,10 +37,48 @@ namespace {
 // then the bus they talk over).
 struct Robot {
   std::unique_ptr<can::Bus> bus;
+  // The live sensors (--sensors): the frames they send are taken off the bus before the drives
+  // see it (the tap), datagrams from the UDP endpoint.
+  std::unique_ptr<sensing::CanSensorCodec> sensor_codec;
+  std::unique_ptr<sensing::SensorTapBus> sensor_tap;
+  std::unique_ptr<sensing::UdpReceiver> sensor_udp;
+  std::unique_ptr<run::LiveSensorFeed> sensor_feed;
   std::unique_ptr<can::BusWheelDrives> drives;
   std::unique_ptr<run::RealtimeClock> real_clock;
   std::unique_ptr<run::ReplayClock> replay_clock;
 };
+
+// One line on what the sensors gave: measurements used and refused, tracks, bad input.
+std::string describe_sensing(const run::RunReport& r, const Robot& robot) {
+  const estimate::PoseFilterCounters& c = r.localisation;
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "sensing: %llu pose measurements accepted, %llu gated out, %llu too old "
+                "(%llu replayed late), largest 1-sigma %.1f mm; %llu tracks started",
+                static_cast<unsigned long long>(c.accepted),
+                static_cast<unsigned long long>(c.rejected_gate),
+                static_cast<unsigned long long>(c.rejected_too_old),
+                static_cast<unsigned long long>(c.replays), r.max_sigma_mm,
+                static_cast<unsigned long long>(r.tracks_started));
+  std::string text = line;
+  if (robot.sensor_udp) {
+    const sensing::UdpStats& u = robot.sensor_udp->stats();
+    std::snprintf(line, sizeof line, "; udp %llu datagrams, %llu malformed",
+                  static_cast<unsigned long long>(u.datagrams),
+                  static_cast<unsigned long long>(u.malformed));
+    text += line;
+    if (u.malformed > 0)
+      text += std::string(" (first: ") + sensing::to_string(u.first_error.error) + ")";
+  }
+  if (robot.sensor_codec) {
+    const sensing::CanDecodeStats& k = robot.sensor_codec->stats();
+    std::snprintf(line, sizeof line, "; can %llu sensor frames, %llu malformed",
+                  static_cast<unsigned long long>(k.messages + k.not_detected + k.malformed),
+                  static_cast<unsigned long long>(k.malformed));
+    text += line;
+  }
+  return text;
+}
 
 int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& err,
         const volatile std::sig_atomic_t* interrupt) {
@@ -66,9 +107,19 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
     throw Error("--sampling '" + o.sampling +
                 "': expected grid, radial, stochastic-grid or stochastic-radial");
   }
+  if (o.opponents.size() > run::OpponentDiscs::kCapacity) {
+    throw Error("at most " + std::to_string(run::OpponentDiscs::kCapacity) +
+                " --opponent files, not " + std::to_string(o.opponents.size()));
+  }
   const map::Bundle bundle = map::read_bundle(o.bundle);
   run::RunParams params;
   if (!o.params.empty()) params = run::load_params_file(o.params, params);
+  std::optional<sensing::SensorsConfig> sensors;
+  if (!o.sensors.empty()) {
+    sensors = sensing::load_sensors_config_file(o.sensors);
+    params.pose_filter = sensors->pose_filter;
+    params.tracker = sensors->tracker;
+  }
   if (ranking) params.controller.ranking = *ranking;
   if (sampling) params.controller.sampler.kind = *sampling;
   if (o.seed >= 0) params.seed = static_cast<std::uint64_t>(o.seed);
@@ -92,11 +143,9 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
       throw Error("the bundle has no robot shape '" + leg.shape + "'");
     }
   }
-  run::OpponentScript opponent;
-  if (!o.opponent.empty()) {
-    opponent = run::load_opponent_file(o.opponent);
-    setup.opponent = &opponent;
-  }
+  std::vector<run::OpponentScript> opponents;
+  for (const std::string& file : o.opponents) opponents.push_back(run::load_opponent_file(file));
+  setup.opponents = opponents;
   setup.params = params;
 
   // The robot: the built-in simulation in simulated time, or drives on a CAN bus in real time
@@ -112,7 +161,23 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
       recording = rec.get();
       bus = std::move(rec);
     }
-    robot.drives = can::make_wheel_drives(*bus, drive_config);
+    can::Bus* drive_bus = bus.get();
+    if (sensors) {
+      robot.sensor_codec = std::make_unique<sensing::CanSensorCodec>(*sensors);
+      robot.sensor_tap = std::make_unique<sensing::SensorTapBus>(*bus, *robot.sensor_codec);
+      drive_bus = robot.sensor_tap.get();
+      if (sensors->udp.enabled) {
+        robot.sensor_udp =
+            std::make_unique<sensing::UdpReceiver>(sensors->udp.port, sensors->udp.host);
+      }
+      robot.sensor_feed = std::make_unique<run::LiveSensorFeed>(
+          robot.sensor_udp.get(), robot.sensor_tap.get(),
+          static_cast<std::size_t>(sensors->udp.max_datagrams_per_cycle));
+      setup.sensors = robot.sensor_feed.get();
+      setup.opponents_from_sensors = true;
+      setup.margin_follows_sigma = true;
+    }
+    robot.drives = can::make_wheel_drives(*drive_bus, drive_config);
     setup.drives = robot.drives.get();
     if (replay != nullptr) {
       // A replay runs on the log's clock, cycle for cycle as recorded, not in real time.
@@ -154,6 +219,9 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
   if (robot.drives) {
     // What the bus reported besides frames: bad input, error frames, lost datagrams.
     text += can::describe_bus_health(bus->name(), robot.drives->feedback().bus) + "\n";
+  }
+  if (sensors || params.sim_sensors.localisation_enabled || params.sim_sensors.detector_enabled) {
+    text += describe_sensing(r, robot) + "\n";
   }
   if (replay != nullptr) {
     // A deterministic controller fed the recorded frames must send the recorded commands.
@@ -219,8 +287,16 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.add_option("--shape", o.shape, "robot shape for a single --goal")->capture_default_str();
   app.add_option("--log", o.log, "trajectory CSV (t_s,x_mm,y_mm,theta_rad,...: docs/cli.md)");
   app.add_option("--params", o.params, "parameters YAML (every tunable: docs/tuning.md)");
-  app.add_option("--opponent", o.opponent,
-                 "scripted opponent YAML {radius_mm, speed_mm_s, waypoints}");
+  app.add_option("--opponent", o.opponents,
+                 "scripted opponent YAML {radius_mm, speed_mm_s, waypoints, give_way_mm} "
+                 "(--bus sim; repeat for up to four). With sim.detector in --params the "
+                 "controller sees them only through the simulated detector")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--sensors", o.sensors,
+                 "live sensors YAML tablenav-sensors/1: pose and other robots from a UDP "
+                 "endpoint or CAN frames on the bus, the pose filter's and tracker's "
+                 "parameters (docs/sensing.md)");
   app.add_option("--seed", o.seed, "seed of the stochastic samplers and the simulated slip");
   app.add_flag("--no-reverse", o.no_reverse, "never drive backwards");
   app.add_flag("--no-global", o.no_global,

@@ -33,8 +33,11 @@
 #if NAV_OFFLINE_TOOLS
 #include "nav/map/load.hpp"
 #endif
+#include "nav/run/params.hpp"
+#include "nav/sensing/sensors_config.hpp"
 #include "nav/sim/robot_model.hpp"
 #include "nav/trajectory/log.hpp"
+#include "sim_sensor_link.hpp"
 #include "tool.hpp"
 
 namespace nav::cli {
@@ -181,6 +184,26 @@ std::string adapter_summary(const std::string& name, const can::SlcanAdapterCoun
   return line;
 }
 
+// The simulated sensors, when --params names some or --opponent gives robots to see.
+std::unique_ptr<SimSensorLink> make_sensor_link(const NavSimOptions& o) {
+  if (o.params.empty() && o.sensors.empty() && o.opponents.empty()) return nullptr;
+  if (o.sensors.empty()) {
+    throw Error(
+        "--params and --opponent play sensors: give --sensors FILE (the same "
+        "tablenav-sensors/1 file as nav-run's) to say where nav-run listens");
+  }
+  const sensing::SensorsConfig sensors = sensing::load_sensors_config_file(o.sensors);
+  const run::RunParams params =
+      o.params.empty() ? run::RunParams{} : run::load_params_file(o.params);
+  std::vector<run::OpponentScript> opponents;
+  for (const std::string& f : o.opponents) opponents.push_back(run::load_opponent_file(f));
+  if (!opponents.empty() && !params.sim_sensors.detector_enabled) {
+    throw Error("--opponent needs a detector to be seen: sim.detector in --params");
+  }
+  return std::make_unique<SimSensorLink>(params.sim_sensors, sensors, std::move(opponents),
+                                         static_cast<std::uint64_t>(o.seed));
+}
+
 int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomic_t* interrupt) {
   // The options first, before any file is read or the bus opened.
   const can::cia402::WatchdogReaction reaction = parse_reaction(o.cia402_reaction);
@@ -210,6 +233,7 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
       can::make_sim_drive_side(config, o.watchdog_s, reaction);
 
   sim::RobotModel model = robot_model(m.robot, o, start);
+  const std::unique_ptr<SimSensorLink> sensors = make_sensor_link(o);
 
   std::optional<AtomicFileWriter> log;
   if (!o.log.empty()) {
@@ -279,6 +303,7 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
                            model.wheel_speed_mm_s(static_cast<int>(i)));
     }
     drives->update(now, bus);
+    if (sensors) sensors->step(model.time_s(), mono(now), model.true_pose(), bus);
     for (std::size_t i = 0; i < 2; ++i) {
       const char* s = drives->state(i);
       if (std::strcmp(s, shown[i]) != 0) {
@@ -308,6 +333,11 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
       row.cmd_left_mm_s = commanded[0];
       row.cmd_right_mm_s = commanded[1];
       row.status = state;
+      if (sensors) {  // the opponents' true centres
+        const auto opponents = sensors->opponents();
+        if (!opponents.empty()) row.opponent = {opponents[0].x_mm, opponents[0].y_mm};
+        if (opponents.size() > 1) row.opponent2 = {opponents[1].x_mm, opponents[1].y_mm};
+      }
       rows->write(row);
       next_log += can::from_seconds(o.log_period_s);
       if (next_log < now) next_log = now + can::from_seconds(o.log_period_s);
@@ -323,6 +353,7 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
   say(line);
   say(can::describe_bus_health(link->name(), health).c_str());
   if (adapter != nullptr) say(adapter_summary(link->name(), adapter->counts()).c_str());
+  if (sensors) say(sensors->summary().c_str());
   return code(ExitCode::ok);
 }
 
@@ -387,6 +418,17 @@ int nav_sim_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       ->capture_default_str();
   app.add_option("--duration-s", o.duration_s, "stop after this long (0: run until a signal)");
   app.add_option("--step-s", o.step_s, "simulation and bus-poll step (s)")->capture_default_str();
+  app.add_option("--params", o.params,
+                 "parameters YAML whose sim.localisation and sim.detector play the robot's "
+                 "sensors (docs/sensing.md; the same file as nav-run's --params)");
+  app.add_option("--sensors", o.sensors,
+                 "sensors YAML tablenav-sensors/1 (nav-run's): the sensors' reports go to its "
+                 "udp endpoint, else as its CAN frames on --bus");
+  app.add_option("--opponent", o.opponents,
+                 "scripted opponent YAML the simulated detector sees, its true place logged "
+                 "(repeat for up to four)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   if (const auto rc = parse_command_line(app, argc, argv, out, err)) return *rc;
   return run_nav_sim(o, out, err, interrupt);
 }

@@ -115,6 +115,11 @@ CycleResult Controller::cycle(const CycleInput& input) {
   context.cycle_s = limits_.cycle_s;
   context.max_accel_mm_s2 = limits_.wheels.max_accel_mm_s2;
   context.moving = input.moving;
+  context.disc_check = input.disc_check;
+  context.discs = input.discs;
+  context.disc_dwell_s = params_.disc_dwell_s;
+  disc_exact_left_ = params_.max_disc_checks;
+  context.disc_exact_budget = &disc_exact_left_;
   context.cycle_index = cycle_index_++;
   result.window = context.window;
 

@@ -1,5 +1,6 @@
 #include "nav/dwa/sampler.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -88,6 +89,80 @@ geometry::Vec2 perimeter_point(double t, geometry::Vec2& outward) {
 
 bool reverse(WheelSpeeds v) { return v.left_mm_s + v.right_mm_s < 0.0; }
 
+bool has_discs(const SamplingContext& ctx) {
+  return ctx.disc_check != nullptr && !ctx.discs.empty();
+}
+
+// The robot's circumcircle (about the fulcrum) against each disc at kCircleSteps + 1 times over
+// the horizon, with what both can cover in half a step as slack: clear here means clear of the
+// discs (the outline is inside the circle). Conservative and cheap; the exact check decides
+// when it is not clear.
+bool circle_clear(const SamplingContext& ctx, const collision::Motion& motion,
+                  const collision::MotionTiming& timing, double max_progress) {
+  constexpr int kCircleSteps = 16;
+  const double robot_r = ctx.disc_check->robot_world().robot_radius_mm;
+  const double dt = timing.horizon_s / kCircleSteps;
+  const double fulcrum_speed =
+      motion.kind == collision::Motion::Kind::turn_in_place ? 0.0 : timing.speed;
+  for (int k = 0; k <= kCircleSteps; ++k) {
+    const double t = dt * k;
+    const geometry::Vec2 p =
+        collision::pose_after(motion, timing.progress_at(t, max_progress)).position();
+    for (const collision::MovingDisc& d : ctx.discs) {
+      const double slack = 0.5 * dt * (fulcrum_speed + geometry::norm(d.velocity_mm_s));
+      if (geometry::norm(p - (d.center_mm + d.velocity_mm_s * t)) < robot_r + d.radius_mm + slack) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+// The moving discs against the sample's braking motion: from its speed now, braking at the
+// rate that stops it at the required progress (the window's one cycle at speed and braking
+// after, folded into one law), then standing for disc_dwell_s. A contact anywhere on that makes
+// the sample inadmissible; the free progress becomes the contact's. The circle test clears most
+// samples; the exact check (collision::MovingDiscCheck) runs at most disc_exact_budget times a
+// cycle, and a sample it cannot look at is not admissible.
+void check_discs(const SamplingContext& ctx, const collision::Motion& motion, double rate,
+                 Sample& s) {
+  const double speed = std::abs(rate);
+  if (!(speed > 0.0) || !(s.required_progress > 0.0)) return;
+  collision::MotionTiming timing;
+  timing.speed = speed;
+  timing.deceleration = speed * speed / (2.0 * s.required_progress);
+  timing.horizon_s = 2.0 * s.required_progress / speed + ctx.disc_dwell_s;
+  if (circle_clear(ctx, motion, timing, s.required_progress)) return;
+  s.disc_blocked = true;  // until the exact check clears it
+  if (ctx.disc_exact_budget == nullptr || *ctx.disc_exact_budget <= 0) {
+    s.admissible = false;
+    return;
+  }
+  --*ctx.disc_exact_budget;
+  // 4 slices of 12-gons: a quarter of the cost of the default 8 x 16 for 3 % larger discs
+  // (docs/collision.md, "Moving discs").
+  collision::MovingDiscOptions options;
+  options.time_slices = 4;
+  options.polygon_sides = 12;
+  const collision::CollisionResult r =
+      ctx.disc_check->free_distance(motion, s.required_progress, timing, ctx.discs, options);
+  switch (r.status) {
+    case collision::CollisionStatus::free:
+    case collision::CollisionStatus::stationary:
+      s.disc_blocked = false;
+      return;
+    case collision::CollisionStatus::contact:
+      s.free_progress = std::min(s.free_progress, r.progress);
+      s.admissible = false;
+      return;
+    default:
+      s.free_progress = 0.0;
+      s.admissible = false;
+      s.disc_blocked = false;
+      return;
+  }
+}
+
 // One ray: the check at its far end b, then every lattice step back towards the origin while
 // inside the window. Returns false when the sample buffer filled up.
 bool sample_ray(const SamplingContext& ctx, const SamplerConfig& config, const UnitWindow& unit,
@@ -121,6 +196,15 @@ bool sample_ray(const SamplingContext& ctx, const SamplerConfig& config, const U
           required_progress(s.speeds, rate_far * t, ctx.cycle_s, ctx.max_accel_mm_s2);
       s.admissible = s.required_progress <= head.free_progress;
       s.own_check = false;
+      s.disc_blocked = false;
+      // The walls are the same along the ray, the discs are not: slower, the robot meets
+      // them elsewhere.
+      if (s.admissible && has_discs(ctx)) {
+        check_discs(ctx,
+                    collision::motion_from_wheel_speeds(ctx.pose, s.speeds.left_mm_s,
+                                                        s.speeds.right_mm_s, ctx.wheel_base_mm),
+                    rate_far * t, s);
+      }
     }
     out.push(s);
     ++stats.examined;
@@ -131,18 +215,26 @@ bool sample_ray(const SamplingContext& ctx, const SamplerConfig& config, const U
 
 void add_stop_sample(const SamplingContext& ctx, const UnitWindow& unit, SampleStats& stats,
                      SampleSet& out) {
-  // Standing still is always admissible when the window reaches it (nothing moves).
+  // Standing still is admissible when the window reaches it (the walls do not move), unless a
+  // tracked robot's predicted way reaches the robot within the dwell: then stepping aside ranks.
   const geometry::Vec2 o = unit.origin();
   if (o.x < 0 || o.x > 1 || o.y < 0 || o.y > 1 || out.full()) return;
   Sample s;
   s.speeds = {0.0, 0.0};
   s.admissible = true;
+  if (has_discs(ctx)) {
+    collision::MotionTiming standing;
+    standing.horizon_s = ctx.disc_dwell_s;
+    const collision::Motion still =
+        collision::motion_from_wheel_speeds(ctx.pose, 0.0, 0.0, ctx.wheel_base_mm);
+    s.admissible = standing.horizon_s <= 0.0 || circle_clear(ctx, still, standing, 0.0);
+    s.disc_blocked = !s.admissible;
+  }
   s.own_check = false;
   s.free_progress = kInf;
   out.push(s);
   ++stats.examined;
-  ++stats.admissible;
-  (void)ctx;
+  stats.admissible += s.admissible;
 }
 
 // One sample with its own collision check (grid samplers); false when the budget or the buffer
@@ -271,6 +363,7 @@ Sample check_sample(const SamplingContext& ctx, WheelSpeeds speeds, const Sample
       s.admissible = false;
       break;
   }
+  if (s.admissible && has_discs(ctx)) check_discs(ctx, motion, rate, s);
   return s;
 }
 

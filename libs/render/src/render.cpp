@@ -22,12 +22,7 @@
 #include "png_writer.hpp"
 #include "views.hpp"
 
-#if defined(__has_feature)  // clang names the sanitizer this way, g++ with __SANITIZE_ADDRESS__
-#if __has_feature(address_sanitizer)
-#define NAV_RENDER_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__) || defined(NAV_RENDER_ASAN)
+#if defined(NAV_SANITIZED)
 // Fontconfig (through Cairo's text) keeps its caches until the process ends, by design;
 // LeakSanitizer would report them in every program of the sanitizer build that draws text.
 extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }

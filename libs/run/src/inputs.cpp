@@ -7,6 +7,7 @@
 #include "nav/geometry/parse.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
+#include "nav/sensing/sim_sensors.hpp"
 #include "nav/yamlio/reader.hpp"
 
 namespace nav::run {
@@ -84,9 +85,16 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
       p.time_limit_s = r.positive(*v, "goal.time_limit_s");
   }
   if (const YAML::Node* g = value(top, "path")) {
-    const auto e = r.mapping(*g, "path",
-                             {"waypoint_switch_mm", "replan_period_s", "global_planning",
-                              "safety_margin_mm", "final_approach_mm"});
+    const auto e =
+        r.mapping(*g, "path",
+                  {"waypoint_switch_mm", "replan_period_s", "global_planning", "safety_margin_mm",
+                   "final_approach_mm", "margin_sigma_k", "max_safety_margin_mm"});
+    if (const YAML::Node* v = value(e, "margin_sigma_k")) {
+      p.margin_sigma_k = r.non_negative(*v, "path.margin_sigma_k");
+    }
+    if (const YAML::Node* v = value(e, "max_safety_margin_mm")) {
+      p.max_safety_margin_mm = r.non_negative(*v, "path.max_safety_margin_mm");
+    }
     if (const YAML::Node* v = value(e, "final_approach_mm")) {
       p.final_approach_mm = r.non_negative(*v, "path.final_approach_mm");
     }
@@ -102,8 +110,10 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
       p.global_planning = r.boolean(*v, "path.global_planning");
   }
   if (const YAML::Node* g = value(top, "sim")) {
-    const auto e =
-        r.mapping(*g, "sim", {"latency_s", "ticks_per_mm", "slip_stddev", "seed", "start_error"});
+    const auto e = r.mapping(*g, "sim",
+                             {"latency_s", "ticks_per_mm", "slip_stddev", "seed", "start_error",
+                              "localisation", "detector"});
+    p.sim_sensors = sensing::read_sim_sensors(r, *g);
     if (const YAML::Node* v = value(e, "start_error")) {
       const auto d = r.numbers(*v, 3, "sim.start_error", "[dx_mm, dy_mm, dtheta_deg]");
       p.sim_start_error = {d[0], d[1], d[2] * kDeg};
@@ -118,6 +128,7 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
       p.seed = static_cast<std::uint64_t>(r.integer(*v, "sim.seed", 0, 1 << 30));
     }
   }
+  if (p.max_safety_margin_mm < p.safety_margin_mm) p.max_safety_margin_mm = p.safety_margin_mm;
   return p;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "nav/geometry/kinematics.hpp"
 #include "nav/planning/nav_function.hpp"
@@ -19,6 +20,28 @@ constexpr double kSameWaySlack_mm = 100.0;
 // The stall watch: not 30 mm in 2 s while driving -> the DWA ranking along the path for 3 s
 // (the NF can hold a polygonal robot in a pocket its circumcircle model does not see).
 constexpr double kStallPeriod_s = 2.0, kStallDistance_mm = 30.0, kStallHold_s = 3.0;
+// A tracked robot threatens the robot when, kept at its estimated velocity, it comes within
+// kThreatGap_mm of the robot's circumcircle (standing where it is) in the next kThreatHorizon_s;
+// the robot then takes the motion that stops it farthest from every predicted way.
+constexpr double kThreatHorizon_s = 1.5, kThreatStep_s = 0.1, kThreatGap_mm = 60.0;
+constexpr double kThreatSpeed_mm_s = 100.0;  // slower: standing, as far as threats go
+constexpr double kEvadeHold_s = 0.5;
+
+// How close the tracked robots' predicted ways come to a point over the threat horizon: the
+// least distance between it and a disc's edge.
+double closest_approach_mm(std::span<const collision::MovingDisc> discs, geometry::Vec2 at,
+                           bool moving_only) {
+  double least = kInf;
+  for (const collision::MovingDisc& d : discs) {
+    // A standing robot is a standing obstacle: the ordinary checks keep the robot off it.
+    if (moving_only && geometry::norm(d.velocity_mm_s) < kThreatSpeed_mm_s) continue;
+    for (double t = 0.0; t <= kThreatHorizon_s + 1e-9; t += kThreatStep_s) {
+      least =
+          std::min(least, geometry::distance(d.center_mm + d.velocity_mm_s * t, at) - d.radius_mm);
+    }
+  }
+  return least;
+}
 }  // namespace
 
 LegFollower::LegFollower(dwa::Controller& controller, const RunParams& params, geometry::Vec2 start)
@@ -48,7 +71,7 @@ dwa::ControllerParams& LegFollower::leg_params() {
 LegStep LegFollower::step(const LegInput& in) {
   LegStep out;
   const dwa::RobotLimits& limits = controller_.limits();
-  controller_.set_world(shape_->world_at(in.pose, in.t_s < stall_until_s_));
+  controller_.set_world(shape_->world_at(in.pose, in.t_s < stall_until_s_, in.margin_mm));
   leg_params();
   const double to_goal = geometry::distance(in.pose.position(), leg_->goal.position());
 
@@ -93,6 +116,8 @@ LegStep LegFollower::final_turn(const LegInput& in, LegStep out) {
   c.pose = in.pose;
   c.measured = in.measured;
   c.moving = in.moving;
+  c.discs = in.discs;
+  c.disc_check = in.discs.empty() ? nullptr : shape_->disc_check.get();
   c.target = in.pose.position() + geometry::Vec2{1000.0 * std::cos(leg_->goal.theta_rad),
                                                  1000.0 * std::sin(leg_->goal.theta_rad)};
   cp.ranking = dwa::Ranking::dwa;
@@ -168,6 +193,7 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
     stall_check_s_ = t;
   }
   if (out.event != LegEvent::driving || waypoints_.size() < 2) {
+    if (out.event == LegEvent::driving && evade(in, out, true)) return out;
     out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
     out.status = "waiting-for-path";
     return out;
@@ -184,6 +210,8 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   c.pose = in.pose;
   c.measured = in.measured;
   c.moving = in.moving;
+  c.discs = in.discs;
+  c.disc_check = in.discs.empty() ? nullptr : shape_->disc_check.get();
   c.target = waypoints_[target_];
   c.stop_at_target = target_ + 1 == waypoints_.size();
   const auto nf_cannot_lead = [&] {
@@ -208,7 +236,53 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   const dwa::CycleResult r = controller_.cycle(c);
   out.command = r.command;
   out.status = dwa::to_string(r.status);
+  if (r.status == dwa::CycleStatus::braking_nothing_admissible) evade(in, out, false);
   return out;
+}
+
+bool LegFollower::evade(const LegInput& in, LegStep& out, bool run_cycle) {
+  // Only a tracked robot about to run into where the robot is (one that does not give way)
+  // and only when nothing else is left: waiting for a path, or no admissible motion.
+  if (in.discs.empty()) return false;
+  if (closest_approach_mm(in.discs, in.pose.position(), true) <
+      shape_->exact.robot_radius_mm + kThreatGap_mm) {
+    evade_until_s_ = in.t_s + kEvadeHold_s;
+  }
+  // Held a little after the threat passed: braking along an evasive arc (what waiting does) is
+  // checked against nothing.
+  if (in.t_s > evade_until_s_) return false;
+  const dwa::RobotLimits& limits = controller_.limits();
+  if (run_cycle) {
+    dwa::CycleInput c;
+    c.pose = in.pose;
+    c.measured = in.measured;
+    c.discs = in.discs;
+    c.disc_check = shape_->disc_check.get();
+    c.target = leg_->goal.position();
+    dwa::ControllerParams& cp = controller_.params();
+    cp.ranking = dwa::Ranking::dwa;
+    cp.turn_first_threshold_rad = kInf;  // no time to face the way out first
+    out.command = controller_.cycle(c).command;
+  }
+  // Of the admissible motions the one whose stop point the predicted ways pass farthest from
+  // (forwards or backwards: the ranking's terms do not matter here); when the discs leave none
+  // admissible, of those free of the walls: an opponent that does not give way is coming anyway.
+  bool any_admissible = false;
+  for (const dwa::Sample& x : controller_.samples()) any_admissible |= x.admissible;
+  double best = -kInf;
+  for (const dwa::Sample& x : controller_.samples()) {
+    if (any_admissible ? !x.admissible : !x.disc_blocked) continue;
+    const collision::Motion m = collision::motion_from_wheel_speeds(
+        in.pose, x.speeds.left_mm_s, x.speeds.right_mm_s, limits.wheel_base_mm);
+    const double gap = closest_approach_mm(
+        in.discs, collision::pose_after(m, x.required_progress).position(), false);
+    if (gap > best) {
+      best = gap;
+      out.command = x.speeds;
+    }
+  }
+  out.status = "evading";
+  return true;
 }
 
 }  // namespace nav::run

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "nav/collision/moving_discs.hpp"
 #include "nav/geometry/polygon.hpp"
 
 namespace nav::run {
@@ -13,6 +14,16 @@ bool OpponentDiscs::add(geometry::Vec2 center, double radius_mm, double grow_mm)
   geometry::disc_polygon(center, radius_mm + grow_mm, grown_[i]);
   controller_[i].polygon = grown_[i];
   planner_[i] = planning::MovingObstacle{center, radius_mm, {}};
+  return true;
+}
+
+bool OpponentDiscs::add_moving(geometry::Vec2 center, double radius_mm,
+                               geometry::Vec2 velocity_mm_s, double sweep_s) {
+  if (!add(center, radius_mm, 0.0)) return false;
+  const std::size_t i = count_ - 1;
+  const int k = collision::capsule_polygon(center, center + velocity_mm_s * sweep_s, radius_mm,
+                                           kCapsuleSides, capsule_[i]);
+  if (k > 0) planner_[i].polygon = std::span<const geometry::Vec2>(capsule_[i].data(), k);
   return true;
 }
 

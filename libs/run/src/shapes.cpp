@@ -1,5 +1,8 @@
 #include "nav/run/shapes.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "nav/collision/free_distance.hpp"
 #include "nav/core/error.hpp"
 #include "nav/planning/artefacts.hpp"
@@ -14,10 +17,24 @@ constexpr double kCoordinateGoalResolution_mm = 10.0;
 constexpr double kCoordinateGoalCorridor_mm = 1200.0;
 }  // namespace
 
+namespace {
+std::size_t wider_index(double base_mm, double margin_mm, std::size_t count) {
+  if (!(margin_mm > base_mm + 1e-9) || count == 0) return 0;  // NaN: the base margin
+  const double steps = std::ceil((margin_mm - base_mm) / kMarginStep_mm - 1e-9);
+  return static_cast<std::size_t>(std::min(steps, static_cast<double>(count)));
+}
+}  // namespace
+
 const collision::CollisionWorld& ShapeRuntime::world_at(const geometry::Pose& pose,
-                                                        bool stalled_now) const {
-  if (!stalled_now || !stalled || !collision::footprint_touches(world, pose)) return world;
-  return *stalled;
+                                                        bool stalled_now, double margin_mm) const {
+  if (stalled_now && stalled && collision::footprint_touches(world, pose)) return *stalled;
+  const std::size_t k = wider_index(base_margin_mm, margin_mm, wider.size());
+  return k == 0 ? world : wider[k - 1];
+}
+
+double ShapeRuntime::margin_at(double margin_mm) const {
+  const std::size_t k = wider_index(base_margin_mm, margin_mm, wider.size());
+  return k == 0 ? base_margin_mm : wider_mm[k - 1];
 }
 
 MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& mission,
@@ -32,7 +49,14 @@ MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& missi
       s.stalled = collision::make_collision_world(bundle, leg.shape,
                                                   kStalledMarginShare * params.safety_margin_mm);
     }
+    s.base_margin_mm = params.safety_margin_mm;
+    for (double m = params.safety_margin_mm + kMarginStep_mm;
+         m < params.max_safety_margin_mm + kMarginStep_mm - 1e-9; m += kMarginStep_mm) {
+      s.wider_mm.push_back(std::min(m, params.max_safety_margin_mm));
+      s.wider.push_back(collision::make_collision_world(bundle, leg.shape, s.wider_mm.back()));
+    }
     s.exact = collision::make_collision_world(bundle, leg.shape);
+    s.disc_check = std::make_unique<collision::MovingDiscCheck>(s.exact);
     s.graph = planning::load_tangent_graph(bundle, leg.shape);
     s.radius_mm = geometry->radius_mm;
     s.planner = std::make_unique<planning::PathPlanner>(s.graph, s.radius_mm);

@@ -1,5 +1,8 @@
 #include "nav/run/simulated.hpp"
 
+#include <optional>
+
+#include "nav/run/sensor_feed.hpp"
 #include "nav/sim/model_drives.hpp"
 
 namespace nav::run {
@@ -43,6 +46,17 @@ RunReport run_simulated(RunSetup setup) {
   setup.drives = &drives;
   setup.clock = &clock;
   setup.truth = &model;
+  // The simulated sensors of the parameters file look at the model and the scripted opponents;
+  // with the detector on, the controller sees the opponents only through it.
+  std::optional<SimSensorFeed> sensors;
+  const sensing::SimSensorsConfig& sim_sensors = params.sim_sensors;
+  if (setup.sensors == nullptr &&
+      (sim_sensors.localisation_enabled || sim_sensors.detector_enabled)) {
+    sensors.emplace(sim_sensors, model, params.seed);
+    setup.sensors = &*sensors;
+    setup.opponents_from_sensors = sim_sensors.detector_enabled;
+    setup.margin_follows_sigma = sim_sensors.localisation_enabled;
+  }
   // Simulated feedback is fresh every cycle; stale limits in cycles of the map's period.
   const double cycle_s = setup.bundle->map.robot.cycle_s;
   setup.supervisor = drive::SupervisorLimits{};

@@ -64,16 +64,19 @@ bool parse_number(std::string_view text, bool allow_nan, double& out) {
 
 const char* header() {
   return "t_s,x_mm,y_mm,theta_rad,v_left_mm_s,v_right_mm_s,cmd_left_mm_s,cmd_right_mm_s,shape,"
-         "est_x_mm,est_y_mm,est_theta_rad,status,leg,opp_x_mm,opp_y_mm,cycle_ms";
+         "est_x_mm,est_y_mm,est_theta_rad,status,leg,opp_x_mm,opp_y_mm,cycle_ms,est_sigma_mm,"
+         "est_sigma_theta_rad,margin_mm,localisation,tracks,opp2_x_mm,opp2_y_mm";
 }
 
 std::size_t format_row(const RowView& r, char* out, std::size_t capacity) {
   const int n = std::snprintf(
       out, capacity,
-      "%.3f,%.3f,%.3f,%.6f,%.2f,%.2f,%.2f,%.2f,%s,%.3f,%.3f,%.6f,%s,%zu,%.1f,%.1f,%.3f\n", r.t_s,
-      r.pose.x_mm, r.pose.y_mm, r.pose.theta_rad, r.v_left_mm_s, r.v_right_mm_s, r.cmd_left_mm_s,
-      r.cmd_right_mm_s, r.shape, r.est.x_mm, r.est.y_mm, r.est.theta_rad, r.status, r.leg,
-      r.opponent.x, r.opponent.y, r.cycle_ms);
+      "%.3f,%.3f,%.3f,%.6f,%.2f,%.2f,%.2f,%.2f,%s,%.3f,%.3f,%.6f,%s,%zu,%.1f,%.1f,%.3f,%.2f,%.5f,"
+      "%.1f,%s,%d,%.1f,%.1f\n",
+      r.t_s, r.pose.x_mm, r.pose.y_mm, r.pose.theta_rad, r.v_left_mm_s, r.v_right_mm_s,
+      r.cmd_left_mm_s, r.cmd_right_mm_s, r.shape, r.est.x_mm, r.est.y_mm, r.est.theta_rad, r.status,
+      r.leg, r.opponent.x, r.opponent.y, r.cycle_ms, r.est_sigma_mm, r.est_sigma_theta_rad,
+      r.margin_mm, r.localisation, r.tracks, r.opponent2.x, r.opponent2.y);
   if (n < 0) return 0;
   return std::min(static_cast<std::size_t>(n), capacity == 0 ? 0 : capacity - 1);
 }
@@ -127,6 +130,9 @@ Trajectory parse_csv(const std::string& text, const std::string& source) {
   const bool has_est = est[0] >= 0 && est[1] >= 0 && est[2] >= 0;
   const int opp[2] = {index_of("opp_x_mm"), index_of("opp_y_mm")};
   const bool has_opp = opp[0] >= 0 && opp[1] >= 0;
+  const int opp2[2] = {index_of("opp2_x_mm"), index_of("opp2_y_mm")};
+  const bool has_opp2 = opp2[0] >= 0 && opp2[1] >= 0;
+  const int sigma_col = index_of("est_sigma_mm");
   const int header_line = line_no;
 
   // ---- rows
@@ -163,7 +169,17 @@ Trajectory parse_csv(const std::string& text, const std::string& source) {
     }
     if (shape_col >= 0) r.shape = text_of(shape_col);
     if (status_col >= 0) r.status = text_of(status_col);
-    if (leg_col >= 0 && !text_of(leg_col).empty()) r.leg = static_cast<int>(number(leg_col));
+    if (leg_col >= 0 && !text_of(leg_col).empty()) {
+      // A leg index: a whole number an int holds (a cast of 1e300 would be undefined).
+      const double leg = number(leg_col);
+      if (leg < 0 || leg > 1e6 || leg != std::floor(leg)) {
+        const Field& f = fields[static_cast<std::size_t>(leg_col)];
+        fail(line_no, f.column,
+             "column 'leg': '" + std::string(trim(f.text)) +
+                 "' is not a leg index (a whole number from 0)");
+      }
+      r.leg = static_cast<int>(leg);
+    }
     if (has_est) {
       const geometry::Pose e{number(est[0], true), number(est[1], true), number(est[2], true)};
       if (std::isfinite(e.x_mm) && std::isfinite(e.y_mm) && std::isfinite(e.theta_rad)) r.est = e;
@@ -171,6 +187,14 @@ Trajectory parse_csv(const std::string& text, const std::string& source) {
     if (has_opp) {
       const double ox = number(opp[0], true), oy = number(opp[1], true);
       if (std::isfinite(ox) && std::isfinite(oy)) r.opponent = geometry::Vec2{ox, oy};
+    }
+    if (has_opp2) {
+      const double ox = number(opp2[0], true), oy = number(opp2[1], true);
+      if (std::isfinite(ox) && std::isfinite(oy)) r.opponent2 = geometry::Vec2{ox, oy};
+    }
+    if (sigma_col >= 0) {
+      const double sigma = number(sigma_col, true);
+      if (std::isfinite(sigma)) r.est_sigma_mm = sigma;
     }
     traj.rows.push_back(std::move(r));
   }

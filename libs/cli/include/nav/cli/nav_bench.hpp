@@ -24,6 +24,7 @@ struct BenchOptions {
   std::string sampling = "radial";  ///< cycle: the sampler
   /// cycle: the outline the controller checks is grown by this (mm), nav-run's default.
   double safety_margin_mm = collision::kDefaultSafetyMargin_mm;
+  int robots = 0;               ///< cycle: tracked robots moving round each state (0-4)
   double resolution_mm = 10.0;  ///< nf: cell size
   std::string goal;             ///< nf, cycle (gdwa-rhc): goal name; empty: the first goal
   bool quiet = false;           ///< no progress bar

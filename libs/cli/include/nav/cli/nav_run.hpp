@@ -5,6 +5,7 @@
 #include <csignal>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "nav/cli/exit_code.hpp"
 
@@ -12,19 +13,20 @@ namespace nav::cli {
 
 /// nav-run's options, as on the command line (nav-run --help says what each means).
 struct NavRunOptions {
-  std::string bundle;             ///< bundle directory (nav-map build -o)
-  std::string start;              ///< "X,Y,DEG" (nav/geometry/parse.hpp)
-  std::string goal;               ///< a goal name, "X,Y" or "X,Y,DEG"; or give mission
-  std::string mission;            ///< mission YAML
-  std::string bus = "sim";        ///< sim, socketcan:, slcan:, udp:, log: (docs/can.md)
-  std::string drives;             ///< drive configuration YAML; empty: the built-in one
-  std::string can_log;            ///< record every frame, candump -L
-  std::string ranking, sampling;  ///< empty: the parameters' own
-  std::string log;                ///< trajectory CSV (docs/cli.md), written atomically
-  std::string params;             ///< parameters YAML (docs/tuning.md)
-  std::string opponent;           ///< scripted opponent YAML
-  std::string shape = "default";  ///< robot shape for a single goal
-  long long seed = -1;            ///< < 0: the parameters' seed
+  std::string bundle;                  ///< bundle directory (nav-map build -o)
+  std::string start;                   ///< "X,Y,DEG" (nav/geometry/parse.hpp)
+  std::string goal;                    ///< a goal name, "X,Y" or "X,Y,DEG"; or give mission
+  std::string mission;                 ///< mission YAML
+  std::string bus = "sim";             ///< sim, socketcan:, slcan:, udp:, log: (docs/can.md)
+  std::string drives;                  ///< drive configuration YAML; empty: the built-in one
+  std::string can_log;                 ///< record every frame, candump -L
+  std::string ranking, sampling;       ///< empty: the parameters' own
+  std::string log;                     ///< trajectory CSV (docs/cli.md), written atomically
+  std::string params;                  ///< parameters YAML (docs/tuning.md)
+  std::vector<std::string> opponents;  ///< scripted opponent YAMLs (simulation; up to four)
+  std::string sensors;                 ///< live sensors YAML tablenav-sensors/1 (docs/sensing.md)
+  std::string shape = "default";       ///< robot shape for a single goal
+  long long seed = -1;                 ///< < 0: the parameters' seed
   bool no_reverse = false, no_global = false;
   double time_limit_s = 0.0;  ///< per goal; 0: the parameters' own
 };

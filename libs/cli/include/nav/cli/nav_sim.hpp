@@ -7,6 +7,7 @@
 #include <csignal>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "nav/cli/exit_code.hpp"
 
@@ -25,6 +26,12 @@ struct NavSimOptions {
   double duration_s = 0.0;  ///< 0: until interrupted
   double watchdog_s = 0.1, log_period_s = 0.01, step_s = 0.001;
   long long seed = 1;
+  /// The simulated sensors (docs/sensing.md): a parameters file whose sim.localisation and
+  /// sim.detector play them, the sensors file saying where nav-run listens, and the scripted
+  /// opponents the detector sees (and nav-sim logs).
+  std::string params;
+  std::string sensors;
+  std::vector<std::string> opponents;
 };
 
 /// Runs nav-sim with parsed options until `interrupt` (may be null) is set or duration_s

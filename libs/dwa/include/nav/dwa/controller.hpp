@@ -75,6 +75,15 @@ struct ControllerParams {
   /// (overrides sampler.fast_paths). false: the plain reference arithmetic, the same ranking to
   /// within rounding, slower (reference timing and tests).
   bool fast_paths = true;
+  /// Moving discs (CycleInput::discs): how long a sample's robot stays checked where its
+  /// braking motion stops it (s). A robot must never stop where an opponent that does not give
+  /// way arrives before it can leave again (from standing, ~0.8 s to clear a 300 mm lane):
+  /// longer keeps it farther out of an opponent's predicted way, and leaves fewer samples
+  /// admissible when one comes straight at it.
+  double disc_dwell_s = 2.0;
+  /// Exact moving-disc checks per cycle at most (each ~10-20 µs): samples near a tracked robot
+  /// that the cheap circle test cannot clear and the budget does not reach are not admissible.
+  int max_disc_checks = 16;
 };
 
 struct CycleInput {
@@ -86,6 +95,10 @@ struct CycleInput {
   bool stop_at_target = false;
   const NavigationField* field = nullptr;               ///< gdwa-rhc: the goal's NF
   std::span<const collision::MovingObstacle> moving{};  ///< opponents this cycle
+  /// Tracked robots moving at constant velocity, checked with disc_check (which holds this
+  /// world's robot outline); none when disc_check is null.
+  const collision::MovingDiscCheck* disc_check = nullptr;
+  std::span<const collision::MovingDisc> discs{};
 };
 
 enum class CycleStatus : std::uint8_t {
@@ -138,6 +151,7 @@ class Controller {
   };
   std::vector<Terms> terms_;  ///< dwa ranking scratch, one per sample slot
   std::uint64_t cycle_index_ = 0;
+  int disc_exact_left_ = 0;  ///< exact moving-disc checks left this cycle
 };
 
 }  // namespace nav::dwa

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "nav/collision/free_distance.hpp"
+#include "nav/collision/moving_discs.hpp"
 #include "nav/collision/world.hpp"
 #include "nav/dwa/window.hpp"
 #include "nav/geometry/vec2.hpp"
@@ -64,6 +65,9 @@ struct Sample {
   std::int32_t ray = -1;           ///< radial samplers: the ray; -1 otherwise
   bool admissible = false;
   bool own_check = false;  ///< a collision check ran for this sample (radial: inferred if false)
+  /// Free of the walls, refused for a tracked robot's predicted way only (moving discs): what an
+  /// evasion may still take when nothing is admissible.
+  bool disc_blocked = false;
 };
 
 /// What one sampling did.
@@ -105,6 +109,17 @@ struct SamplingContext {
   double cycle_s = 0.0;
   double max_accel_mm_s2 = 0.0;
   std::span<const collision::MovingObstacle> moving{};
+  /// Other robots moving at constant velocity (tracked opponents): each moving sample is also
+  /// checked against them along its braking motion (docs/collision.md, "Moving discs").
+  /// Ignored while disc_check is null.
+  const collision::MovingDiscCheck* disc_check = nullptr;
+  std::span<const collision::MovingDisc> discs{};
+  /// After the braking motion stops, the robot stays checked where it stopped for this long
+  /// (s): a sample that leaves it in a disc's predicted way is not admissible.
+  double disc_dwell_s = 0.0;
+  /// Exact moving-disc checks left this cycle (samples the conservative circle test cannot
+  /// clear); counted down, null: none (such samples are not admissible).
+  int* disc_exact_budget = nullptr;
   std::uint64_t cycle_index = 0;  ///< varies the stochastic sequences from cycle to cycle
 };
 

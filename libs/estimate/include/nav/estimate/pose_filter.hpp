@@ -4,7 +4,7 @@
 // docs/sensing.md for the model.
 //
 // - predict(): one odometry increment (the per-cycle wheel travel, mm), the same midpoint-arc
-//   integration as nav::run::Odometry; process noise from the wheel travel: each wheel's travel
+//   integration as geometry::advance_arc; process noise from the wheel travel: each wheel's travel
 //   has variance wheel_variance_mm2_per_mm × |travel| (independent wheels).
 // - correct(): an absolute measurement of (x, y) or (x, y, θ), each with its σ, stamped on the
 //   monotonic clock in seconds. A measurement older than the latest odometry (a sensor's latency)

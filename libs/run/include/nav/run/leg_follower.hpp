@@ -37,6 +37,11 @@ struct LegInput {
   dwa::WheelSpeeds measured;  ///< wheel speeds (predicted over the latency when compensated)
   std::span<const collision::MovingObstacle> moving{};  ///< opponents for the collision check
   std::span<const planning::MovingObstacle> planner_obstacles{};  ///< the same for planning
+  /// Tracked robots moving at their estimated velocity (already grown by the margin): the
+  /// collision check follows them over each motion (ShapeRuntime::disc_check).
+  std::span<const collision::MovingDisc> discs{};
+  /// The safety margin the uncertainty asks for (mm; NaN or less than the base: the base).
+  double margin_mm = 0.0;
 };
 
 struct LegStep {
@@ -68,6 +73,10 @@ class LegFollower {
   LegStep final_turn(const LegInput& in, LegStep out);
   LegStep drive(const LegInput& in, double to_goal_mm, LegStep out);
   void plan(const LegInput& in, LegStep& out);
+  /// Out of the way of a tracked robot about to run into the robot (one that does not give
+  /// way), when the leg has nothing better: false when none threatens. run_cycle: sample
+  /// first (else the last cycle's samples are used).
+  bool evade(const LegInput& in, LegStep& out, bool run_cycle);
   dwa::ControllerParams& leg_params();
 
   dwa::Controller& controller_;
@@ -90,6 +99,7 @@ class LegFollower {
   double last_plan_s_, leg_start_s_ = 0.0;
   // The stall watch: a robot that has not moved 30 mm in 2 s while driving.
   double stall_check_s_ = 0.0, stall_until_s_ = -1.0;
+  double evade_until_s_ = -1.0;  ///< evading (a threat seen) until then
   geometry::Vec2 stall_anchor_;
 };
 

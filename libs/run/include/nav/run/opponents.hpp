@@ -24,6 +24,10 @@ class OpponentDiscs {
   /// Adds a robot at `center` of radius_mm; the controller sees it grown by grow_mm. Returns
   /// false (and adds nothing) when kCapacity robots are already in.
   bool add(geometry::Vec2 center, double radius_mm, double grow_mm);
+  /// A tracked robot moving at velocity_mm_s: the planner sees the capsule its disc sweeps over
+  /// sweep_s (the controller follows it as a moving disc, not through for_controller()).
+  bool add_moving(geometry::Vec2 center, double radius_mm, geometry::Vec2 velocity_mm_s,
+                  double sweep_s);
 
   std::size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
@@ -40,6 +44,8 @@ class OpponentDiscs {
  private:
   using DiscPolygon = std::array<geometry::Vec2, kSides>;
   std::array<DiscPolygon, kCapacity> true_{}, grown_{};
+  static constexpr int kCapsuleSides = 12;
+  std::array<std::array<geometry::Vec2, 2 * kCapsuleSides>, kCapacity> capsule_{};
   std::array<collision::MovingObstacle, kCapacity> controller_{};
   std::array<planning::MovingObstacle, kCapacity> planner_{};
   std::size_t count_ = 0;

@@ -6,7 +6,10 @@
 
 #include "nav/collision/world.hpp"
 #include "nav/dwa/controller.hpp"
+#include "nav/estimate/pose_filter.hpp"
+#include "nav/estimate/tracker.hpp"
 #include "nav/planning/path_planner.hpp"
+#include "nav/sensing/sim_sensors.hpp"
 #include "nav/sim/robot_model.hpp"
 
 namespace nav::run {
@@ -18,6 +21,15 @@ struct RunParams {
   /// The controller checks motions with the robot outline grown by this much (mm): the margin
   /// for what the arc model leaves out (acceleration within a cycle, latency, slip).
   double safety_margin_mm = collision::kDefaultSafetyMargin_mm;
+  /// The margin follows the pose estimate's uncertainty: the outline is grown by
+  /// min(max(safety_margin_mm, margin_sigma_k × σ), max_safety_margin_mm), σ the 1-σ radius of
+  /// the position estimate (docs/tuning.md). The bound keeps the Eurobot passages open.
+  double margin_sigma_k = 2.0;
+  double max_safety_margin_mm = 30.0;
+  /// The pose filter's and the tracker's parameters (a --sensors file sets them; its
+  /// wheel_base_mm is the robot's).
+  estimate::PoseFilterParams pose_filter;
+  estimate::TrackerParams tracker;
   /// dwa: aim at the next waypoint this close to the current (planning::next_waypoint).
   double waypoint_switch_mm = planning::kDefaultWaypointSwitch_mm;
   double replan_period_s = 0.5;
@@ -36,6 +48,8 @@ struct RunParams {
   double sim_slip_stddev = 0.0;
   /// Where the simulated robot truly starts relative to the --start pose it is told (mm, rad).
   geometry::Pose sim_start_error{0.0, 0.0, 0.0};
+  /// The simulated sensors (sim.localisation, sim.detector): off unless the file names them.
+  sensing::SimSensorsConfig sim_sensors;
   std::uint64_t seed = 1;
 };
 

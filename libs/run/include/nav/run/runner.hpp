@@ -1,6 +1,7 @@
 #pragma once
 // The run loop of nav-run: every control period it polls the drives, lets the supervisor decide
-// what may be sent (drive::DriveSession), integrates odometry, places the opponents, lets the
+// what may be sent (drive::DriveSession), folds the wheel travel and the sensors' pose
+// measurements into the pose filter, tracks the other robots, places the opponents, lets the
 // leg follower choose the command (LegFollower: tangent-graph path with the DWA ranking or NF
 // descent with GDWA/RHC, final heading), sends it and logs the cycle (trajectory::Writer). The
 // same loop drives the simulated robot (--bus sim, simulated time) and the real one over CAN
@@ -9,14 +10,17 @@
 #include <csignal>
 #include <iosfwd>
 #include <limits>
+#include <span>
 #include <string>
 
 #include "nav/drive/supervisor.hpp"
 #include "nav/drive/wheel_drives.hpp"
+#include "nav/estimate/pose_filter.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/run/cycle_clock.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
+#include "nav/run/sensor_feed.hpp"
 #include "nav/sim/truth.hpp"
 
 namespace nav::run {
@@ -41,6 +45,10 @@ struct RunReport {
   int cycles = 0;
   double worst_cycle_ms = 0.0;  ///< longest computation of one cycle (thread CPU time)
   int legs_reached = 0;
+  /// The pose filter's measurement counts (accepted, gated out, too old) and replays.
+  estimate::PoseFilterCounters localisation;
+  double max_sigma_mm = 0.0;  ///< largest 1-σ position radius of the estimate
+  std::uint64_t tracks_started = 0;
   int exit_code() const { return outcome == RunOutcome::reached ? 0 : 1; }
 };
 
@@ -49,7 +57,19 @@ struct RunSetup {
   Mission mission;
   geometry::Pose start;
   RunParams params;
-  const OpponentScript* opponent = nullptr;
+  /// Scripted opponents (simulation): the true robots on the table; at most
+  /// OpponentDiscs::kCapacity.
+  std::span<const OpponentScript> opponents;
+  /// Where the pose measurements and the other robots' detections come from (null: none; the
+  /// estimate is then dead reckoning, and scripted opponents are seen as they truly are).
+  SensorFeed* sensors = nullptr;
+  /// The other robots come from the feed's detections (tracked), not from the scripts.
+  bool opponents_from_sensors = false;
+  /// The feed carries a localisation: the safety margin follows the estimate's σ
+  /// (RunParams::margin_sigma_k). Without one the margin stays at its base: dead reckoning's σ
+  /// (mostly the start heading's 1° over the metres driven) would widen it to the bound within
+  /// a table crossing and close the passages the base margin was chosen for.
+  bool margin_follows_sigma = false;
   drive::WheelDrives* drives = nullptr;
   CycleClock* clock = nullptr;
   const sim::GroundTruth* truth = nullptr;  ///< simulation: true pose for the log and clearance

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "nav/collision/moving_discs.hpp"
 #include "nav/collision/world.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/planning/path_planner.hpp"
@@ -27,18 +28,34 @@ namespace nav::run {
 /// the margin for the stall watch's few seconds.
 inline constexpr double kStalledMarginShare = 0.5;
 
+/// The margins between the safety margin and its bound are built in steps of this (mm): the
+/// margin the uncertainty asks for is rounded up to the next step.
+inline constexpr double kMarginStep_mm = 5.0;
+
 struct ShapeRuntime {
   collision::CollisionWorld world;  ///< the controller's: outline grown by the safety margin
+  /// Outlines grown by safety_margin_mm + k·kMarginStep_mm (k = 1, 2, ...) up to the bound
+  /// (params.max_safety_margin_mm), for a margin that follows the pose uncertainty.
+  std::vector<collision::CollisionWorld> wider;
+  std::vector<double> wider_mm;  ///< their margins
+  double base_margin_mm = 0.0;
   /// Outline grown by kStalledMarginShare of the margin (when the margin is > 0).
   std::optional<collision::CollisionWorld> stalled;
   collision::CollisionWorld exact;  ///< the real outline (true-pose clearance in simulation)
   planning::TangentGraph graph;
   std::unique_ptr<planning::PathPlanner> planner;
   double radius_mm = 0.0;  ///< circumcircle radius: the planner's clearance
+  /// The moving discs' check (tracked robots), on the real outline: the discs are grown by the
+  /// margin instead.
+  std::unique_ptr<collision::MovingDiscCheck> disc_check;
 
-  /// The world to plan with at `pose`: the margin's unless the robot stalled with the grown
-  /// outline overlapping an obstacle there.
-  const collision::CollisionWorld& world_at(const geometry::Pose& pose, bool stalled_now) const;
+  /// The world to plan with at `pose` for a margin of margin_mm: the smallest built margin at
+  /// least that wide (the widest past the bound), unless the robot stalled with the grown
+  /// outline overlapping an obstacle there (then the stalled one).
+  const collision::CollisionWorld& world_at(const geometry::Pose& pose, bool stalled_now,
+                                            double margin_mm) const;
+  /// The margin world_at gives for margin_mm when not stalled.
+  double margin_at(double margin_mm) const;
 };
 
 /// Every shape a mission uses, and each leg's NF (null where the leg's ranking needs none).

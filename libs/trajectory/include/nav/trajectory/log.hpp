@@ -29,13 +29,19 @@ struct RowView {
   geometry::Pose est{NAN, NAN, NAN};  ///< the robot's own estimate (odometry)
   const char* status = "";
   std::size_t leg = 0;
-  geometry::Vec2 opponent{NAN, NAN};  ///< an opponent's true centre
-  double cycle_ms = NAN;              ///< computation time of the cycle
+  geometry::Vec2 opponent{NAN, NAN};   ///< an opponent's true centre
+  double cycle_ms = NAN;               ///< computation time of the cycle
+  double est_sigma_mm = NAN;           ///< 1-σ radius of the estimate's position
+  double est_sigma_theta_rad = NAN;    ///< 1-σ of its heading
+  double margin_mm = NAN;              ///< the safety margin the collision check used
+  const char* localisation = "";       ///< localised / dead-reckoning
+  int tracks = 0;                      ///< other robots the tracker holds
+  geometry::Vec2 opponent2{NAN, NAN};  ///< a second opponent's true centre
 };
 
 /// Formats `row` as one CSV line with its newline into `out` (at least kMaxRowBytes); returns its
 /// length. No allocation.
-inline constexpr std::size_t kMaxRowBytes = 512;
+inline constexpr std::size_t kMaxRowBytes = 640;
 std::size_t format_row(const RowView& row, char* out, std::size_t capacity);
 
 /// Writes the header, then rows, to a stream the caller owns.
@@ -56,10 +62,12 @@ struct Row {
   double v_left_mm_s = 0.0, v_right_mm_s = 0.0;
   std::optional<double> cmd_left_mm_s, cmd_right_mm_s;  ///< when logged
   std::string shape;                                    ///< empty when the log has no shape column
-  std::optional<geometry::Pose> est;       ///< the robot's estimate, when logged and finite
-  std::string status;                      ///< empty when the log has no status column
-  std::optional<int> leg;                  ///< when logged
-  std::optional<geometry::Vec2> opponent;  ///< opponent centre, when logged and finite
+  std::optional<geometry::Pose> est;        ///< the robot's estimate, when logged and finite
+  std::string status;                       ///< empty when the log has no status column
+  std::optional<int> leg;                   ///< when logged
+  std::optional<geometry::Vec2> opponent;   ///< opponent centre, when logged and finite
+  std::optional<geometry::Vec2> opponent2;  ///< a second opponent's centre, likewise
+  std::optional<double> est_sigma_mm;       ///< the estimate's 1-σ radius, likewise
 };
 
 struct Trajectory {
