@@ -172,6 +172,7 @@ bool polygons_touch(const std::vector<P2>& a, const std::vector<P2>& b) {
 struct Row {
   double t, x, y, theta, v_left, v_right, cmd_left, cmd_right;
   std::string status;
+  double opp_x = NAN, opp_y = NAN;  ///< nav-sim's scripted opponent, its true centre
 };
 
 std::vector<Row> read_log(const std::string& path) {
@@ -180,6 +181,10 @@ std::vector<Row> read_log(const std::string& path) {
     rows.push_back({r.t_s, r.pose.x_mm, r.pose.y_mm, r.pose.theta_rad, r.v_left_mm_s,
                     r.v_right_mm_s, r.cmd_left_mm_s.value_or(NAN), r.cmd_right_mm_s.value_or(NAN),
                     r.status});
+    if (r.opponent) {
+      rows.back().opp_x = r.opponent->x;
+      rows.back().opp_y = r.opponent->y;
+    }
   }
   return rows;
 }
@@ -199,6 +204,15 @@ int contacts(const std::vector<Row>& rows) {
     }
     bool touch = !inside;
     for (const auto& o : tb.obstacles) touch = touch || polygons_touch(robot, o);
+    if (std::isfinite(r.opp_x)) {  // the opponent's disc of 150 mm, as a circumscribed 32-gon
+      std::vector<P2> disc;
+      const double big = 150.0 / std::cos(M_PI / 32);
+      for (int k = 0; k < 32; ++k) {
+        disc.emplace_back(r.opp_x + big * std::cos(2 * M_PI * k / 32),
+                          r.opp_y + big * std::sin(2 * M_PI * k / 32));
+      }
+      touch = touch || polygons_touch(robot, disc);
+    }
     n += touch ? 1 : 0;
   }
   return n;
@@ -260,7 +274,8 @@ class CanEndToEnd : public ::testing::Test {
   std::string path(const std::string& name) const { return dir_ + "/" + name; }
 
   // nav-sim on udp:…, its nav-run peer spec in `run_bus`.
-  Process start_sim_udp(std::string& run_bus, std::vector<std::string> extra = {}) {
+  Process start_sim_udp(std::string& run_bus, std::vector<std::string> extra = {},
+                        const char* true_start = kStart) {
     const unsigned run_port = nav::test::free_udp_port(), sim_port = nav::test::free_udp_port();
     run_bus = "udp:127.0.0.1:" + std::to_string(sim_port) + ":" + std::to_string(run_port);
     std::vector<std::string> args{
@@ -269,7 +284,7 @@ class CanEndToEnd : public ::testing::Test {
         "--bus",
         "udp:127.0.0.1:" + std::to_string(run_port) + ":" + std::to_string(sim_port),
         "--start",
-        kStart,
+        true_start,
         "--log",
         path("true.csv"),
         "--duration-s",
@@ -401,6 +416,63 @@ TEST_F(CanEndToEnd, UdpReachesTheGoalWithoutContact) {
       if (is_setpoint(f, n)) zero[n] = zero[n] || is_zero_setpoint(f);
     }
   }
+}
+
+// The match's sensors end to end (docs/sensing.md): nav-sim's robot truly starts 30 mm and 2
+// degrees off the pose nav-run is told, its simulated localisation (10 Hz, 5 mm, 50 ms late) and
+// detector (an opponent crossing the way) report to nav-run as a real sensor would: JSON
+// datagrams to the UDP endpoint, or CAN frames on the SLCAN link. The estimate is corrected
+// (dead reckoning would stay 30 mm off), the goal reached within 20 mm, nothing touched.
+TEST_F(CanEndToEnd, SensingOverUdpCorrectsAStartErrorAndSeesTheOpponent) {
+  const unsigned sensor_port = nav::test::free_udp_port();
+  std::ofstream(path("sensors.yaml"))
+      << "format: tablenav-sensors/1\nudp: {port: " << sensor_port << "}\n";
+  const std::string params = std::string(NAV_SOURCE_DIR) + "/tests/scenarios/params/sensing.yaml";
+  const std::string opponent =
+      std::string(NAV_SOURCE_DIR) + "/tests/scenarios/opponent-crossing.yaml";
+  std::string bus;
+  Process sim = start_sim_udp(
+      bus, {"--params", params, "--sensors", path("sensors.yaml"), "--opponent", opponent},
+      "430,520,2");
+  Process run = start_run(bus, {"--sensors", path("sensors.yaml")});
+  Guard g{{&sim, &run}};
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
+  const std::string said = slurp(run.output);
+  std::printf("%s", said.c_str());
+  stop_sim(sim);
+  EXPECT_NE(said.find("1 tracks started"), std::string::npos) << said;
+  EXPECT_NE(said.find("udp "), std::string::npos) << said;
+  EXPECT_NE(slurp(sim.output).find("messages sent over udp"), std::string::npos);
+  const std::vector<Row> rows = read_log(path("true.csv"));
+  ASSERT_GT(rows.size(), 200U);
+  EXPECT_EQ(contacts(rows), 0);
+  EXPECT_TRUE(std::isfinite(rows.back().opp_x)) << "nav-sim logs the opponent's true place";
+  EXPECT_LT(std::hypot(rows.back().x - kGoalX, rows.back().y - kGoalY), 20.0);
+}
+
+TEST_F(CanEndToEnd, SensingOverSlcanCorrectsAStartErrorAndSeesTheOpponent) {
+  const std::string link = path("slcan.tty");
+  const std::string sensors = std::string(NAV_SOURCE_DIR) + "/config/sensors-can.yaml";
+  Process sim = spawn(
+      {NAV_SIM_BIN, bundle_, "--bus", "slcan:pty", "--pty-link", link, "--start", "430,520,2",
+       "--log", path("true.csv"), "--duration-s", "40", "--params",
+       std::string(NAV_SOURCE_DIR) + "/tests/scenarios/params/sensing.yaml", "--sensors", sensors,
+       "--opponent", std::string(NAV_SOURCE_DIR) + "/tests/scenarios/opponent-crossing.yaml"},
+      path("sim.out"));
+  Guard g{{&sim}};
+  ASSERT_TRUE(wait_for_text(sim, "nav-sim: ready", 20s)) << slurp(sim.output);
+  Process run = start_run("slcan:" + link, {"--sensors", sensors});
+  g.procs.push_back(&run);
+  ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
+  const std::string said = slurp(run.output);
+  std::printf("%s", said.c_str());
+  stop_sim(sim);
+  EXPECT_NE(said.find("1 tracks started"), std::string::npos) << said;
+  EXPECT_EQ(said.find("can 0 sensor frames"), std::string::npos) << said;
+  const std::vector<Row> rows = read_log(path("true.csv"));
+  ASSERT_GT(rows.size(), 200U);
+  EXPECT_EQ(contacts(rows), 0);
+  EXPECT_LT(std::hypot(rows.back().x - kGoalX, rows.back().y - kGoalY), 20.0);
 }
 
 TEST_F(CanEndToEnd, RecordedLogIsReadByLog2longAndReplays) {

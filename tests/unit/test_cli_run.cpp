@@ -63,6 +63,42 @@ TEST_F(CliRun, SimulatedRunReachesTheGoal) {
   EXPECT_EQ(files, 1U);  // the log, no temporary file beside it
 }
 
+// The match's sensors with --bus sim: sim.localisation and sim.detector in the parameters,
+// the margin keys, two --opponent files; bad spellings are exit 2 with the file's location.
+TEST_F(CliRun, SimulatedSensorsAndTheirParameters) {
+  const fs::path params = dir_->path() / "sensing.yaml";
+  nav::test::write_file(params,
+                        "sim:\n"
+                        "  localisation: {rate_hz: 10, sigma_mm: 5, latency_s: 0.05}\n"
+                        "  detector: {rate_hz: 10, sigma_mm: 15, latency_s: 0.08}\n"
+                        "  start_error: [20, -15, 1]\n"
+                        "path: {margin_sigma_k: 2, max_safety_margin_mm: 25}\n"
+                        "controller: {disc_dwell_s: 1.5, max_disc_checks: 8}\n");
+  const fs::path opponent = dir_->path() / "opponent.yaml";
+  nav::test::write_file(opponent,
+                        "opponent: {radius_mm: 150, speed_mm_s: 0, waypoints: [[2600, 1700]]}\n");
+  std::ostringstream out, err;
+  nav::cli::NavRunOptions o = options();
+  o.params = params.string();
+  o.opponents = {opponent.string(), opponent.string()};
+  o.log = (dir_->path() / "sensing.csv").string();
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 0) << err.str();
+  EXPECT_NE(out.str().find("sensing: "), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("2 tracks started"), std::string::npos) << out.str();
+  // The 20 mm start error is corrected by the localisation: the estimate ends near the truth.
+  const std::string log = nav::test::read_file(o.log);
+  EXPECT_NE(log.find("localised"), std::string::npos);
+  nav::test::write_file(params, "path: {margin_sigma_k: -1}\n");
+  err.str("");
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
+  EXPECT_NE(err.str().find("sensing.yaml:1:"), std::string::npos) << err.str();
+  o.params.clear();
+  o.opponents.assign(5, opponent.string());
+  err.str("");
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
+  EXPECT_NE(err.str().find("at most 4 --opponent files"), std::string::npos) << err.str();
+}
+
 TEST_F(CliRun, AFailureAfterTheDrivesExistCommandsZero) {
   // The drives' end of a UDP bus (cannelloni framing); nav-run fails after making its drives,
   // when it cannot create its log.

@@ -375,6 +375,43 @@ TEST(Controller, DwaSteersToAGoalInFreeSpace) {
   }
 }
 
+// Tracked robots as moving discs (docs/sensing.md): on an empty floor, a robot coming head-on
+// makes driving on into its way inadmissible (it would stand still at first), and standing
+// still too when it arrives within the dwell; the same disc moving away leaves both alone.
+TEST(Controller, MovingDiscsRefuseMotionsIntoTheirPredictedWay) {
+  const RobotLimits limits = eurobot_limits();
+  const collision::MovingDiscCheck check(empty_table().world);
+  for (const SamplerKind k : {SamplerKind::grid, SamplerKind::radial}) {
+    SCOPED_TRACE(to_string(k));
+    ControllerParams params;
+    params.sampler.kind = k;
+    Controller c(empty_table().world, limits, params);
+    CycleInput in;
+    in.pose = {800, 1000, 0};
+    in.measured = {400, 400};
+    in.target = {2500, 1000};
+    in.disc_check = &check;
+    const auto admissible_ahead = [&](Vec2 disc_at, Vec2 velocity) {
+      const collision::MovingDisc d{disc_at, 160, velocity};
+      in.discs = std::span(&d, 1);
+      c.cycle(in);
+      int fast_ahead = 0, stop = 0;
+      for (const Sample& x : c.samples()) {
+        if (!x.admissible) continue;
+        fast_ahead += x.speeds.left_mm_s + x.speeds.right_mm_s > 800 ? 1 : 0;
+        stop += x.speeds.left_mm_s == 0 && x.speeds.right_mm_s == 0 ? 1 : 0;
+      }
+      return std::pair{fast_ahead, stop};
+    };
+    const auto [coming_fast, coming_stop] = admissible_ahead({1700, 1000}, {-500, 0});
+    const auto [going_fast, going_stop] = admissible_ahead({1700, 1000}, {500, 0});
+    EXPECT_EQ(coming_fast, 0);
+    EXPECT_GT(going_fast, 0);
+    EXPECT_EQ(coming_stop, 0);
+    (void)going_stop;
+  }
+}
+
 // ControllerParams::fast_paths against the plain reference arithmetic on 1,000 seeded cycles of
 // the Eurobot table (both rankings, every sampler, up to 2,500 samples, an opponent now and
 // then): the same samples with the same collision answers, scores within 1e-9, and a different

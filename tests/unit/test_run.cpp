@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <new>
 #include <numbers>
+#include <thread>
 
 #include "nav/collision/world.hpp"
 #include "nav/dwa/controller.hpp"
@@ -25,6 +28,7 @@
 #include "nav/run/sensor_feed.hpp"
 #include "nav/run/shapes.hpp"
 #include "nav/run/simulated.hpp"
+#include "nav/sensing/udp.hpp"
 #include "nav/sim/model_drives.hpp"
 #include "nav/sim/robot_model.hpp"
 
@@ -166,6 +170,57 @@ TEST(MissionGeometry, MarginWorldsAndCoordinateGoalNf) {
   run::Mission bad = m;
   bad.legs[0].shape = "no-such-shape";
   EXPECT_THROW(run::MissionGeometry(b, bad, {250, 250, 0}, params), Error);
+  // The margin following σ: 15, 20, 25, 30 mm built beside the base 10 mm; a margin is rounded
+  // up to the next step, NaN or below the base is the base, beyond the bound the bound.
+  ASSERT_EQ(s.wider.size(), 4u);
+  EXPECT_EQ(s.margin_at(NAN), 10.0);
+  EXPECT_EQ(s.margin_at(3.0), 10.0);
+  EXPECT_EQ(s.margin_at(10.0), 10.0);
+  EXPECT_EQ(s.margin_at(10.5), 15.0);
+  EXPECT_EQ(s.margin_at(20.0), 20.0);
+  EXPECT_EQ(s.margin_at(29.0), 30.0);
+  EXPECT_EQ(s.margin_at(500.0), 30.0);
+  const geometry::Pose open_floor{1500, 1300, 0};
+  EXPECT_EQ(&s.world_at(open_floor, false, 10.0), &s.world);
+  EXPECT_EQ(&s.world_at(open_floor, false, 24.0), &s.wider[2]);
+  EXPECT_GT(s.wider[3].robot_radius_mm, s.wider[0].robot_radius_mm);
+  EXPECT_NE(s.disc_check, nullptr);
+}
+
+TEST(OpponentDiscs, MovingOnesSweepACapsuleForThePlanner) {
+  run::OpponentDiscs d;
+  ASSERT_TRUE(d.add_moving({1000, 1000}, 150, {400, 0}, 1.0));
+  ASSERT_EQ(d.for_planner().size(), 1u);
+  const planning::MovingObstacle& o = d.for_planner()[0];
+  ASSERT_FALSE(o.polygon.empty());
+  double right = -1e9, left = 1e9;
+  for (const geometry::Vec2 v : o.polygon) {
+    right = std::max(right, v.x);
+    left = std::min(left, v.x);
+  }
+  EXPECT_NEAR(right, 1400 + 150, 10);  // where it will be in 1 s, and its radius
+  EXPECT_NEAR(left, 1000 - 150, 10);
+  EXPECT_EQ(d.center(0).x, 1000);
+}
+
+// The live sources stamp on the monotonic clock; the loop's filters run on run time.
+TEST(SensorFeed, LiveMessagesMoveToRunTime) {
+  sensing::UdpReceiver udp(0);
+  sensing::UdpSender send(udp.port());
+  sensing::Message m;
+  m.kind = sensing::MessageKind::pose;
+  m.pose = {1000.25, 500, 600, false, 0, 5, 0};
+  ASSERT_TRUE(send.send(m));
+  run::LiveSensorFeed feed(&udp, nullptr, 16);
+  std::array<sensing::Message, 4> out{};
+  std::size_t n = 0;
+  for (int i = 0; i < 200 && n == 0; ++i) {
+    n = feed.take(2.0, 1000.5, out);  // run time 2 s is monotonic 1000.5 s
+    if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(n, 1u);
+  EXPECT_NEAR(out[0].pose.t_s, 1.75, 1e-9);
+  EXPECT_EQ(out[0].pose.x_mm, 500);
 }
 
 // The follower alone, on the ideal robot, one cycle at a time: reaches the goal and its heading.

@@ -30,10 +30,17 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
   if (root.IsNull()) return p;
   const auto top = r.mapping(root, "the parameters", {"controller", "goal", "path", "sim"});
   if (const YAML::Node* c = value(top, "controller")) {
-    const auto e = r.mapping(
-        *c, "controller",
-        {"ranking", "sampling", "resolution", "weights", "latency_s", "clearance_lookahead_mm",
-         "horizon_s", "turn_first_threshold_deg", "max_checks", "time_budget_s", "no_reverse"});
+    const auto e =
+        r.mapping(*c, "controller",
+                  {"ranking", "sampling", "resolution", "weights", "latency_s",
+                   "clearance_lookahead_mm", "horizon_s", "turn_first_threshold_deg", "max_checks",
+                   "time_budget_s", "no_reverse", "disc_dwell_s", "max_disc_checks"});
+    if (const YAML::Node* v = value(e, "disc_dwell_s")) {
+      p.controller.disc_dwell_s = r.non_negative(*v, "controller.disc_dwell_s");
+    }
+    if (const YAML::Node* v = value(e, "max_disc_checks")) {
+      p.controller.max_disc_checks = r.integer(*v, "controller.max_disc_checks", 0, 4096);
+    }
     dwa::ControllerParams& cp = p.controller;
     if (const YAML::Node* v = value(e, "latency_s")) {
       p.latency_compensation_s = r.non_negative(*v, "controller.latency_s");
