@@ -18,9 +18,17 @@ $emu "$target" "$bundle" --bus sim --log "$out/target.csv" "$@" >"$out/target.ou
 echo "host: exit $rc_host: $(cat "$out/host.out")"
 echo "target: exit $rc_target: $(cat "$out/target.out")"
 [ "$rc_host" -eq "$rc_target" ] || { echo "FAIL: exit codes differ"; exit 1; }
-# Header + N cycles, cycle_ms (the last column) cut off.
-head -n $((n + 1)) "$out/host.csv" | sed 's/,[^,]*$//' >"$out/host.first"
-head -n $((n + 1)) "$out/target.csv" | sed 's/,[^,]*$//' >"$out/target.first"
+# The log without its cycle_ms column (the CPU time differs), found by name: the trajectory
+# log's columns after the first nine may grow (docs/trajectory-log.md).
+without_cycle_ms() {
+  awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "cycle_ms") c = i }
+                    { if (c) $c = ""; print }' "$1"
+}
+without_cycle_ms "$out/host.csv" >"$out/host.same"
+without_cycle_ms "$out/target.csv" >"$out/target.same"
+# Header + N cycles.
+head -n $((n + 1)) "$out/host.same" >"$out/host.first"
+head -n $((n + 1)) "$out/target.same" >"$out/target.first"
 rows=$(($(wc -l <"$out/host.first") - 1))
 [ "$rows" -eq "$n" ] || { echo "FAIL: the host log has $rows cycles, fewer than $n"; exit 1; }
 if ! cmp -s "$out/host.first" "$out/target.first"; then
@@ -30,6 +38,6 @@ if ! cmp -s "$out/host.first" "$out/target.first"; then
 fi
 # For the record: how much of the whole run agrees (not a pass criterion).
 total=$(($(wc -l <"$out/host.csv") - 1))
-same=$(paste -d'|' "$out/host.csv" "$out/target.csv" | sed 's/,[^,|]*|/|/; s/,[^,]*$//' |
+same=$(paste -d'|' "$out/host.same" "$out/target.same" |
   awk -F'|' '$1 == $2 { n++ } $1 != $2 { exit } END { print n - 1 }')
 echo "ok: the first $n cycles agree ($same of $total logged cycles agree from the start)"

@@ -66,6 +66,7 @@ struct Options {
   /// odometry, opponents seen through the simulated detector. Off: dead reckoning, opponents
   /// seen as they are (the soak before docs/sensing.md).
   bool sensing = true;
+  int max_disc_checks = -1;  ///< controller.max_disc_checks (< 0: nav-run's default)
 };
 
 std::uint64_t mix(std::uint64_t x) {  // splitmix64: independent streams per run
@@ -277,6 +278,7 @@ nav::run::RunParams soak_params(const Run& r, const Options& o) {
   p.time_limit_s = o.time_limit_s;
   p.safety_margin_mm = o.margin_mm;
   p.max_safety_margin_mm = std::max(p.max_safety_margin_mm, o.margin_mm);
+  if (o.max_disc_checks >= 0) p.controller.max_disc_checks = o.max_disc_checks;
   if (o.sensing) {  // as tests/scenarios/params/sensing.yaml
     p.sim_sensors.localisation_enabled = true;
     p.sim_sensors.localisation = nav::sensing::LocalisationSimParams{};  // 10 Hz, 5 mm, 50 ms
@@ -361,11 +363,12 @@ std::string pose_text(const Pose& p) {
 }
 
 int usage(const char* why) {
-  std::fprintf(stderr,
-               "nav-soak: %s\nusage: nav-soak [--runs N] [--seed S] [--only I] [--log-dir DIR]\n"
-               "  [--maps DIR] [--time-limit-s T] [--min-reached-pct P] [--tables K] "
-               "[--verbose]\n  [--rude-opponents] [--margin-mm M] [--no-sensing]\n",
-               why);
+  std::fprintf(
+      stderr,
+      "nav-soak: %s\nusage: nav-soak [--runs N] [--seed S] [--only I] [--log-dir DIR]\n"
+      "  [--maps DIR] [--time-limit-s T] [--min-reached-pct P] [--tables K] "
+      "[--verbose]\n  [--rude-opponents] [--margin-mm M] [--no-sensing] [--max-disc-checks N]\n",
+      why);
   return 2;
 }
 
@@ -397,6 +400,8 @@ int main(int argc, char** argv) {
       o.tables = std::atoi(value());
     } else if (a == "--margin-mm") {
       o.margin_mm = std::atof(value());
+    } else if (a == "--max-disc-checks") {
+      o.max_disc_checks = std::atoi(value());
     } else if (a == "--no-sensing") {
       o.sensing = false;
     } else if (a == "--rude-opponents") {

@@ -6,6 +6,7 @@
 
 #include "nav/collision/motion.hpp"
 #include "nav/geometry/kinematics.hpp"
+#include "nav/geometry/polygon.hpp"
 
 namespace nav::dwa {
 
@@ -91,6 +92,26 @@ Controller::Controller(const collision::CollisionWorld& world, const RobotLimits
   terms_.resize(samples_.capacity());
 }
 
+// The discs any sample of this cycle could meet: the fulcrum stays within the window's largest
+// required progress of where it is, a disc's centre on the segment it sweeps over the longest
+// horizon a sample is checked for (its braking time and the dwell). The others are dropped once
+// here instead of being found clear sample by sample.
+std::span<const collision::MovingDisc> Controller::relevant_discs(const CycleInput& input) {
+  if (input.disc_check == nullptr) return {};
+  const double v = limits_.wheels.max_speed_mm_s, a = limits_.wheels.max_accel_mm_s2;
+  const double reach_mm = v * (limits_.cycle_s + 0.5 * v / a);
+  const double horizon_s = 2.0 * (limits_.cycle_s + 0.5 * v / a) + params_.disc_dwell_s;
+  const double robot_r = input.disc_check->robot_world().robot_radius_mm;
+  std::size_t n = 0;
+  for (const collision::MovingDisc& d : input.discs) {
+    if (n == relevant_.size()) break;
+    const double gap = geometry::distance_to_segment(input.pose.position(), d.center_mm,
+                                                     d.center_mm + d.velocity_mm_s * horizon_s);
+    if (gap < robot_r + d.radius_mm + reach_mm) relevant_[n++] = d;
+  }
+  return {relevant_.data(), n};
+}
+
 CycleResult Controller::cycle(const CycleInput& input) {
   CycleResult result;
   const WheelSpeeds now = input.measured;
@@ -116,7 +137,7 @@ CycleResult Controller::cycle(const CycleInput& input) {
   context.max_accel_mm_s2 = limits_.wheels.max_accel_mm_s2;
   context.moving = input.moving;
   context.disc_check = input.disc_check;
-  context.discs = input.discs;
+  context.discs = relevant_discs(input);
   context.disc_dwell_s = params_.disc_dwell_s;
   disc_exact_left_ = params_.max_disc_checks;
   context.disc_exact_budget = &disc_exact_left_;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "nav/collision/motion.hpp"
+#include "nav/geometry/polygon.hpp"
 
 namespace nav::dwa {
 
@@ -93,27 +94,46 @@ bool has_discs(const SamplingContext& ctx) {
   return ctx.disc_check != nullptr && !ctx.discs.empty();
 }
 
-// The robot's circumcircle (about the fulcrum) against each disc at kCircleSteps + 1 times over
-// the horizon, with what both can cover in half a step as slack: clear here means clear of the
-// discs (the outline is inside the circle). Conservative and cheap; the exact check decides
-// when it is not clear.
+// The robot's circumcircle (about the fulcrum) against each disc: while the robot moves, at
+// kCircleSteps + 1 instants with what both cover in half a step as slack; once it stands, its
+// distance to the segment the disc's centre sweeps over the rest of the horizon. Clear here means
+// clear of the discs (the outline is inside the circle). Conservative and cheap; the exact check
+// decides when it is not clear.
 bool circle_clear(const SamplingContext& ctx, const collision::Motion& motion,
                   const collision::MotionTiming& timing, double max_progress) {
-  constexpr int kCircleSteps = 16;
+  constexpr int kCircleSteps = 8;
   const double robot_r = ctx.disc_check->robot_world().robot_radius_mm;
-  const double dt = timing.horizon_s / kCircleSteps;
-  const double fulcrum_speed =
-      motion.kind == collision::Motion::Kind::turn_in_place ? 0.0 : timing.speed;
-  for (int k = 0; k <= kCircleSteps; ++k) {
-    const double t = dt * k;
-    const geometry::Vec2 p =
-        collision::pose_after(motion, timing.progress_at(t, max_progress)).position();
-    for (const collision::MovingDisc& d : ctx.discs) {
-      const double slack = 0.5 * dt * (fulcrum_speed + geometry::norm(d.velocity_mm_s));
-      if (geometry::norm(p - (d.center_mm + d.velocity_mm_s * t)) < robot_r + d.radius_mm + slack) {
-        return false;
+  const bool moves = motion.kind != collision::Motion::Kind::turn_in_place &&
+                     motion.kind != collision::Motion::Kind::stationary && timing.speed > 0.0;
+  // The fulcrum stops at t_stop (braking) and stays there.
+  const double t_stop = !moves ? 0.0
+                               : std::min(timing.horizon_s, timing.deceleration > 0.0
+                                                                ? timing.speed / timing.deceleration
+                                                                : max_progress / timing.speed);
+  const geometry::Vec2 heading{std::cos(motion.start.theta_rad), std::sin(motion.start.theta_rad)};
+  if (moves) {
+    const double dt = t_stop / kCircleSteps;
+    for (int k = 0; k <= kCircleSteps; ++k) {
+      const double t = dt * k;
+      const geometry::Vec2 p =
+          collision::pose_after(motion, timing.progress_at(t, max_progress), heading).position();
+      for (const collision::MovingDisc& d : ctx.discs) {
+        const double slack = 0.5 * dt * (timing.speed + geometry::norm(d.velocity_mm_s));
+        if (geometry::norm(p - (d.center_mm + d.velocity_mm_s * t)) <
+            robot_r + d.radius_mm + slack) {
+          return false;
+        }
       }
     }
+  }
+  const geometry::Vec2 rest =
+      moves ? collision::pose_after(motion, timing.progress_at(t_stop, max_progress), heading)
+                  .position()
+            : motion.start.position();
+  for (const collision::MovingDisc& d : ctx.discs) {
+    const geometry::Vec2 from = d.center_mm + d.velocity_mm_s * t_stop;
+    const geometry::Vec2 to = d.center_mm + d.velocity_mm_s * timing.horizon_s;
+    if (geometry::distance_to_segment(rest, from, to) < robot_r + d.radius_mm) return false;
   }
   return true;
 }

@@ -26,6 +26,7 @@ constexpr double kStallPeriod_s = 2.0, kStallDistance_mm = 30.0, kStallHold_s = 
 constexpr double kThreatHorizon_s = 1.5, kThreatStep_s = 0.1, kThreatGap_mm = 60.0;
 constexpr double kThreatSpeed_mm_s = 100.0;  // slower: standing, as far as threats go
 constexpr double kEvadeHold_s = 0.5;
+constexpr double kSettledSpeed_mm_s = 10.0;  // standing, as far as arriving goes
 
 // How close the tracked robots' predicted ways come to a point over the threat horizon: the
 // least distance between it and a disc's edge.
@@ -80,7 +81,12 @@ LegStep LegFollower::step(const LegInput& in) {
   const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
   const bool can_stop_here =
       speed_mm_s * speed_mm_s <= limits.wheels.max_accel_mm_s2 * params_.goal_tolerance_mm;
-  if (phase_ == Phase::drive && to_goal <= params_.goal_tolerance_mm && can_stop_here) {
+  // Inside half the tolerance, or inside it and (nearly) standing: the robot then stops within
+  // the tolerance of the goal even though its estimate errs by a few mm (stopping as soon as the
+  // tolerance was entered left true positions up to 31 mm off in the soak).
+  const bool arrived = to_goal <= 0.5 * params_.goal_tolerance_mm ||
+                       (to_goal <= params_.goal_tolerance_mm && speed_mm_s <= kSettledSpeed_mm_s);
+  if (phase_ == Phase::drive && arrived && can_stop_here) {
     phase_ = leg_->final_heading ? Phase::final_turn : Phase::done;
   } else if (phase_ == Phase::final_turn && to_goal > 2.0 * params_.goal_tolerance_mm) {
     phase_ = Phase::drive;

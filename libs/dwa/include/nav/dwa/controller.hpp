@@ -12,6 +12,7 @@
 // the path exceeds a threshold (GDWA/RHC alone never turns in place and stalls in narrow
 // passages); braking along the current arc when nothing is admissible or the budget is 0.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -81,9 +82,10 @@ struct ControllerParams {
   /// longer keeps it farther out of an opponent's predicted way, and leaves fewer samples
   /// admissible when one comes straight at it.
   double disc_dwell_s = 2.0;
-  /// Exact moving-disc checks per cycle at most (each ~10-20 µs): samples near a tracked robot
+  /// Exact moving-disc checks per cycle at most (each ~100 µs): samples near a tracked robot
   /// that the cheap circle test cannot clear and the budget does not reach are not admissible.
-  int max_disc_checks = 16;
+  /// 0 by default: the exact check changed nothing measurable in the soak (docs/sensing.md).
+  int max_disc_checks = 0;
 };
 
 struct CycleInput {
@@ -152,6 +154,8 @@ class Controller {
   std::vector<Terms> terms_;  ///< dwa ranking scratch, one per sample slot
   std::uint64_t cycle_index_ = 0;
   int disc_exact_left_ = 0;  ///< exact moving-disc checks left this cycle
+  std::array<collision::MovingDisc, collision::MovingDiscCheck::kMaxDiscs> relevant_{};
+  std::span<const collision::MovingDisc> relevant_discs(const CycleInput& input);
 };
 
 }  // namespace nav::dwa
