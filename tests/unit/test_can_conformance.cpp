@@ -353,7 +353,9 @@ TEST(SlcanAdapter, OverAPtyOurHostOpensItAndFramesFlowOnlyWhileOpen) {
 // 4. CiA 402: enabled over SDO writes of 0x6040 (no RPDO ever), the watchdog counts from
 // entering operation enabled; 0x1001 reads what the EMCY said.
 TEST(Cia402SimulatedDrive, WatchdogCountsFromEnablingAndTheErrorRegisterFollowsTheEmcy) {
-  auto [host_end, drive_end] = make_loopback_pair();
+  auto ends = make_loopback_pair();  // not a structured binding: lambdas capture these
+  std::unique_ptr<Bus>& host_end = ends.first;
+  std::unique_ptr<Bus>& drive_end = ends.second;
   cia402::SimulatedDrive d({5, 0.1, cia402::WatchdogReaction::quick_stop});
   MonoTime now = MonoTime{} + 1000s;
   RxBatch b;
@@ -421,7 +423,9 @@ TEST(Cia402SimulatedDrive, WatchdogCountsFromEnablingAndTheErrorRegisterFollowsT
 TEST(ZeroSetpoints, GoOutAsPositiveZero) {
   EXPECT_EQ(to_string(odrive::set_input_vel(0, -0.0f)), "00D#0000000000000000");
   EXPECT_EQ(to_string(odrive::set_input_vel(0, 0.0f, -0.0f)), "00D#0000000000000000");
-  auto [host_end, drive_end] = make_loopback_pair();
+  auto ends = make_loopback_pair();  // not a structured binding: lambdas capture these
+  std::unique_ptr<Bus>& host_end = ends.first;
+  std::unique_ptr<Bus>& drive_end = ends.second;
   const DriveConfig c = load_drive_config_string(R"(format: tablenav-drives/1
 protocol: odrive
 wheel: {diameter_mm: 72}

@@ -46,7 +46,6 @@ extern char** environ;
 
 namespace {
 
-constexpr double kCycleS = 0.02;    // maps/eurobot.yaml
 constexpr double kWatchdogS = 0.1;  // nav-sim's default
 const char* kStart = "400,500,0";   // the map's goals: start → target (2600, 500, 180)
 const double kGoalX = 2600, kGoalY = 500;
@@ -459,10 +458,10 @@ TEST_F(CanEndToEnd, SensingOverSlcanCorrectsAStartErrorAndSeesTheOpponent) {
        std::string(NAV_SOURCE_DIR) + "/tests/scenarios/params/sensing.yaml", "--sensors", sensors,
        "--opponent", std::string(NAV_SOURCE_DIR) + "/tests/scenarios/opponent-crossing.yaml"},
       path("sim.out"));
-  Guard g{{&sim}};
+  Process run;  // before the guard, which outlives it otherwise (stack-use-after-scope)
+  Guard g{{&sim, &run}};
   ASSERT_TRUE(wait_for_text(sim, "nav-sim: ready", 20s)) << slurp(sim.output);
-  Process run = start_run("slcan:" + link, {"--sensors", sensors});
-  g.procs.push_back(&run);
+  run = start_run("slcan:" + link, {"--sensors", sensors});
   ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
   const std::string said = slurp(run.output);
   std::printf("%s", said.c_str());
@@ -479,7 +478,8 @@ TEST_F(CanEndToEnd, RecordedLogIsReadByLog2longAndReplays) {
   std::string bus;
   Process sim = start_sim_udp(bus);
   Process run = start_run(bus);
-  Guard g{{&sim, &run}};
+  Process replay;  // started below; before the guard, which must not outlive it
+  Guard g{{&sim, &run, &replay}};
   ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output);
   stop_sim(sim);
   // can-utils reads it: log2long prints one line per frame.
@@ -499,8 +499,7 @@ TEST_F(CanEndToEnd, RecordedLogIsReadByLog2longAndReplays) {
   // the trajectory log's commands and estimates repeat exactly, however loaded the machine.
   fs::rename(path("can.log"), path("recorded.log"));
   fs::rename(path("run.csv"), path("recorded.csv"));
-  Process replay = start_run("log:" + path("recorded.log"));
-  g.procs.push_back(&replay);
+  replay = start_run("log:" + path("recorded.log"));
   ASSERT_EQ(wait_exit(replay, 40s), 0) << slurp(replay.output);
   const std::string said = slurp(replay.output);
   std::printf("%s", said.c_str());
@@ -535,10 +534,10 @@ TEST_F(CanEndToEnd, SlcanOverAPtyReachesTheGoalWithoutContact) {
   Process sim = spawn({NAV_SIM_BIN, bundle_, "--bus", "slcan:pty", "--pty-link", link, "--start",
                        kStart, "--log", path("true.csv"), "--duration-s", "40"},
                       path("sim.out"));
-  Guard g{{&sim}};
+  Process run;  // before the guard, which outlives it otherwise (stack-use-after-scope)
+  Guard g{{&sim, &run}};
   ASSERT_TRUE(wait_for_text(sim, "nav-sim: ready", 20s)) << slurp(sim.output);
-  Process run = start_run("slcan:" + link);
-  g.procs.push_back(&run);
+  run = start_run("slcan:" + link);
   ASSERT_EQ(wait_exit(run, 40s), 0) << slurp(run.output) << slurp(sim.output);
   std::printf("%s", slurp(run.output).c_str());
   stop_sim(sim);

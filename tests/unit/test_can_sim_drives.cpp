@@ -392,7 +392,9 @@ mapped:
 }  // namespace
 
 TEST(MappedDevice, SetpointsFeedbackPeriodsWatchdogAndFault) {
-  auto [host_end, drive_end] = make_loopback_pair();
+  auto ends = make_loopback_pair();  // not a structured binding: lambdas capture these
+  std::unique_ptr<Bus>& host_end = ends.first;
+  std::unique_ptr<Bus>& drive_end = ends.second;
   TapBus bus(*drive_end);
   const DriveConfig config = load_drive_config_string(kMappedYaml, "mapped.yaml");
   mapped::MappedDrives host(*host_end, config);

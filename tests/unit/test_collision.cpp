@@ -195,8 +195,9 @@ Bracket reference_bracket(const Reference& ref, const Motion& m, double max_prog
     b.last_free = s;
     long jump = 0;
     if (!dense && disp > 0 && clearance > 2e-6) {
-      jump = static_cast<long>(std::floor((clearance - 1e-6) / disp));
-      jump = std::min(jump, samples - k);
+      // In double first: an infinite clearance (nothing near) does not fit a long.
+      const double room = std::floor((clearance - 1e-6) / disp);
+      jump = room < static_cast<double>(samples - k) ? static_cast<long>(room) : samples - k;
     }
     if (jump > 0) {
       k += jump;
