@@ -185,7 +185,8 @@ std::string adapter_summary(const std::string& name, const can::SlcanAdapterCoun
 }
 
 // The simulated sensors, when --params names some or --opponent gives robots to see.
-std::unique_ptr<SimSensorLink> make_sensor_link(const NavSimOptions& o) {
+std::unique_ptr<SimSensorLink> make_sensor_link(const NavSimOptions& o,
+                                                const sim::GroundTruth& truth) {
   if (o.params.empty() && o.sensors.empty() && o.opponents.empty()) return nullptr;
   if (o.sensors.empty()) {
     throw Error(
@@ -200,7 +201,7 @@ std::unique_ptr<SimSensorLink> make_sensor_link(const NavSimOptions& o) {
   if (!opponents.empty() && !params.sim_sensors.detector_enabled) {
     throw Error("--opponent needs a detector to be seen: sim.detector in --params");
   }
-  return std::make_unique<SimSensorLink>(params.sim_sensors, sensors, std::move(opponents),
+  return std::make_unique<SimSensorLink>(params.sim_sensors, sensors, std::move(opponents), truth,
                                          static_cast<std::uint64_t>(o.seed));
 }
 
@@ -233,7 +234,7 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
       can::make_sim_drive_side(config, o.watchdog_s, reaction);
 
   sim::RobotModel model = robot_model(m.robot, o, start);
-  const std::unique_ptr<SimSensorLink> sensors = make_sensor_link(o);
+  const std::unique_ptr<SimSensorLink> sensors = make_sensor_link(o, model);
 
   std::optional<AtomicFileWriter> log;
   if (!o.log.empty()) {
@@ -303,7 +304,7 @@ int run(const NavSimOptions& o, std::ostream& out, const volatile std::sig_atomi
                            model.wheel_speed_mm_s(static_cast<int>(i)));
     }
     drives->update(now, bus);
-    if (sensors) sensors->step(model.time_s(), mono(now), model.true_pose(), bus);
+    if (sensors) sensors->step(model.time_s(), mono(now), bus);
     for (std::size_t i = 0; i < 2; ++i) {
       const char* s = drives->state(i);
       if (std::strcmp(s, shown[i]) != 0) {

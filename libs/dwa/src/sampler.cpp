@@ -199,6 +199,11 @@ bool sample_ray(const SamplingContext& ctx, const SamplerConfig& config, const U
   const double dt = step_unit / std::max(std::abs(d.x), std::abs(d.y));  // lattice spacing in t
   const double rate_far =
       collision::progress_per_s(far.left_mm_s, far.right_mm_s, ctx.wheel_base_mm);
+  // One arc for the whole ray (the wheel-speed ratio is the ray's): only its timing varies.
+  const collision::Motion ray_motion =
+      has_discs(ctx) ? collision::motion_from_wheel_speeds(ctx.pose, far.left_mm_s, far.right_mm_s,
+                                                           ctx.wheel_base_mm)
+                     : collision::Motion{};
   for (double t = 1.0; t > 1e-12; t -= dt) {
     const geometry::Vec2 p = origin + d * t;
     constexpr double eps = 1e-12;
@@ -219,12 +224,7 @@ bool sample_ray(const SamplingContext& ctx, const SamplerConfig& config, const U
       s.disc_blocked = false;
       // The walls are the same along the ray, the discs are not: slower, the robot meets
       // them elsewhere.
-      if (s.admissible && has_discs(ctx)) {
-        check_discs(ctx,
-                    collision::motion_from_wheel_speeds(ctx.pose, s.speeds.left_mm_s,
-                                                        s.speeds.right_mm_s, ctx.wheel_base_mm),
-                    rate_far * t, s);
-      }
+      if (s.admissible && has_discs(ctx)) check_discs(ctx, ray_motion, rate_far * t, s);
     }
     out.push(s);
     ++stats.examined;

@@ -27,6 +27,14 @@ bool OpponentDiscs::add_moving(geometry::Vec2 center, double radius_mm,
   return true;
 }
 
+sensing::SimRobot ScriptedOpponent::step(double t_s, geometry::Vec2 robot_at) {
+  const OpponentPlayer::Step step = player_.step(t_s, robot_at);
+  geometry::Vec2 velocity{0.0, 0.0};
+  if (step.dt_s > 0.0 && std::isfinite(last_.x)) velocity = (step.position - last_) / step.dt_s;
+  last_ = step.position;
+  return {id_, step.position.x, step.position.y, script_->radius_mm, velocity.x, velocity.y};
+}
+
 double approach_while_stopping_mm(double speed_mm_s, double robot_speed_mm_s,
                                   double max_accel_mm_s2, double cycle_s, double latency_s) {
   const double stop_s = robot_speed_mm_s / max_accel_mm_s2 + cycle_s + std::max(0.0, latency_s);

@@ -49,27 +49,6 @@ using geometry::Vec2;
 // that it is about to drive into is no way.
 constexpr double kPlannerSweep_s = 1.0;
 
-// A scripted opponent (simulation): where its script puts it this cycle, and how fast it goes.
-class ScriptedOpponent {
- public:
-  ScriptedOpponent(const OpponentScript& script, int id)
-      : script_(&script), player_(script), id_(id) {}
-
-  sensing::SimRobot step(double t_s, Vec2 robot_at) {
-    const OpponentPlayer::Step step = player_.step(t_s, robot_at);
-    Vec2 velocity{0.0, 0.0};
-    if (step.dt_s > 0.0 && std::isfinite(last_.x)) velocity = (step.position - last_) / step.dt_s;
-    last_ = step.position;
-    return {id_, step.position.x, step.position.y, script_->radius_mm, velocity.x, velocity.y};
-  }
-
- private:
-  const OpponentScript* script_;
-  OpponentPlayer player_;
-  int id_;
-  Vec2 last_{NAN, NAN};
-};
-
 // The loop's state between cycles, and its steps. Built once per run (allocates, may throw);
 // cycle() never allocates (the finishing message aside) and never throws.
 class MissionLoop {
@@ -103,7 +82,12 @@ class MissionLoop {
 
   /// One control cycle at t_s; false once the run is over.
   bool cycle(drive::MonoTime now, double t_s);
-  RunReport& report() { return report_; }
+  /// The run's report, with the filter's and the tracker's counts as they stand.
+  RunReport& report() {
+    report_.localisation = filter_.counters();
+    report_.tracks_started = tracker_.counters().started;
+    return report_;
+  }
 
  private:
   static dwa::RobotLimits limits_of(const map::Robot& r) {
@@ -327,8 +311,6 @@ void MissionLoop::book(double t, const estimate::PoseEstimate& estimate, dwa::Wh
         std::isnan(report_.min_clearance_mm) ? c : std::min(report_.min_clearance_mm, c);
     if (c <= 0.0) finish(RunOutcome::collision, "collision: the robot touched an obstacle");
   }
-  report_.localisation = filter_.counters();
-  report_.tracks_started = tracker_.counters().started;
   if (!log_) return;
   trajectory::RowView row;
   row.t_s = t;

@@ -6,12 +6,15 @@
 // allocation per cycle.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <span>
 
 #include "nav/collision/free_distance.hpp"
 #include "nav/geometry/vec2.hpp"
 #include "nav/planning/path_planner.hpp"
+#include "nav/run/mission.hpp"
+#include "nav/sensing/sim_sensors.hpp"
 
 namespace nav::run {
 
@@ -49,6 +52,23 @@ class OpponentDiscs {
   std::array<collision::MovingObstacle, kCapacity> controller_{};
   std::array<planning::MovingObstacle, kCapacity> planner_{};
   std::size_t count_ = 0;
+};
+
+/// A scripted opponent as the simulation plays it (the loop with --bus sim, nav-sim): where its
+/// script puts it each step against the robot's true position, and how fast it goes. `script`
+/// must outlive it. No allocation.
+class ScriptedOpponent {
+ public:
+  ScriptedOpponent(const OpponentScript& script, int id)
+      : script_(&script), player_(script), id_(id) {}
+  /// The opponent at t_s (the detector's id, its centre, radius and velocity).
+  sensing::SimRobot step(double t_s, geometry::Vec2 robot_at);
+
+ private:
+  const OpponentScript* script_;
+  OpponentPlayer player_;
+  int id_;
+  geometry::Vec2 last_{NAN, NAN};
 };
 
 /// How far an obstacle moving at speed_mm_s comes while the robot, now at robot_speed_mm_s,
