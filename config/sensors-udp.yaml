@@ -12,7 +12,7 @@ pose_filter:
   localised_timeout_s: 0.5
 tracker:
   sigma_position_mm: 15
-  sigma_acceleration_mm_s2: 1500
+  sigma_acceleration_mm_s2: 300
   gate_mm: 400
   max_speed_mm_s: 1500
   stale_s: 0.5

@@ -59,11 +59,11 @@ scenarios:
   # odometry, the opponents seen only through the simulated detector (10 Hz, 15 mm, 80 ms late,
   # 10 % missed) and predicted at their estimated velocity. `arrive` checks the true final
   # position against the goal.
-  - {name: sensing-two-opponents-crossing, map: eurobot, known_issue: "the robot gets cornered between a giving-way opponent and a wall and touches the wall while evading (docs/testing.md)", arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-cross-a.yaml, --opponent, tests/scenarios/opponent-cross-b.yaml]}
+  - {name: sensing-two-opponents-crossing, map: eurobot, known_issue: "the robot gets cornered between a giving-way opponent and a wall and does not reach the goal in time (docs/sensing.md)", arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-cross-a.yaml, --opponent, tests/scenarios/opponent-cross-b.yaml]}
   - {name: sensing-head-on-corridor-dwa, map: tests/scenarios/maps/corridor, arrive: [2650, 1000, 20], args: [--start, "350,1000,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-head-on.yaml]}
   - {name: sensing-head-on-corridor-gdwa, map: tests/scenarios/maps/corridor, arrive: [2650, 1000, 20], args: [--start, "350,1000,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-head-on.yaml]}
   - {name: sensing-never-yields-dwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
-  - {name: sensing-never-yields-gdwa, map: eurobot, known_issue: "evading a reversing opponent, the robot turns into the middle wall (docs/testing.md)", arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
+  - {name: sensing-never-yields-gdwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
   # A localisation outage of 3 s mid-run (dead reckoning, the margin widens), and a lying
   # localisation: 2 % outliers and a 1 s burst of them, refused by the χ² gate.
   - {name: sensing-localisation-outage, map: eurobot, arrive: [2550, 1750, 20], args: [--start, "400,500,0", --goal, far_right, --params, tests/scenarios/params/outage.yaml]}

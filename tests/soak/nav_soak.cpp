@@ -176,10 +176,9 @@ struct Run {
 // An opponent patrolling the table at its own pace through 2-3 waypoints and back (a disc of
 // 150 mm), never closer to the robot's start or goal than it takes to pass the robot there, and
 // never through an obstacle; it waits at its first waypoint until start_s. It gives way (stands
-// while its next step would come closer than 100 mm beyond touching the robot's circumcircle):
-// the controller takes opponents as obstacles standing where they are each cycle, it does not
-// predict their motion, so an opponent that does not give way can drive into a robot that
-// stopped for it (docs/testing.md has the numbers).
+// while its next step would come closer than 100 mm beyond touching the robot's circumcircle),
+// unless the run makes it one that never does: then the robot has to keep out of its predicted
+// way (docs/testing.md has the numbers).
 std::optional<nav::run::OpponentScript> random_opponent(Rng& rng, const World& w, const Run& r) {
   nav::run::OpponentScript o;
   o.radius_mm = 150.0;

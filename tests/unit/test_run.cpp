@@ -288,6 +288,82 @@ TEST(LegFollower, ReportsNoPathAtOnceAndTimeOutAtTheLimit) {
   EXPECT_NE(std::string(late.message).find("within 1 s"), std::string::npos) << late.message;
 }
 
+// A robot standing in the way of a tracked robot that never gives way, coming head-on at
+// 350 mm/s along the line the robot stands on (its goal lies beyond it): the leg follower
+// steps out of the predicted way (the escape point) in time, and the circumcircles never touch.
+// (Backing straight away along the opponent's way, as the stop points alone chose, it was
+// caught against the table's edge.)
+TEST(LegFollower, StandingRobotGetsOutOfTheWayOfAnOpponentThatNeverGivesWay) {
+  const map::Bundle& b = eurobot();
+  const run::RunParams params;
+  run::Mission m;
+  run::Leg leg;
+  leg.goal = {2000, 600, 0};
+  m.legs = {leg};
+  const Pose start{900, 500, 0};
+  run::MissionGeometry g(b, m, start, params);
+  const dwa::RobotLimits limits = limits_of(b.map.robot);
+  dwa::Controller controller(g.shape("default").world, limits, params.controller);
+  run::LegFollower follower(controller, params, start.position());
+  follower.start(m.legs[0], g.shape("default"), nullptr, 0.0);
+  sim::RobotModel model(run::simulated_robot_params(b, params), start);
+  const double robot_r = g.shape("default").exact.robot_radius_mm;
+  const Vec2 opponent_start{2100, 500}, opponent_v{-350, 0};
+  constexpr double kOpponentR_mm = 150.0;
+  double least_gap_mm = 1e9;
+  bool evaded = false;
+  for (int i = 0; i < 300; ++i) {  // 6 s: the opponent passes the robot's start by 900 mm
+    const double t = model.time_s();
+    const Vec2 opponent = opponent_start + opponent_v * t;
+    const std::array<collision::MovingDisc, 1> discs{
+        collision::MovingDisc{opponent, kOpponentR_mm + params.safety_margin_mm, opponent_v}};
+    run::LegInput in{t, model.true_pose(), {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}};
+    in.discs = discs;
+    const run::LegStep s = follower.step(in);
+    evaded = evaded || std::string(s.status == nullptr ? "" : s.status) == "evading";
+    model.command(s.command.left_mm_s, s.command.right_mm_s);
+    model.advance(limits.cycle_s);
+    least_gap_mm =
+        std::min(least_gap_mm, geometry::distance(model.true_pose().position(),
+                                                  opponent_start + opponent_v * model.time_s()) -
+                                   kOpponentR_mm - robot_r);
+  }
+  EXPECT_TRUE(evaded);
+  EXPECT_GT(least_gap_mm, 0.0);
+}
+
+TEST(Controller, SpeedCapLimitsTheWindowAndABrakingRobotBrakesAtTheLimit) {
+  const map::Bundle& b = eurobot();
+  const run::RunParams params;
+  run::Mission m;
+  m.legs = {run::Leg{}};
+  m.legs[0].goal = {2000, 500, 0};
+  run::MissionGeometry g(b, m, {900, 500, 0}, params);
+  const dwa::RobotLimits limits = limits_of(b.map.robot);
+  dwa::Controller controller(g.shape("default").world, limits, params.controller);
+  dwa::CycleInput c;
+  c.pose = {900, 500, 0};
+  c.target = {2000, 500};
+  c.measured = {300, 300};
+  c.speed_cap_mm_s = 320;
+  dwa::CycleResult r = controller.cycle(c);
+  for (const dwa::Sample& x : controller.samples()) {
+    EXPECT_LE(std::max(std::abs(x.speeds.left_mm_s), std::abs(x.speeds.right_mm_s)), 320.0 + 1e-9);
+  }
+  EXPECT_LE(std::max(r.command.left_mm_s, r.command.right_mm_s), 320.0 + 1e-9);
+  // Far above the cap: slowing down by between half and one cycle's change at the acceleration
+  // limit, nothing the drives cannot reach in a cycle (no stop sample).
+  c.measured = {700, 700};
+  c.speed_cap_mm_s = 150;
+  r = controller.cycle(c);
+  const double dv = limits.wheels.max_accel_mm_s2 * limits.cycle_s;
+  ASSERT_FALSE(controller.samples().empty());
+  for (const dwa::Sample& x : controller.samples()) {
+    EXPECT_GE(std::min(x.speeds.left_mm_s, x.speeds.right_mm_s), 700.0 - dv - 1e-9);
+    EXPECT_LE(std::max(x.speeds.left_mm_s, x.speeds.right_mm_s), 700.0 - 0.5 * dv + 1e-9);
+  }
+}
+
 // Simulated time that records how many allocations each cycle made (between the loop's now()
 // at its start and next_cycle() at its end).
 class CountingClock final : public run::CycleClock {

@@ -131,7 +131,16 @@ CycleResult Controller::cycle(const CycleInput& input) {
   SamplingContext context;
   context.world = world_;
   context.pose = input.pose;
-  context.window = dynamic_window(now, limits_.wheels, limits_.cycle_s, params_.no_reverse);
+  WheelLimits wheels = limits_.wheels;
+  if (input.speed_cap_mm_s < wheels.max_speed_mm_s) {
+    // A robot faster than the cap slows down, at most by the acceleration limit; the window
+    // keeps half a cycle's change of width (a window of one point has no unit square).
+    const double fastest = std::max(std::abs(now.left_mm_s), std::abs(now.right_mm_s));
+    const double dv = wheels.max_accel_mm_s2 * limits_.cycle_s;
+    wheels.max_speed_mm_s =
+        std::min(wheels.max_speed_mm_s, std::max(input.speed_cap_mm_s, fastest - 0.5 * dv));
+  }
+  context.window = dynamic_window(now, wheels, limits_.cycle_s, params_.no_reverse);
   context.wheel_base_mm = limits_.wheel_base_mm;
   context.cycle_s = limits_.cycle_s;
   context.max_accel_mm_s2 = limits_.wheels.max_accel_mm_s2;

@@ -26,6 +26,26 @@ constexpr double kStallPeriod_s = 2.0, kStallDistance_mm = 30.0, kStallHold_s = 
 constexpr double kThreatHorizon_s = 1.5, kThreatStep_s = 0.1, kThreatGap_mm = 60.0;
 constexpr double kThreatSpeed_mm_s = 100.0;  // slower: standing, as far as threats go
 constexpr double kEvadeHold_s = 0.5;
+// Below this speed a threatened robot evades even while it has a path: a robot turning on the
+// spot or starting off cannot get out of the way in time on the path's terms (the soak found it
+// dithering between turning towards the path and stepping aside until it was hit).
+constexpr double kEvadeBelow_mm_s = 200.0;
+// The escape manoeuvre: wheel-speed targets on a kManoeuvreGrid x kManoeuvreGrid lattice over
+// the speed limits, each wheel reaching its target at the acceleration limit and holding it for
+// kEscapeHorizon_s (the robot stands from where its real outline would first touch a wall):
+// the one whose least gap to every predicted way is largest, up to kEscapeEnoughGap_mm beyond
+// touching (then, among those, the one nearest the current speeds). Chosen again every
+// kEscapeRechoose_s. Unlike the cycle's motions, which all brake to a stop within the window,
+// these keep going: getting out of a robot's way takes seconds of motion, not one cycle's.
+constexpr int kManoeuvreGrid = 9;
+constexpr double kEscapeHorizon_s = 3.0, kEscapeStep_s = 0.1;
+constexpr double kEscapeEnoughGap_mm = 120.0, kEscapeRechoose_s = 0.2;
+// Near a tracked robot the robot drives no faster than it can brake from before the robot,
+// coming straight at it at its estimated speed (at least kNearSpeedFloor_mm_s: a standing robot
+// may start), closes the gap, with kNearReaction_s for the detector's latency and the cycle:
+// the constant-velocity prediction does not see an opponent turn round, this reserve does.
+// Never below kNearMinCap_mm_s (the robot must still be able to leave).
+constexpr double kNearSpeedFloor_mm_s = 100.0, kNearReaction_s = 0.15, kNearMinCap_mm_s = 150.0;
 constexpr double kSettledSpeed_mm_s = 10.0;  // standing, as far as arriving goes
 
 // How close the tracked robots' predicted ways come to a point over the threat horizon: the
@@ -40,6 +60,58 @@ double closest_approach_mm(std::span<const collision::MovingDisc> discs, geometr
       least =
           std::min(least, geometry::distance(d.center_mm + d.velocity_mm_s * t, at) - d.radius_mm);
     }
+  }
+  return least;
+}
+
+// The wheel-speed cap near the tracked robots (above).
+double near_speed_cap_mm_s(std::span<const collision::MovingDisc> discs, geometry::Vec2 at,
+                           double robot_r_mm, double accel_mm_s2) {
+  double cap = kInf;
+  for (const collision::MovingDisc& d : discs) {
+    const double gap_mm = geometry::distance(d.center_mm, at) - d.radius_mm - robot_r_mm;
+    const double closing = std::max(kNearSpeedFloor_mm_s, geometry::norm(d.velocity_mm_s));
+    // v^2 / 2a + closing v / a + closing t_r <= gap, for v.
+    const double room_mm = gap_mm - closing * kNearReaction_s;
+    const double v =
+        room_mm > 0.0 ? -closing + std::sqrt(closing * closing + 2.0 * accel_mm_s2 * room_mm) : 0.0;
+    cap = std::min(cap, std::max(kNearMinCap_mm_s, v));
+  }
+  return cap;
+}
+
+// The least gap between the robot's circumcircle and the discs' predicted ways while it follows
+// a manoeuvre towards `target` wheel speeds from `now` (above).
+double manoeuvre_gap_mm(std::span<const collision::MovingDisc> discs,
+                        const collision::CollisionWorld& walls, const geometry::Pose& start,
+                        dwa::WheelSpeeds now, dwa::WheelSpeeds target,
+                        const dwa::RobotLimits& limits) {
+  const double robot_r = walls.robot_radius_mm;
+  const double dv = limits.wheels.max_accel_mm_s2 * kEscapeStep_s;
+  const auto toward = [dv](double v, double goal) { return v + std::clamp(goal - v, -dv, dv); };
+  geometry::Pose pose = start;
+  dwa::WheelSpeeds v = now;
+  bool standing = false;
+  double least = kInf;
+  for (double t = 0.0; t <= kEscapeHorizon_s + 1e-9; t += kEscapeStep_s) {
+    for (const collision::MovingDisc& d : discs) {
+      least =
+          std::min(least, geometry::distance(d.center_mm + d.velocity_mm_s * t, pose.position()) -
+                              d.radius_mm - robot_r);
+    }
+    if (standing) continue;
+    const dwa::WheelSpeeds next{toward(v.left_mm_s, target.left_mm_s),
+                                toward(v.right_mm_s, target.right_mm_s)};
+    const geometry::Pose moved = geometry::advance_wheels(
+        pose, 0.5 * (v.left_mm_s + next.left_mm_s) * kEscapeStep_s,
+        0.5 * (v.right_mm_s + next.right_mm_s) * kEscapeStep_s, limits.wheel_base_mm);
+    // Into a wall: it stands where it was (the cycle's checks keep it off the wall).
+    if (collision::footprint_touches(walls, moved)) {
+      standing = true;
+      continue;
+    }
+    pose = moved;
+    v = next;
   }
   return least;
 }
@@ -199,7 +271,7 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
     stall_check_s_ = t;
   }
   if (out.event != LegEvent::driving || waypoints_.size() < 2) {
-    if (out.event == LegEvent::driving && evade(in, out, true)) return out;
+    if (out.event == LegEvent::driving && evade(in, out)) return out;
     out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
     out.status = "waiting-for-path";
     return out;
@@ -212,6 +284,8 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
     target_ = planning::next_waypoint(waypoints_, target_, in.pose.position(),
                                       params_.waypoint_switch_mm);
   }
+  const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
+  if ((speed_mm_s < kEvadeBelow_mm_s || t <= evade_until_s_) && evade(in, out)) return out;
   dwa::CycleInput c;
   c.pose = in.pose;
   c.measured = in.measured;
@@ -220,6 +294,8 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   c.disc_check = in.discs.empty() ? nullptr : shape_->disc_check.get();
   c.target = waypoints_[target_];
   c.stop_at_target = target_ + 1 == waypoints_.size();
+  c.speed_cap_mm_s = near_speed_cap_mm_s(
+      in.discs, in.pose.position(), shape_->exact.robot_radius_mm, limits.wheels.max_accel_mm_s2);
   const auto nf_cannot_lead = [&] {
     return to_goal_mm <= params_.final_approach_mm || grid_ == nullptr || t < stall_until_s_ ||
            nf_other_way_ || !std::isfinite(planning::nav_value(*grid_, in.pose.position()));
@@ -242,48 +318,78 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   const dwa::CycleResult r = controller_.cycle(c);
   out.command = r.command;
   out.status = dwa::to_string(r.status);
-  if (r.status == dwa::CycleStatus::braking_nothing_admissible) evade(in, out, false);
+  if (r.status == dwa::CycleStatus::braking_nothing_admissible) evade(in, out);
   return out;
 }
 
-bool LegFollower::evade(const LegInput& in, LegStep& out, bool run_cycle) {
+void LegFollower::choose_escape(const LegInput& in) {
+  const dwa::RobotLimits& limits = controller_.limits();
+  const double vmax = limits.wheels.max_speed_mm_s;
+  const bool no_reverse = controller_.params().no_reverse;
+  double best_gap = -kInf, best_change = kInf;
+  escape_ = {0.0, 0.0};
+  for (int i = 0; i < kManoeuvreGrid; ++i) {
+    for (int j = 0; j < kManoeuvreGrid; ++j) {
+      const dwa::WheelSpeeds target{-vmax + 2.0 * vmax * i / (kManoeuvreGrid - 1),
+                                    -vmax + 2.0 * vmax * j / (kManoeuvreGrid - 1)};
+      if (no_reverse && target.left_mm_s + target.right_mm_s < 0.0) continue;
+      const double gap =
+          std::min(kEscapeEnoughGap_mm,
+                   manoeuvre_gap_mm(in.discs, shape_->exact, in.pose, in.measured, target, limits));
+      const double change = std::hypot(target.left_mm_s - in.measured.left_mm_s,
+                                       target.right_mm_s - in.measured.right_mm_s);
+      if (gap > best_gap + 1.0 || (gap >= best_gap - 1.0 && change < best_change)) {
+        best_gap = gap;
+        best_change = change;
+        escape_ = target;
+      }
+    }
+  }
+  escape_chosen_s_ = in.t_s;
+}
+
+bool LegFollower::evade(const LegInput& in, LegStep& out) {
   // Only a tracked robot about to run into where the robot is (one that does not give way)
-  // and only when nothing else is left: waiting for a path, or no admissible motion.
+  // and only when nothing else is left: waiting for a path, no admissible motion, or too slow
+  // to get out of the way on the path's terms.
   if (in.discs.empty()) return false;
   if (closest_approach_mm(in.discs, in.pose.position(), true) <
       shape_->exact.robot_radius_mm + kThreatGap_mm) {
+    if (in.t_s > evade_until_s_) escape_chosen_s_ = -kInf;  // a new threat: a new escape
     evade_until_s_ = in.t_s + kEvadeHold_s;
   }
   // Held a little after the threat passed: braking along an evasive arc (what waiting does) is
   // checked against nothing.
   if (in.t_s > evade_until_s_) return false;
+  if (in.t_s - escape_chosen_s_ >= kEscapeRechoose_s) choose_escape(in);
   const dwa::RobotLimits& limits = controller_.limits();
-  if (run_cycle) {
-    dwa::CycleInput c;
-    c.pose = in.pose;
-    c.measured = in.measured;
-    c.discs = in.discs;
-    c.disc_check = shape_->disc_check.get();
-    c.target = leg_->goal.position();
-    dwa::ControllerParams& cp = controller_.params();
-    cp.ranking = dwa::Ranking::dwa;
-    cp.turn_first_threshold_rad = kInf;  // no time to face the way out first
-    out.command = controller_.cycle(c).command;
-  }
-  // Of the admissible motions the one whose stop point the predicted ways pass farthest from
-  // (forwards or backwards: the ranking's terms do not matter here); when the discs leave none
-  // admissible, of those free of the walls: an opponent that does not give way is coming anyway.
+  dwa::CycleInput c;
+  c.pose = in.pose;
+  c.measured = in.measured;
+  c.moving = in.moving;
+  c.discs = in.discs;
+  c.disc_check = shape_->disc_check.get();
+  // The cycle checks its motions against the walls and the discs; where it steers does not
+  // matter here.
+  c.target = in.pose.position() +
+             geometry::Vec2{std::cos(in.pose.theta_rad), std::sin(in.pose.theta_rad)} * 1000.0;
+  dwa::ControllerParams& cp = controller_.params();
+  cp.ranking = dwa::Ranking::dwa;
+  cp.turn_first_threshold_rad = kInf;  // no time to face the way out first
+  controller_.cycle(c);
+  // Of the admissible motions the one nearest the manoeuvre's wheel speeds (the window's
+  // corner towards them, usually); when the discs leave none admissible, of those only the
+  // discs refused: an opponent that does not give way is coming anyway.
   bool any_admissible = false;
   for (const dwa::Sample& x : controller_.samples()) any_admissible |= x.admissible;
-  double best = -kInf;
+  double best = kInf;
+  out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
   for (const dwa::Sample& x : controller_.samples()) {
     if (any_admissible ? !x.admissible : !x.disc_blocked) continue;
-    const collision::Motion m = collision::motion_from_wheel_speeds(
-        in.pose, x.speeds.left_mm_s, x.speeds.right_mm_s, limits.wheel_base_mm);
-    const double gap = closest_approach_mm(
-        in.discs, collision::pose_after(m, x.required_progress).position(), false);
-    if (gap > best) {
-      best = gap;
+    const double off = std::hypot(x.speeds.left_mm_s - escape_.left_mm_s,
+                                  x.speeds.right_mm_s - escape_.right_mm_s);
+    if (off < best) {
+      best = off;
       out.command = x.speeds;
     }
   }

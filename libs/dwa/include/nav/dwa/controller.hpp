@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -101,6 +102,9 @@ struct CycleInput {
   /// world's robot outline); none when disc_check is null.
   const collision::MovingDiscCheck* disc_check = nullptr;
   std::span<const collision::MovingDisc> discs{};
+  /// A lower wheel-speed limit for this cycle (mm/s; near a tracked robot, say). A robot faster
+  /// than it brakes at the acceleration limit towards it.
+  double speed_cap_mm_s = std::numeric_limits<double>::infinity();
 };
 
 enum class CycleStatus : std::uint8_t {

@@ -40,8 +40,10 @@ struct TrackerParams {
   double sigma_position_mm = 15.0;     ///< σ of a detection's x and y
   double sigma_velocity_mm_s = 100.0;  ///< σ of a detection's vx and vy (when given)
   /// σ of the white-noise acceleration of the constant-velocity model (mm/s²): how hard the
-  /// robots can change their velocity.
-  double sigma_acceleration_mm_s2 = 1500.0;
+  /// robots can change their velocity. At 1,500 the velocity of a robot seen at 10 Hz with
+  /// σ 15 mm erred by up to 200 mm/s (nearly its speed); 300 still follows a turn within a
+  /// few reports (docs/sensing.md).
+  double sigma_acceleration_mm_s2 = 300.0;
   double initial_sigma_velocity_mm_s = 800.0;  ///< a new track's velocity σ (when not given)
   /// Nearest-neighbour gate: a detection farther than gate_mm + sigma_k × the track's position
   /// σ from every unassigned track's prediction starts a new track.

@@ -74,9 +74,10 @@ class LegFollower {
   LegStep drive(const LegInput& in, double to_goal_mm, LegStep out);
   void plan(const LegInput& in, LegStep& out);
   /// Out of the way of a tracked robot about to run into the robot (one that does not give
-  /// way), when the leg has nothing better: false when none threatens. run_cycle: sample
-  /// first (else the last cycle's samples are used).
-  bool evade(const LegInput& in, LegStep& out, bool run_cycle);
+  /// way), along the escape manoeuvre: false when none threatens.
+  bool evade(const LegInput& in, LegStep& out);
+  /// Picks escape_ (kept for a few cycles: re-deciding every cycle dithers).
+  void choose_escape(const LegInput& in);
   dwa::ControllerParams& leg_params();
 
   dwa::Controller& controller_;
@@ -100,6 +101,8 @@ class LegFollower {
   // The stall watch: a robot that has not moved 30 mm in 2 s while driving.
   double stall_check_s_ = 0.0, stall_until_s_ = -1.0;
   double evade_until_s_ = -1.0;  ///< evading (a threat seen) until then
+  double escape_chosen_s_ = -1.0;
+  dwa::WheelSpeeds escape_;  ///< the wheel speeds the robot evades towards
   geometry::Vec2 stall_anchor_;
 };
 
