@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -410,6 +411,95 @@ TEST(Controller, MovingDiscsRefuseMotionsIntoTheirPredictedWay) {
     EXPECT_EQ(coming_stop, 0);
     (void)going_stop;
   }
+}
+
+// The moving discs' circle test, fast (per-sampling constants, what the fulcrum can reach skips
+// discs and instants, squared distances) against the plain reference (SamplerConfig::fast_paths
+// = false: the test as it was written first) on seeded states with 1-4 discs, half of them
+// coming at the robot, every sampler, dwells from 0 to 3 s, now and then an exact-check budget:
+// the same samples with the same flags and free progress, and the same answer from check_sample.
+TEST(Samplers, MovingDiscCircleTestFastMatchesTheReference) {
+  std::mt19937_64 rng(2718);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const RobotLimits limits = eurobot_limits();
+  const collision::MovingDiscCheck eurobot_check(eurobot_world());
+  const collision::MovingDiscCheck empty_check(empty_table().world);
+  SampleSet fast_set(40000), plain_set(40000);
+  long compared = 0, blocked = 0, admissible = 0, direct = 0, direct_blocked = 0;
+  for (int i = 0; i < test::scaled(3000); ++i) {
+    const bool empty = i % 2 == 0;  // the empty floor leaves more samples to the discs
+    const collision::CollisionWorld& world = empty ? empty_table().world : eurobot_world();
+    const Pose pose = random_free_pose(rng, eurobot());
+    SamplingContext c =
+        context_at(world, pose, random_speeds(rng, limits.wheels.max_speed_mm_s), i % 7 == 0);
+    std::array<collision::MovingDisc, 4> discs{};
+    const int n = 1 + i % 4;
+    for (int j = 0; j < n; ++j) {
+      const double a = 2 * std::numbers::pi * unit(rng), d = 300 + 1000 * unit(rng);
+      const Vec2 at = pose.position() + Vec2{std::cos(a), std::sin(a)} * d;
+      // Half of them at the robot (give or take 0.3 rad), a few standing still.
+      const double h = unit(rng) < 0.5 ? a + std::numbers::pi + 0.6 * (unit(rng) - 0.5)
+                                       : 2 * std::numbers::pi * unit(rng);
+      const double v = unit(rng) < 0.1 ? 0.0 : 800 * unit(rng);
+      discs[static_cast<std::size_t>(j)] = {at, 150 + 50 * unit(rng),
+                                            Vec2{std::cos(h), std::sin(h)} * v};
+    }
+    c.disc_check = empty ? &empty_check : &eurobot_check;
+    c.discs = std::span<const collision::MovingDisc>(discs.data(), static_cast<std::size_t>(n));
+    constexpr double kDwells[] = {0.0, 0.5, 2.0, 3.0};
+    c.disc_dwell_s = kDwells[(i / 4) % 4];
+    c.cycle_index = static_cast<std::uint64_t>(i);
+    SamplerConfig config;
+    config.kind = static_cast<SamplerKind>((i / 3) % 4);
+    config.resolution = i % 5 == 0 ? 15 : 21;
+    config.seed = static_cast<std::uint64_t>(i);
+    SamplerConfig plain = config;
+    plain.fast_paths = false;
+    int fast_budget = 5, plain_budget = 5;
+    const bool exact = i % 3 == 0;
+    c.disc_exact_budget = exact ? &fast_budget : nullptr;
+    const SampleStats a = sample_window(c, config, {}, fast_set);
+    c.disc_exact_budget = exact ? &plain_budget : nullptr;
+    const SampleStats b = sample_window(c, plain, {}, plain_set);
+    ASSERT_EQ(fast_set.size(), plain_set.size()) << "state " << i;
+    ASSERT_EQ(a.admissible, b.admissible) << "state " << i;
+    ASSERT_EQ(a.checks, b.checks) << "state " << i;
+    ASSERT_EQ(fast_budget, plain_budget) << "state " << i;
+    for (std::size_t k = 0; k < fast_set.size(); ++k) {
+      const Sample &f = fast_set.samples()[k], &p = plain_set.samples()[k];
+      ASSERT_TRUE(f.speeds == p.speeds && f.admissible == p.admissible &&
+                  f.disc_blocked == p.disc_blocked && f.free_progress == p.free_progress &&
+                  f.required_progress == p.required_progress && f.own_check == p.own_check)
+          << "state " << i << " sample " << k << " speeds " << f.speeds.left_mm_s << ","
+          << f.speeds.right_mm_s << " admissible " << f.admissible << "/" << p.admissible
+          << " disc_blocked " << f.disc_blocked << "/" << p.disc_blocked;
+      ++compared;
+      blocked += f.disc_blocked;
+      admissible += f.admissible;
+    }
+    // check_sample on its own (its disc constants made per call), turns in place and standing
+    // still among them.
+    c.disc_exact_budget = nullptr;
+    for (int k = 0; k < 8; ++k) {
+      WheelSpeeds v = random_speeds(rng, limits.wheels.max_speed_mm_s);
+      if (k == 0) v = {0.0, 0.0};
+      if (k == 1) v = {-v.right_mm_s, v.right_mm_s};
+      if (k == 2) v = {v.right_mm_s, v.right_mm_s};
+      const Sample f = check_sample(c, v, config), p = check_sample(c, v, plain);
+      ASSERT_TRUE(f.admissible == p.admissible && f.disc_blocked == p.disc_blocked &&
+                  f.free_progress == p.free_progress)
+          << "state " << i << " speeds " << v.left_mm_s << "," << v.right_mm_s;
+      ++direct;
+      direct_blocked += f.disc_blocked;
+    }
+  }
+  std::printf(
+      "fast vs reference circle test: %ld samples (%ld refused for the discs, %ld "
+      "admissible), %ld direct checks (%ld refused for the discs), 0 differences\n",
+      compared, blocked, admissible, direct, direct_blocked);
+  EXPECT_GT(blocked, compared / 10);
+  EXPECT_GT(admissible, compared / 10);
+  EXPECT_GT(direct_blocked, direct / 20);
 }
 
 // ControllerParams::fast_paths against the plain reference arithmetic on 1,000 seeded cycles of

@@ -9,17 +9,6 @@ namespace nav::collision {
 
 using geometry::Vec2;
 
-double MotionTiming::progress_at(double t_s, double max_progress) const {
-  double p = 0.0;
-  if (deceleration > 0.0) {
-    const double t = std::min(t_s, speed / deceleration);
-    p = speed * t - 0.5 * deceleration * t * t;
-  } else {
-    p = speed * t_s;
-  }
-  return std::clamp(p, 0.0, max_progress);
-}
-
 int disc_polygon(Vec2 c, double r, int sides, std::span<Vec2> out) {
   if (sides < 3 || out.size() < static_cast<std::size_t>(sides)) return 0;
   // Circumscribed: the edges' midpoints (the closest points to the centre) at distance r.

@@ -13,6 +13,7 @@
 // given to free_distance_along today (MovingObstacle), and gives the same answer.
 // No allocation per query (fixed-size arrays), never throws.
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 
@@ -39,7 +40,17 @@ struct MotionTiming {
   /// speed) or stops (braking). A robot that stops before the horizon ends stays checked
   /// where it stopped: a disc coming at it there is a contact at that progress.
   double horizon_s = 0.0;
-  double progress_at(double t_s, double max_progress) const;
+  /// (Inline: the controller's circle test asks it at 9 instants per sample.)
+  double progress_at(double t_s, double max_progress) const {
+    double p = 0.0;
+    if (deceleration > 0.0) {
+      const double t = std::min(t_s, speed / deceleration);
+      p = speed * t - 0.5 * deceleration * t * t;
+    } else {
+      p = speed * t_s;
+    }
+    return std::clamp(p, 0.0, max_progress);
+  }
 };
 
 struct MovingDiscOptions {
