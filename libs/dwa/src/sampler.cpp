@@ -210,8 +210,9 @@ geometry::Vec2 nearest_on_segment(geometry::Vec2 p, geometry::Vec2 a, geometry::
 // it stays within the progress made of where it starts (a chord is no longer than its arc), so
 // a disc whose centre stays farther than that plus the contact distance (plus the slack while
 // moving, and 1e-6 mm for rounding) cannot be closer than the contact distance there: a disc
-// whose segment over [0, t_stop] is that far needs no instant at all, and at an instant where
-// the disc is that far the robot's position is not needed.
+// whose segment over [0, t_stop] is that far needs no instant at all. At an instant the same
+// holds from each point the fulcrum is known at (the start, the stop, the middle instant) with
+// the progress between: the robot's pose is computed only where none of them clears the disc.
 bool circle_clear_fast(const DiscScreen& screen, const collision::Motion& motion,
                        const collision::MotionTiming& timing, double max_progress) {
   constexpr double kRoundingMm = 1e-6;
@@ -242,8 +243,9 @@ bool circle_clear_fast(const DiscScreen& screen, const collision::Motion& motion
   if (!moves) return true;
   // Moving: the discs that can come near, each with its contact distance plus slack.
   const double dt = t_stop / kCircleSteps;
-  std::array<int, DiscScreen::kCapacity> near{};
-  std::array<double, DiscScreen::kCapacity> limit{};
+  // (Left uninitialised, like x and the poses below: written before they are read.)
+  std::array<int, DiscScreen::kCapacity> near;
+  std::array<double, DiscScreen::kCapacity> limit;
   int n_near = 0;
   for (int i = 0; i < screen.count; ++i) {
     const DiscScreen::Disc& d = screen.discs[static_cast<std::size_t>(i)];
@@ -253,22 +255,46 @@ bool circle_clear_fast(const DiscScreen& screen, const collision::Motion& motion
     near[static_cast<std::size_t>(n_near)] = i;
     limit[static_cast<std::size_t>(n_near++)] = r;
   }
-  for (int k = 0; k <= kCircleSteps && n_near > 0; ++k) {
+  if (n_near == 0) return true;
+  // Where a comparison needs the fulcrum at instant k, its pose (cached). Three points it is
+  // known at bound the rest: the start, the stop and the middle instant; it is within
+  // |x_k - x_a| of each (the progress between, a chord is no longer than its arc).
+  std::array<double, kCircleSteps + 1> x;
+  for (int k = 0; k <= kCircleSteps; ++k)
+    x[static_cast<std::size_t>(k)] = timing.progress_at(dt * k, max_progress);
+  std::array<double, kCircleSteps + 1> pos_x, pos_y;
+  unsigned have = 0;
+  const auto at = [&](int k) {
+    const std::size_t u = static_cast<std::size_t>(k);
+    if ((have & (1u << k)) == 0) {
+      const geometry::Pose p = collision::pose_after(motion, x[u], screen.heading);
+      pos_x[u] = p.x_mm;
+      pos_y[u] = p.y_mm;
+      have |= 1u << k;
+    }
+    return geometry::Vec2{pos_x[u], pos_y[u]};
+  };
+  constexpr int kMid = kCircleSteps / 2;
+  const double x_rest = timing.progress_at(t_stop, max_progress);
+  for (int k = 0; k <= kCircleSteps; ++k) {
     const double t = dt * k;
-    const double progress = timing.progress_at(t, max_progress);
-    bool have_p = false;
-    geometry::Vec2 p;
+    const double xk = x[static_cast<std::size_t>(k)];
     for (int j = 0; j < n_near; ++j) {
       const DiscScreen::Disc& d = screen.discs[static_cast<std::size_t>(near[j])];
       const double r = limit[static_cast<std::size_t>(j)];
-      const double clear_mm = r + progress + kRoundingMm;
-      if (d.min_distance2(t, t) >= clear_mm * clear_mm) continue;
       const geometry::Vec2 c = d.center_mm + d.velocity_mm_s * t;
-      if (!have_p) {
-        p = collision::pose_after(motion, progress, screen.heading).position();
-        have_p = true;
+      const auto farther = [&](geometry::Vec2 a, double gap_mm) {
+        const double m = r + gap_mm + kRoundingMm;
+        return geometry::norm2(c - a) >= m * m;
+      };
+      if (farther(start, xk)) continue;
+      if (!rest_known) {
+        rest = collision::pose_after(motion, x_rest, screen.heading).position();
+        rest_known = true;
       }
-      if (closer_than(p, c, r)) return false;
+      if (farther(rest, std::abs(x_rest - xk))) continue;
+      if (k != kMid && farther(at(kMid), std::abs(x[kMid] - xk))) continue;
+      if (closer_than(at(k), c, r)) return false;
     }
   }
   return true;
