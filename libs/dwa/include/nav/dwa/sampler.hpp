@@ -46,8 +46,9 @@ struct SamplerConfig {
   /// required progress (cheapest).
   double lookahead_mm = 0.0;
   double lookahead_rad = 1.5707963267948966;
-  /// collision::QueryOptions::fast_step2 of the checks; false: the plain reference arithmetic,
-  /// the same samples, slower (reference timing and tests).
+  /// collision::QueryOptions::fast_filters of the checks and the moving discs' fast circle test;
+  /// false: the plain reference arithmetic, the same samples, slower (reference timing and
+  /// tests).
   bool fast_paths = true;
 };
 
