@@ -107,10 +107,11 @@ struct DiscScreen {
     double contact_mm = 0.0;       ///< robot radius + disc radius: closer touches
     geometry::Vec2 from_start_mm;  ///< the robot's start minus the disc's centre at time 0
     double nearest_s = 0.0;        ///< when the disc's line passes closest to the start
-    /// The start's squared distance to the disc's centre over [t0_s, t1_s] (within rounding:
-    /// a bound, not one of the reference's comparisons).
+    /// The start's squared distance to the disc's centre between t0_s and t1_s (either order;
+    /// within rounding: a bound, not one of the reference's comparisons).
     double min_distance2(double t0_s, double t1_s) const {
-      return geometry::norm2(from_start_mm - velocity_mm_s * std::clamp(nearest_s, t0_s, t1_s));
+      const double t = std::clamp(nearest_s, std::min(t0_s, t1_s), std::max(t0_s, t1_s));
+      return geometry::norm2(from_start_mm - velocity_mm_s * t);
     }
   };
   std::array<Disc, kCapacity> discs{};
