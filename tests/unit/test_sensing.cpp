@@ -224,7 +224,8 @@ can:
       radius: {offset_bits: 32, bits: 8, type: unsigned, scale: 2}
       robot_id: {offset_bits: 40, bits: 8, type: unsigned}
 pose_filter: {wheel_variance_mm2_per_mm: 0.02, gate_probability: 0.999, initial_sigma_theta_deg: 2}
-tracker: {stale_s: 0.4, drop_s: 1.5, max_speed_mm_s: 1200}
+tracker: {stale_s: 0.4, drop_s: 1.5, max_speed_mm_s: 1200, manoeuvre_chi2: 13.82,
+          manoeuvre_sigma_velocity_mm_s: 300}
 )";
 
 TEST(SensorsConfig, LoadsTheExample) {
@@ -247,6 +248,8 @@ TEST(SensorsConfig, LoadsTheExample) {
   EXPECT_NEAR(c.pose_filter.initial_sigma_theta_rad, 2.0 * M_PI / 180.0, 1e-15);
   EXPECT_EQ(c.tracker.stale_s, 0.4);
   EXPECT_EQ(c.tracker.max_speed_mm_s, 1200.0);
+  EXPECT_EQ(c.tracker.manoeuvre_chi2, 13.82);
+  EXPECT_EQ(c.tracker.manoeuvre_sigma_velocity_mm_s, 300.0);
 }
 
 TEST(SensorsConfig, TheShippedExamplesLoad) {

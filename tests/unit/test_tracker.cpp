@@ -53,6 +53,31 @@ TEST(Tracker, EstimatesTheVelocityOfARobotMovingStraight) {
   EXPECT_EQ(tracker.counters().associated, 30u);
 }
 
+// A robot that turns round at the end of its way (300 mm/s, then back at 300 mm/s): with the
+// manoeuvre detection the estimate points back within 0.3 s of the turn; without it, with the
+// same smooth model, it still points the old way (the soak found the robot driving on into an
+// opponent it believed was moving away).
+TEST(Tracker, ManoeuvreDetectionFollowsARobotTurningRound) {
+  const auto first_back_s = [](double chi2) {
+    TrackerParams p;
+    p.manoeuvre_chi2 = chi2;
+    Tracker tracker(p);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> noise(0.0, 15.0);
+    for (int k = 0; k <= 40; ++k) {
+      const double t = 0.1 * k;
+      const double x = t <= 2.0 ? 500.0 + 300.0 * t : 1100.0 - 300.0 * (t - 2.0);
+      const Detection d = at(x + noise(rng), 1000.0 + noise(rng));
+      tracker.update(t, {&d, 1});
+      const auto tracks = tracker.predict(t);
+      if (t > 2.0 && tracks.size() == 1 && tracks[0].vx_mm_s < -100.0) return t - 2.0;
+    }
+    return 1e9;
+  };
+  EXPECT_LE(first_back_s(13.82), 0.3 + 1e-9);  // χ²(2) at 99.9 %
+  EXPECT_GT(first_back_s(0.0), 0.3 + 1e-9);
+}
+
 // With the default (agile) model the estimate is rougher but stays consistent with its σ.
 TEST(Tracker, VelocityErrorStaysWithinItsSigma) {
   Tracker tracker(TrackerParams{});

@@ -98,6 +98,20 @@ void Tracker::correct(Track& t, double t_s, const Detection& d) noexcept {
   Eigen::Matrix4d p;
   propagate(t, t_s - t.t_s, x, p);
   const double rp = params_.sigma_position_mm * params_.sigma_position_mm;
+  if (params_.manoeuvre_chi2 > 0.0) {
+    // The position innovation against its covariance: far outside, the constant-velocity model
+    // no longer holds (a robot turning round at the end of its way); let the velocity go.
+    const Eigen::Vector2d nu(d.x_mm - x(0), d.y_mm - x(1));
+    const Eigen::Matrix2d sp = p.topLeftCorner<2, 2>() + Eigen::Matrix2d::Identity() * rp;
+    const Eigen::LLT<Eigen::Matrix2d> llt(sp);
+    if (llt.info() == Eigen::Success && nu.dot(llt.solve(nu)) > params_.manoeuvre_chi2) {
+      const double q =
+          params_.manoeuvre_sigma_velocity_mm_s * params_.manoeuvre_sigma_velocity_mm_s;
+      p(2, 2) += q;
+      p(3, 3) += q;
+      ++counters_.manoeuvres;
+    }
+  }
   const double rv = params_.sigma_velocity_mm_s * params_.sigma_velocity_mm_s;
   Eigen::Matrix4d ikh = Eigen::Matrix4d::Identity();
   if (d.has_velocity) {

@@ -274,10 +274,11 @@ void read_filter(const Reader& r, const YAML::Node& node, estimate::PoseFilterPa
 }
 
 void read_tracker(const Reader& r, const YAML::Node& node, estimate::TrackerParams& t) {
-  const auto entries = r.mapping(
-      node, "tracker",
-      {"sigma_position_mm", "sigma_velocity_mm_s", "sigma_acceleration_mm_s2",
-       "initial_sigma_velocity_mm_s", "gate_mm", "max_speed_mm_s", "stale_s", "drop_s", "sigma_k"});
+  const auto entries =
+      r.mapping(node, "tracker",
+                {"sigma_position_mm", "sigma_velocity_mm_s", "sigma_acceleration_mm_s2",
+                 "initial_sigma_velocity_mm_s", "gate_mm", "max_speed_mm_s", "stale_s", "drop_s",
+                 "sigma_k", "manoeuvre_chi2", "manoeuvre_sigma_velocity_mm_s"});
   const auto pos = [&](const char* key, double& out) {
     if (const auto* e = Reader::find(entries, key)) {
       out = r.positive(e->value, std::string("tracker.") + key);
@@ -294,6 +295,10 @@ void read_tracker(const Reader& r, const YAML::Node& node, estimate::TrackerPara
   if (const auto* e = Reader::find(entries, "sigma_k")) {
     t.sigma_k = r.non_negative(e->value, "tracker.sigma_k");
   }
+  if (const auto* e = Reader::find(entries, "manoeuvre_chi2")) {
+    t.manoeuvre_chi2 = r.non_negative(e->value, "tracker.manoeuvre_chi2");
+  }
+  pos("manoeuvre_sigma_velocity_mm_s", t.manoeuvre_sigma_velocity_mm_s);
   if (t.drop_s <= t.stale_s) {
     const auto* e = Reader::find(entries, "drop_s");
     r.fail(e != nullptr ? e->value : node, "tracker.drop_s must be larger than stale_s");

@@ -6,7 +6,8 @@
 // - update(t, detections): one detector report. Detections with an id go to the track of that
 //   id; those without are associated by nearest neighbour (the closest detection-track pair
 //   first) within a gate; the rest start tracks. The velocity is estimated from the positions
-//   when the detector does not give it.
+//   when the detector does not give it; a detection far outside the prediction's σ (a robot
+//   turning round) raises the velocity's σ first (manoeuvre detection).
 // - predict(t): every track predicted to the cycle's time. Stale policy (safe by design): a
 //   track without updates for more than stale_s stops being extrapolated (its velocity is
 //   unknown): its centre stays where the prediction put it at stale_s, its velocity reads 0,
@@ -52,6 +53,14 @@ struct TrackerParams {
   double stale_s = 0.5;            ///< unseen this long: stale (no extrapolation, radius grows)
   double drop_s = 2.0;             ///< unseen this long: dropped
   double sigma_k = 2.0;            ///< the output radius adds sigma_k × the position σ
+  /// Manoeuvre detection: a position innovation whose squared Mahalanobis distance exceeds
+  /// manoeuvre_chi2 (13.82 is χ²(2) at 99.9 %) means the robot changed its velocity beyond the
+  /// model; its velocity σ is then raised by manoeuvre_sigma_velocity_mm_s before the
+  /// correction, so the estimate follows within a report or two instead of several. Off (0) by
+  /// default: in the soak it reached fewer goals (the grown radius after a detected manoeuvre
+  /// closed passages for a while) and touched as often (docs/sensing.md).
+  double manoeuvre_chi2 = 0.0;
+  double manoeuvre_sigma_velocity_mm_s = 250.0;
 };
 
 struct TrackOutput {
@@ -79,6 +88,7 @@ struct TrackerCounters {
   std::uint64_t ignored_full = 0;  ///< no free track and none stale to replace
   std::uint64_t ignored_late = 0;  ///< older than their track's last update
   std::uint64_t invalid = 0;       ///< non-finite values, radius <= 0, or a batch beyond capacity
+  std::uint64_t manoeuvres = 0;    ///< corrections that raised the velocity σ (above)
 };
 
 class Tracker {
