@@ -47,6 +47,7 @@ constexpr double kEscapeEnoughGap_mm = 120.0, kEscapeRechoose_s = 0.2;
 // Never below kNearMinCap_mm_s (the robot must still be able to leave).
 constexpr double kNearSpeedFloor_mm_s = 100.0, kNearReaction_s = 0.15, kNearMinCap_mm_s = 150.0;
 constexpr double kSettledSpeed_mm_s = 10.0;  // standing, as far as arriving goes
+constexpr double kArriveSigmas = 3.0;
 
 // How close the tracked robots' predicted ways come to a point over the threat horizon: the
 // least distance between it and a disc's edge.
@@ -153,11 +154,18 @@ LegStep LegFollower::step(const LegInput& in) {
   const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
   const bool can_stop_here =
       speed_mm_s * speed_mm_s <= limits.wheels.max_accel_mm_s2 * params_.goal_tolerance_mm;
-  // Inside half the tolerance, or inside it and (nearly) standing: the robot then stops within
-  // the tolerance of the goal even though its estimate errs by a few mm (stopping as soon as the
-  // tolerance was entered left true positions up to 31 mm off in the soak).
-  const bool arrived = to_goal <= 0.5 * params_.goal_tolerance_mm ||
-                       (to_goal <= params_.goal_tolerance_mm && speed_mm_s <= kSettledSpeed_mm_s);
+  // Where it will stop (a robot still moving brakes a little farther) inside half the
+  // tolerance, or inside it and (nearly) standing: stopping as soon as the tolerance was entered
+  // left true positions up to 31 mm off in the soak. The estimate's own error counts too: 3 σ
+  // of it inside the tolerance (at least half of it), else the true final error reached 22 mm
+  // with a 20 mm tolerance.
+  const double sigma_mm = std::isfinite(in.sigma_mm) ? in.sigma_mm : 0.0;
+  const double settled_within_mm = std::max(0.5 * params_.goal_tolerance_mm,
+                                            params_.goal_tolerance_mm - kArriveSigmas * sigma_mm);
+  const double stops_at_mm =
+      to_goal + speed_mm_s * speed_mm_s / (2.0 * limits.wheels.max_accel_mm_s2);
+  const bool arrived = stops_at_mm <= 0.5 * params_.goal_tolerance_mm ||
+                       (stops_at_mm <= settled_within_mm && speed_mm_s <= kSettledSpeed_mm_s);
   if (phase_ == Phase::drive && arrived && can_stop_here) {
     phase_ = leg_->final_heading ? Phase::final_turn : Phase::done;
   } else if (phase_ == Phase::final_turn && to_goal > 2.0 * params_.goal_tolerance_mm) {

@@ -147,6 +147,7 @@ class MissionLoop {
   std::array<sensing::Message, 16> inbox_{};
   std::array<estimate::Detection, sensing::kMaxRobots> detections_{};
   double margin_mm_ = 0.0;
+  double sigma_mm_ = 0.0;  ///< the estimate's 1-σ position radius while localised (else 0)
   std::optional<trajectory::Writer> log_;
   RunReport report_;
   std::size_t leg_index_ = 0;
@@ -227,6 +228,7 @@ bool MissionLoop::cycle(drive::MonoTime now, double t) {
                    ? std::clamp(params_.margin_sigma_k * estimate.sigma_position_mm,
                                 params_.safety_margin_mm, params_.max_safety_margin_mm)
                    : params_.safety_margin_mm;
+  sigma_mm_ = setup_.margin_follows_sigma ? estimate.sigma_position_mm : 0.0;
   // The command sent now acts latency_s later: plan from where the robot will be then.
   Pose est = estimate.pose;
   dwa::WheelSpeeds measured{fb.wheels[0].velocity_mm_s, fb.wheels[1].velocity_mm_s};
@@ -272,6 +274,7 @@ dwa::WheelSpeeds MissionLoop::follow(double t, const Pose& est, dwa::WheelSpeeds
     in.moving = seen_.for_controller();
   }
   in.margin_mm = margin_mm_;
+  in.sigma_mm = sigma_mm_;
   const LegStep step = follower_.step(in);
   if (step.status != nullptr) status = step.status;
   report_.shortest_mm += step.first_path_mm;

@@ -42,6 +42,9 @@ struct LegInput {
   std::span<const collision::MovingDisc> discs{};
   /// The safety margin the uncertainty asks for (mm; NaN or less than the base: the base).
   double margin_mm = 0.0;
+  /// 1-σ radius of the pose estimate's position (mm; 0: not known). The goal counts as reached
+  /// only when the robot is inside the tolerance by 3 σ as well (at least half the tolerance).
+  double sigma_mm = 0.0;
 };
 
 struct LegStep {
