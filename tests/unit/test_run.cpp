@@ -332,6 +332,40 @@ TEST(LegFollower, StandingRobotGetsOutOfTheWayOfAnOpponentThatNeverGivesWay) {
   EXPECT_GT(least_gap_mm, 0.0);
 }
 
+// A standing tracked robot whose disc the robot's circumcircle already overlaps (an opponent
+// that waits for the robot to leave): the circle test refuses every motion, moving away too,
+// so the follower hands such a disc to the exact check as a polygon, and the robot leaves.
+TEST(LegFollower, LeavesAStandingRobotItsCircumcircleOverlaps) {
+  const map::Bundle& b = eurobot();
+  const run::RunParams params;
+  run::Mission m;
+  run::Leg leg;
+  leg.goal = {500, 500, 0};
+  m.legs = {leg};
+  const Pose start{900, 500, 0};
+  run::MissionGeometry g(b, m, start, params);
+  const dwa::RobotLimits limits = limits_of(b.map.robot);
+  dwa::Controller controller(g.shape("default").world, limits, params.controller);
+  run::LegFollower follower(controller, params, start.position());
+  follower.start(m.legs[0], g.shape("default"), nullptr, 0.0);
+  sim::RobotModel model(run::simulated_robot_params(b, params), start);
+  const double robot_r = g.shape("default").exact.robot_radius_mm;
+  // The robot's front is 140 mm ahead of its fulcrum: a 160 mm disc 330 mm ahead leaves its
+  // outline 30 mm clear, the circles overlap by about 30 mm.
+  const std::array<collision::MovingDisc, 1> discs{
+      collision::MovingDisc{{1230, 500}, 160.0, {0.0, 0.0}}};
+  ASSERT_LT(330.0, robot_r + 160.0);
+  for (int i = 0; i < 200; ++i) {  // 4 s
+    run::LegInput in{
+        model.time_s(), model.true_pose(), {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}};
+    in.discs = discs;
+    const run::LegStep s = follower.step(in);
+    model.command(s.command.left_mm_s, s.command.right_mm_s);
+    model.advance(limits.cycle_s);
+  }
+  EXPECT_GT(geometry::distance(model.true_pose().position(), start.position()), 50.0);
+}
+
 TEST(Controller, SpeedCapLimitsTheWindowAndABrakingRobotBrakesAtTheLimit) {
   const map::Bundle& b = eurobot();
   const run::RunParams params;

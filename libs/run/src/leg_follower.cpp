@@ -48,6 +48,11 @@ constexpr double kEscapeEnoughGap_mm = 120.0, kEscapeRechoose_s = 0.2;
 constexpr double kNearSpeedFloor_mm_s = 100.0, kNearReaction_s = 0.15, kNearMinCap_mm_s = 150.0;
 constexpr double kSettledSpeed_mm_s = 10.0;  // standing, as far as arriving goes
 constexpr double kArriveSigmas = 3.0;
+// A standing tracked robot (slower than kThreatSpeed_mm_s) whose disc the robot's circumcircle
+// already overlaps goes to the controller as a polygon (exact check) instead of a disc (circle
+// test): the circle test refuses every motion then, even moving away, and the robot stood
+// for good beside an opponent that waited for it to leave (found by the soak).
+constexpr double kDiscAsPolygonSlack_mm = 20.0;
 
 // How close the tracked robots' predicted ways come to a point over the threat horizon: the
 // least distance between it and a disc's edge.
@@ -142,7 +147,31 @@ dwa::ControllerParams& LegFollower::leg_params() {
   return cp;
 }
 
-LegStep LegFollower::step(const LegInput& in) {
+LegInput LegFollower::split_discs(const LegInput& in) {
+  if (in.discs.empty() || !in.moving.empty()) return in;
+  const double robot_r = shape_->exact.robot_radius_mm;
+  LegInput out = in;
+  std::size_t kept = 0, polygons = 0;
+  for (const collision::MovingDisc& d : in.discs) {
+    const bool standing_close = geometry::norm(d.velocity_mm_s) < kThreatSpeed_mm_s &&
+                                geometry::distance(d.center_mm, in.pose.position()) <
+                                    robot_r + d.radius_mm + kDiscAsPolygonSlack_mm;
+    if (standing_close && polygons < kMaxDiscPolygons) {
+      const std::span<geometry::Vec2> vertices(disc_vertices_.data() + polygons * kDiscPolygonSides,
+                                               kDiscPolygonSides);
+      geometry::disc_polygon(d.center_mm, d.radius_mm, vertices);
+      disc_obstacles_[polygons++] = {vertices};
+    } else if (kept < kept_discs_.size()) {
+      kept_discs_[kept++] = d;
+    }
+  }
+  out.discs = {kept_discs_.data(), kept};
+  out.moving = {disc_obstacles_.data(), polygons};
+  return out;
+}
+
+LegStep LegFollower::step(const LegInput& in_all) {
+  const LegInput in = split_discs(in_all);
   LegStep out;
   const dwa::RobotLimits& limits = controller_.limits();
   controller_.set_world(shape_->world_at(in.pose, in.t_s < stall_until_s_, in.margin_mm));

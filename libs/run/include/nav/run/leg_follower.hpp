@@ -10,6 +10,7 @@
 // go another way than the NF); GDWA/RHC on the NF elsewhere. Re-plans every replan_period_s.
 // No allocation and no exceptions per cycle (the waypoint buffer is reserved at construction).
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -82,6 +83,14 @@ class LegFollower {
   /// Picks escape_ (kept for a few cycles: re-deciding every cycle dithers).
   void choose_escape(const LegInput& in);
   dwa::ControllerParams& leg_params();
+  /// `in` with the standing tracked robots the circumcircle already overlaps as polygons in
+  /// `moving` (the exact check) instead of discs; views into this follower's buffers.
+  LegInput split_discs(const LegInput& in);
+  static constexpr std::size_t kMaxDiscPolygons = 4;
+  static constexpr std::size_t kDiscPolygonSides = 16;
+  std::array<geometry::Vec2, kMaxDiscPolygons * kDiscPolygonSides> disc_vertices_{};
+  std::array<collision::MovingObstacle, kMaxDiscPolygons> disc_obstacles_{};
+  std::array<collision::MovingDisc, 8> kept_discs_{};
 
   dwa::Controller& controller_;
   const RunParams& params_;
