@@ -59,7 +59,7 @@ scenarios:
   # odometry, the opponents seen only through the simulated detector (10 Hz, 15 mm, 80 ms late,
   # 10 % missed) and predicted at their estimated velocity. `arrive` checks the true final
   # position against the goal.
-  - {name: sensing-two-opponents-crossing, map: eurobot, known_issue: "the robot gets cornered between a giving-way opponent and a wall and does not reach the goal in time (docs/sensing.md)", arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-cross-a.yaml, --opponent, tests/scenarios/opponent-cross-b.yaml]}
+  - {name: sensing-two-opponents-crossing, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-cross-a.yaml, --opponent, tests/scenarios/opponent-cross-b.yaml]}
   - {name: sensing-head-on-corridor-dwa, map: tests/scenarios/maps/corridor, arrive: [2650, 1000, 20], args: [--start, "350,1000,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-head-on.yaml]}
   - {name: sensing-head-on-corridor-gdwa, map: tests/scenarios/maps/corridor, arrive: [2650, 1000, 20], args: [--start, "350,1000,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-head-on.yaml]}
   - {name: sensing-never-yields-dwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/sensing.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
