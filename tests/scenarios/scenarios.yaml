@@ -68,6 +68,9 @@ scenarios:
   # localisation: 2 % outliers and a 1 s burst of them, refused by the χ² gate.
   - {name: sensing-localisation-outage, map: eurobot, arrive: [2550, 1750, 20], args: [--start, "400,500,0", --goal, far_right, --params, tests/scenarios/params/outage.yaml]}
   - {name: sensing-outlier-burst, map: eurobot, arrive: [2550, 1750, 20], args: [--start, "400,500,0", --goal, far_right, --params, tests/scenarios/params/outliers.yaml]}
+  # Placed by hand 60 mm and 3° off the start it is told: the localisation is outside the χ²
+  # gate at first; the filter relocalises on measurements that agree with each other.
+  - {name: sensing-start-off, map: eurobot, arrive: [2550, 1750, 20], args: [--start, "400,500,0", --goal, far_right, --params, tests/scenarios/params/start-off.yaml]}
   # A harsher robot than noisy.yaml (params/harsh.yaml: 60 ms latency, 8 ticks/mm, 1 % slip),
   # with localisation, on tables it was not tuned on: a double U-trap, a slalom of walls touching
   # the edges, a dense table; both rankings; and an opponent that never gives way.

@@ -219,6 +219,60 @@ TEST(PoseFilter, ChiSquareGateRejectsOutliers) {
   EXPECT_NEAR(f->gate_3dof(), 11.3449, 1e-4);
 }
 
+// A robot truly 60 mm off the pose it was told (σ 10 mm): every measurement is outside the gate.
+// After relocalise_after of them in a row that agree with each other the estimate moves to
+// them; outliers in random directions, as many in a row, never do that.
+TEST(PoseFilter, RelocalisesAfterAgreeingRejectionsNotAfterRandomOutliers) {
+  PoseFilterParams p = params();
+  auto f = make(p, Pose{1000.0, 1000.0, 0.0});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 5.0);
+  double t = 0.0;
+  for (int k = 0; k < p.relocalise_after - 1; ++k) {
+    t += 0.1;
+    f->predict({t, 0, 0});
+    EXPECT_EQ(f->correct(xy(t, 1060.0 + noise(rng), 1000.0 + noise(rng), 5.0)),
+              MeasurementVerdict::rejected_gate);
+  }
+  EXPECT_NEAR(f->pose().x_mm, 1000.0, 1e-9);
+  t += 0.1;
+  f->predict({t, 0, 0});
+  EXPECT_EQ(f->correct(xy(t, 1060.0 + noise(rng), 1000.0 + noise(rng), 5.0)),
+            MeasurementVerdict::accepted);
+  EXPECT_NEAR(f->pose().x_mm, 1060.0, 15.0);
+  EXPECT_NEAR(f->pose().y_mm, 1000.0, 15.0);
+  EXPECT_EQ(f->counters().relocalised, 1u);
+  // From now on the measurements are accepted as usual.
+  t += 0.1;
+  f->predict({t, 0, 0});
+  EXPECT_EQ(f->correct(xy(t, 1060.0, 1000.0, 5.0)), MeasurementVerdict::accepted);
+
+  // Outliers 300 mm off in random directions, twenty in a row: all rejected, no relocalisation.
+  auto g = make(p, Pose{1000.0, 1000.0, 0.0});
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * kPi);
+  t = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    t += 0.1;
+    g->predict({t, 0, 0});
+    const double a = angle(rng);
+    EXPECT_EQ(g->correct(xy(t, 1000.0 + 300.0 * std::cos(a), 1000.0 + 300.0 * std::sin(a), 5.0)),
+              MeasurementVerdict::rejected_gate);
+  }
+  EXPECT_EQ(g->counters().relocalised, 0u);
+  EXPECT_NEAR(g->pose().x_mm, 1000.0, 1e-9);
+
+  // Off (0): never.
+  p.relocalise_after = 0;
+  auto h = make(p, Pose{1000.0, 1000.0, 0.0});
+  t = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    t += 0.1;
+    h->predict({t, 0, 0});
+    h->correct(xy(t, 1060.0, 1000.0, 5.0));
+  }
+  EXPECT_EQ(h->counters().relocalised, 0u);
+}
+
 TEST(PoseFilter, HeadingWrapsAcrossPi) {
   PoseFilterParams p = params();
   p.initial_sigma_theta_rad = 0.05;

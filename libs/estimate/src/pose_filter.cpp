@@ -345,11 +345,48 @@ MeasurementVerdict PoseFilter::correct(const PoseMeasurement& m) noexcept {
   }
   load(s);
   if (fresh_accepted) {
+    rejected_in_a_row_ = 0;
     ++counters_.accepted;
     return MeasurementVerdict::accepted;
   }
+  if (relocalise(m, at(pos).after)) return MeasurementVerdict::accepted;
   ++counters_.rejected_gate;
   return MeasurementVerdict::rejected_gate;
+}
+
+bool PoseFilter::relocalise(const PoseMeasurement& m, const State& at_m) noexcept {
+  if (params_.relocalise_after <= 0) return false;
+  constexpr double kAgreeSlack_mm = 10.0;
+  const geometry::Vec2 innovation{m.x_mm - at_m.pose.x_mm, m.y_mm - at_m.pose.y_mm};
+  const bool agrees =
+      rejected_in_a_row_ > 0 && geometry::norm(innovation - last_innovation_) <=
+                                    3.0 * std::sqrt(2.0) * m.sigma_xy_mm + kAgreeSlack_mm;
+  rejected_in_a_row_ = agrees ? rejected_in_a_row_ + 1 : 1;
+  last_innovation_ = innovation;
+  if (rejected_in_a_row_ < params_.relocalise_after) return false;
+  // Moved by the innovation (the odometry since the measurement's time is kept), the
+  // position's σ the measurement's, the heading's as it was unless measured too.
+  geometry::Pose p = pose_;
+  p.x_mm += innovation.x;
+  p.y_mm += innovation.y;
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  c(0, 0) = c(1, 1) = m.sigma_xy_mm * m.sigma_xy_mm;
+  c(2, 2) = cov_(2, 2);
+  if (m.has_theta) {
+    p.theta_rad += wrap_angle(m.theta_rad - at_m.pose.theta_rad);
+    c(2, 2) = m.sigma_theta_rad * m.sigma_theta_rad;
+  }
+  const double t = t_s_;
+  const double odometry_t = last_odometry_t_s_;
+  reset(p, c, t);
+  last_odometry_t_s_ = odometry_t;
+  ever_accepted_ = true;
+  last_accept_s_ = m.t_s;
+  base_ = current();
+  rejected_in_a_row_ = 0;
+  ++counters_.relocalised;
+  ++counters_.accepted;
+  return true;
 }
 
 PoseEstimate PoseFilter::estimate() const noexcept {

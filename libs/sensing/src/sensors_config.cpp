@@ -243,10 +243,10 @@ void read_can(const Reader& r, const YAML::Node& node, SensorsConfig& c) {
 }
 
 void read_filter(const Reader& r, const YAML::Node& node, estimate::PoseFilterParams& p) {
-  const auto entries = r.mapping(
-      node, "pose_filter",
-      {"wheel_variance_mm2_per_mm", "turn_variance_rad2_per_rad", "initial_sigma_xy_mm",
-       "initial_sigma_theta_deg", "max_delay_s", "gate_probability", "localised_timeout_s"});
+  const auto entries = r.mapping(node, "pose_filter",
+                                 {"wheel_variance_mm2_per_mm", "turn_variance_rad2_per_rad",
+                                  "initial_sigma_xy_mm", "initial_sigma_theta_deg", "max_delay_s",
+                                  "gate_probability", "localised_timeout_s", "relocalise_after"});
   const auto nn = [&](const char* key, double& out) {
     if (const auto* e = Reader::find(entries, key)) {
       out = r.non_negative(e->value, std::string("pose_filter.") + key);
@@ -270,6 +270,9 @@ void read_filter(const Reader& r, const YAML::Node& node, estimate::PoseFilterPa
   }
   if (const auto* e = Reader::find(entries, "localised_timeout_s")) {
     p.localised_timeout_s = r.positive(e->value, "pose_filter.localised_timeout_s");
+  }
+  if (const auto* e = Reader::find(entries, "relocalise_after")) {
+    p.relocalise_after = r.integer(e->value, "pose_filter.relocalise_after", 0, 1000);
   }
 }
 

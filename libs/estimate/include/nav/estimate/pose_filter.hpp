@@ -41,6 +41,13 @@ struct PoseFilterParams {
   double gate_probability = 0.99;
   /// Localised while the last accepted measurement is at most this old; dead reckoning after.
   double localised_timeout_s = 0.5;
+  /// Relocalisation: after this many gate rejections in a row whose innovations agree with each
+  /// other (within 3·√2 σ of the measurement + 10 mm), the estimate is the one that is wrong (a
+  /// robot placed off its start by more than the gate allows, a wheel that slipped): the
+  /// position moves by the latest innovation and its σ becomes the measurement's. Outliers in
+  /// random directions do not agree and stay rejected; a sensor lying by the same offset for
+  /// this many measurements is believed. 0: never.
+  int relocalise_after = 5;
 };
 
 /// One control cycle's wheel travel (mm, + forward), ending at t_s.
@@ -100,6 +107,7 @@ struct PoseFilterCounters {
   /// Measurements that changed their verdict (accepted ↔ rejected by the gate) in a replay:
   /// an earlier one arriving late moved the estimate. The counts above follow the change.
   std::uint64_t verdict_changes = 0;
+  std::uint64_t relocalised = 0;  ///< relocalisations (above); their measurement counts accepted
 };
 
 /// χ² quantile of `probability` for 2 or 3 degrees of freedom (closed-form CDFs, bisection).
@@ -163,6 +171,8 @@ class PoseFilter {
   bool apply_measurement(State& s, const PoseMeasurement& m) const noexcept;
   void apply_entry(State& s, std::size_t index) noexcept;
   void note_verdict_change(bool now_accepted) noexcept;
+  /// After a gate rejection: true when it relocalised (relocalise_after).
+  bool relocalise(const PoseMeasurement& m, const State& at_measurement) noexcept;
   void load(const State& s) noexcept;
   State current() const noexcept;
 
@@ -179,6 +189,8 @@ class PoseFilter {
   std::size_t head_ = 0, count_ = 0;
   State base_;  ///< the state before the ring's oldest entry
   PoseFilterCounters counters_;
+  int rejected_in_a_row_ = 0;       ///< gate rejections since the last acceptance, agreeing
+  geometry::Vec2 last_innovation_;  ///< the latest rejected measurement's (x, y) innovation
 };
 
 }  // namespace nav::estimate
