@@ -19,6 +19,16 @@ option(NAV_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; scripts/fuz
 # Cairo. Leaves out nav-map, nav-render, nav::geometry_exact, nav::map_offline, nav::render and
 # nav-bench's decompose and scaling subcommands; the tests are then tests/cross.
 option(NAV_OFFLINE_TOOLS "Build the offline tools (nav-map, nav-render; CGAL, Cairo)" ON)
+# Precompiled headers (cmake/NavTarget.cmake): GoogleTest for the test programs, CLI11 for the
+# command-line sources; CI's clean build is CPU-bound on parsing them again in every
+# translation unit. Off by default under a compiler launcher (ccache caches no PCH compiles
+# without sloppiness settings, so it would lose its hits).
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(_nav_pch_default OFF)
+else()
+  set(_nav_pch_default ON)
+endif()
+option(NAV_PCH "Precompiled headers for the test programs and the CLI11 sources" ${_nav_pch_default})
 
 include(GNUInstallDirs)
 include(cmake/NavTarget.cmake)

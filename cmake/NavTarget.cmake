@@ -45,3 +45,46 @@ function(nav_app name)
   target_compile_options(${name} PRIVATE ${NAV_WARNINGS})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
+
+# nav_pch_target(NAME PIC HEADERS...): an object library holding only the precompiled headers
+# HEADERS (NAV_PCH), for nav_use_pch to share: one PCH compile instead of one per target. PIC
+# (ON or OFF) must match the targets that reuse it (-fPIC is part of a PCH's validity: the
+# libraries are PIC, the test programs not). Linking the libraries in the remaining arguments'
+# LINK list gives their include directories and definitions.
+function(nav_pch_target name pic)
+  cmake_parse_arguments(ARG "" "" "HEADERS;LINK" ${ARGN})
+  if(NOT NAV_PCH)
+    return()
+  endif()
+  set(stub ${CMAKE_CURRENT_BINARY_DIR}/${name}_stub.cpp)
+  if(NOT EXISTS ${stub})
+    file(WRITE ${stub} "// The object library ${name} exists for its precompiled headers.\n")
+  endif()
+  # The stub sees the headers too (CMake makes no PCH for a target none of whose sources use
+  # it): cheap for headers without namespace-scope objects to compile, such as GoogleTest's.
+  add_library(${name} OBJECT ${stub})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK})
+  target_compile_options(${name} PRIVATE ${NAV_WARNINGS})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ${pic})
+  target_precompile_headers(${name} PRIVATE ${ARG_HEADERS})
+endfunction()
+
+# nav_use_pch(PCH_TARGET TARGETS...): TARGETS reuse PCH_TARGET's precompiled headers (when
+# NAV_PCH). Their sources get the headers force-included: a source that does not use them
+# would pay for more than it saves (CLI11's namespace-scope objects are compiled in every
+# translation unit that sees the header), so mark such sources SKIP_PRECOMPILE_HEADERS.
+function(nav_use_pch pch)
+  if(NOT NAV_PCH)
+    return()
+  endif()
+  foreach(t ${ARGN})
+    target_precompile_headers(${t} REUSE_FROM ${pch})
+  endforeach()
+endfunction()
+
+# The GoogleTest header and the standard headers most test programs share, precompiled once for
+# every test program (tests/, tests/cross/): parsing them is about a fifth of a test program's
+# compile.
+set(NAV_TEST_PCH_HEADERS <gtest/gtest.h> <algorithm> <array> <chrono> <cmath> <cstdio> <cstdlib>
+    <cstring> <filesystem> <fstream> <functional> <map> <memory> <numbers> <random> <sstream>
+    <string> <vector>)

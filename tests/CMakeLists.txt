@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+nav_pch_target(nav_test_pch OFF HEADERS ${NAV_TEST_PCH_HEADERS} LINK GTest::gtest)
 
 # nav_test(NAME SOURCES... DEPS ...): one GTest program per component, registered with ctest.
 function(nav_test name)
@@ -9,6 +10,7 @@ function(nav_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(${name} PRIVATE ${NAV_WARNINGS})
+  nav_use_pch(nav_test_pch ${name})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -158,3 +160,31 @@ nav_test(test_tracker SOURCES unit/test_tracker.cpp DEPS nav::estimate)
 nav_test(test_sensing SOURCES unit/test_sensing.cpp DEPS nav::sensing)
 nav_test(test_sim_sensors SOURCES unit/test_sim_sensors.cpp DEPS nav::sensing)
 nav_test(test_moving_discs SOURCES unit/test_moving_discs.cpp DEPS nav::collision)
+
+# The slowest tests start first (ctest -j runs in descending COST): on a clean checkout ctest has
+# no timings of its own yet (Testing/Temporary/CTestCostData.txt), and a 45 s test started last
+# would leave the other core idle. Seconds as measured, the larger of Release and sanitizers.
+set(NAV_TEST_COSTS
+  test_decompose "Decompose.RandomPolygonsAgainstReferences" 50
+  test_collision "CollisionRandom.AgreesWithDenseSamplingReference" 45
+  test_collision "CollisionRandom.ReferenceShortcutsAgreeWithPlainDenseSampling" 5
+  test_scenarios "Scenarios.EveryRunEndsAsExpectedWithoutContact" 12
+  test_planning "NavFunction.MatchesExactGeodesicsOnRandomTables" 5
+  test_expansion "Expansion.CircumscribedPolygonOvershoot" 3.5
+  test_moving_discs "MovingDiscs.ConservativeAgainstDenseSampling" 2.5
+  test_dwa "Controller.FastPathsRankLikeThePlainArithmetic" 2.5)
+set(costs_file ${CMAKE_CURRENT_BINARY_DIR}/test_costs.cmake)
+set(costs "")
+while(NAV_TEST_COSTS)
+  list(POP_FRONT NAV_TEST_COSTS program test cost)
+  # list(FIND), not if(IN_LIST): ctest reads the file with no policies set.
+  string(APPEND costs "list(FIND ${program}_TESTS \"${test}\" i)\nif(NOT i EQUAL -1)\n"
+         "  set_tests_properties(\"${test}\" PROPERTIES COST ${cost})\nendif()\n")
+endwhile()
+file(WRITE ${costs_file} "${costs}")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${costs_file})
+set_tests_properties(soak_short PROPERTIES COST 5)
+if(NOT NAV_SANITIZED_BUILD)
+  set_tests_properties(package_deb PROPERTIES COST 7)
+  set_tests_properties(package_find_package_consumer PROPERTIES COST 3)
+endif()

@@ -54,3 +54,18 @@ if(NAV_OFFLINE_TOOLS)
   target_sources(nav_cli_bench PRIVATE src/nav_bench_scaling.cpp)
   target_link_libraries(nav_cli_bench PRIVATE nav::map_offline nav::geometry_exact)
 endif()
+
+# CLI11 2.1 is header-only (no precompiled mode before 2.2): its header costs about 11 s of a
+# g++ -O3 compile, half of it parsing. Precompiled once, by nav_cli_tool (tool.cpp includes it
+# anyway: a stub would compile CLI11's namespace-scope objects for nothing), for the sources
+# that include it; the others skip it.
+if(NAV_PCH)
+  target_precompile_headers(nav_cli_tool PRIVATE <CLI/CLI.hpp>)
+  foreach(t nav_cli nav_cli_run nav_cli_sim nav_cli_bench)
+    if(TARGET ${t})
+      nav_use_pch(nav_cli_tool ${t})
+    endif()
+  endforeach()
+endif()
+set_source_files_properties(src/nav_map_planning.cpp src/nav_bench_report.cpp
+  src/nav_bench_scaling.cpp src/sim_sensor_link.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -7,6 +7,7 @@
 # rankings, the nav-run <-> nav-sim UDP loop, nav-bench's and nav-sim's runtime-only behaviour
 # and the Debian package.
 find_package(GTest REQUIRED)
+nav_pch_target(nav_test_pch OFF HEADERS ${NAV_TEST_PCH_HEADERS} LINK GTest::gtest)
 
 set(NAV_HOST_BUILD_DIR "" CACHE PATH
     "native build directory (NAV_OFFLINE_TOOLS=ON) with apps/nav-map/nav-map, apps/nav-run/nav-run")
@@ -45,6 +46,7 @@ foreach(t ${cross_unit_tests})
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${t} PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(${t} PRIVATE ${NAV_WARNINGS})
+  nav_use_pch(nav_test_pch ${t})
   add_test(NAME cross_${t} COMMAND ${t} --gtest_brief=1 ${gtest_filter_${t}}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cross_${t} PROPERTIES TIMEOUT 300)
