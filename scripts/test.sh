@@ -34,7 +34,7 @@ test_suite() {  # NAME
   ctest --test-dir "build/$1" -j "$jobs" --output-on-failure --timeout 600
 }
 # Builds that need only what is done overlap the tests before them, at nice 19: they take the
-# CPU the tests leave idle (release's tests spend a third of their time on the real-time
+# CPU the tests leave idle (release's tests spend two thirds of their time on the real-time
 # RUN_SERIAL tests, nav-run and nav-sim mostly sleeping) and yield it back as soon as a test
 # wants it, so the tests run as if alone. Then the script waits for them at its own priority
 # (renice; root only, else they stay at 19). setsid: their own process group, ended with the
