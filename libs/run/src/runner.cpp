@@ -22,6 +22,12 @@
 
 namespace nav::run {
 
+// A moving tracked robot's disc, for the controller, grows by its speed times this: the
+// constant-velocity prediction does not see a robot turn round at the end of its way until a
+// few reports later (soak, seeds 1-3: 19 runs with contact without it, 11 at 0.2 s, 13 at
+// 0.3 s, which also timed out more; docs/sensing.md).
+constexpr double kTurnReserve_s = 0.2;
+
 const char* to_string(RunOutcome outcome) {
   switch (outcome) {
     case RunOutcome::reached:
@@ -204,8 +210,10 @@ void MissionLoop::place_opponents(double t, double robot_speed_mm_s) {
                           kPlannerSweep_s)) {
       break;
     }
+    // A moving robot may turn towards us before the tracker sees it (kTurnReserve_s).
+    const double reserve_mm = kTurnReserve_s * std::hypot(k.vx_mm_s, k.vy_mm_s);
     discs_[disc_count_++] = collision::MovingDisc{
-        {k.x_mm, k.y_mm}, k.grown_radius_mm + margin_mm_, {k.vx_mm_s, k.vy_mm_s}};
+        {k.x_mm, k.y_mm}, k.grown_radius_mm + margin_mm_ + reserve_mm, {k.vx_mm_s, k.vy_mm_s}};
   }
 }
 
