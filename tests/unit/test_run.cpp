@@ -288,45 +288,69 @@ TEST(LegFollower, ReportsNoPathAtOnceAndTimeOutAtTheLimit) {
   EXPECT_NE(std::string(late.message).find("within 1 s"), std::string::npos) << late.message;
 }
 
+// One leg on the Eurobot bundle, default parameters, the ideal simulated robot: the tests below
+// drive it a cycle at a time with the tracked robots they choose.
+struct LegRig {
+  LegRig(Pose start_pose, Pose goal)
+      : start(start_pose),
+        mission(one_leg(goal)),
+        geometry(eurobot(), mission, start, params),
+        limits(limits_of(eurobot().map.robot)),
+        controller(geometry.shape("default").world, limits, params.controller),
+        follower(controller, params, start.position()),
+        model(run::simulated_robot_params(eurobot(), params), start) {
+    follower.start(mission.legs[0], geometry.shape("default"), nullptr, 0.0);
+  }
+  static run::Mission one_leg(Pose goal) {
+    run::Mission m;
+    m.legs.resize(1);
+    m.legs[0].goal = goal;
+    return m;
+  }
+  double robot_radius_mm() { return geometry.shape("default").exact.robot_radius_mm; }
+  /// One cycle with these tracked robots; returns the follower's step.
+  run::LegStep step(std::span<const collision::MovingDisc> discs) {
+    run::LegInput in{
+        model.time_s(), model.true_pose(), {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}};
+    in.discs = discs;
+    const run::LegStep s = follower.step(in);
+    model.command(s.command.left_mm_s, s.command.right_mm_s);
+    model.advance(limits.cycle_s);
+    return s;
+  }
+
+  const run::RunParams params;
+  const Pose start;
+  run::Mission mission;
+  run::MissionGeometry geometry;
+  dwa::RobotLimits limits;
+  dwa::Controller controller;
+  run::LegFollower follower;
+  sim::RobotModel model;
+};
+
 // A robot standing in the way of a tracked robot that never gives way, coming head-on at
 // 350 mm/s along the line the robot stands on (its goal lies beyond it): the leg follower
-// steps out of the predicted way (the escape point) in time, and the circumcircles never touch.
-// (Backing straight away along the opponent's way, as the stop points alone chose, it was
-// caught against the table's edge.)
+// gets out of the predicted way (the escape manoeuvre) in time, and the circumcircles never
+// touch. (Backing straight away along the opponent's way, as the stop points alone chose, it
+// was caught against the table's edge.)
 TEST(LegFollower, StandingRobotGetsOutOfTheWayOfAnOpponentThatNeverGivesWay) {
-  const map::Bundle& b = eurobot();
-  const run::RunParams params;
-  run::Mission m;
-  run::Leg leg;
-  leg.goal = {2000, 600, 0};
-  m.legs = {leg};
-  const Pose start{900, 500, 0};
-  run::MissionGeometry g(b, m, start, params);
-  const dwa::RobotLimits limits = limits_of(b.map.robot);
-  dwa::Controller controller(g.shape("default").world, limits, params.controller);
-  run::LegFollower follower(controller, params, start.position());
-  follower.start(m.legs[0], g.shape("default"), nullptr, 0.0);
-  sim::RobotModel model(run::simulated_robot_params(b, params), start);
-  const double robot_r = g.shape("default").exact.robot_radius_mm;
+  LegRig rig({900, 500, 0}, {2000, 600, 0});
+  const double robot_r = rig.robot_radius_mm();
   const Vec2 opponent_start{2100, 500}, opponent_v{-350, 0};
   constexpr double kOpponentR_mm = 150.0;
   double least_gap_mm = 1e9;
   bool evaded = false;
   for (int i = 0; i < 300; ++i) {  // 6 s: the opponent passes the robot's start by 900 mm
-    const double t = model.time_s();
-    const Vec2 opponent = opponent_start + opponent_v * t;
+    const Vec2 opponent = opponent_start + opponent_v * rig.model.time_s();
     const std::array<collision::MovingDisc, 1> discs{
-        collision::MovingDisc{opponent, kOpponentR_mm + params.safety_margin_mm, opponent_v}};
-    run::LegInput in{t, model.true_pose(), {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}};
-    in.discs = discs;
-    const run::LegStep s = follower.step(in);
+        collision::MovingDisc{opponent, kOpponentR_mm + rig.params.safety_margin_mm, opponent_v}};
+    const run::LegStep s = rig.step(discs);
     evaded = evaded || std::string(s.status == nullptr ? "" : s.status) == "evading";
-    model.command(s.command.left_mm_s, s.command.right_mm_s);
-    model.advance(limits.cycle_s);
-    least_gap_mm =
-        std::min(least_gap_mm, geometry::distance(model.true_pose().position(),
-                                                  opponent_start + opponent_v * model.time_s()) -
-                                   kOpponentR_mm - robot_r);
+    least_gap_mm = std::min(least_gap_mm,
+                            geometry::distance(rig.model.true_pose().position(),
+                                               opponent_start + opponent_v * rig.model.time_s()) -
+                                kOpponentR_mm - robot_r);
   }
   EXPECT_TRUE(evaded);
   EXPECT_GT(least_gap_mm, 0.0);
@@ -336,34 +360,14 @@ TEST(LegFollower, StandingRobotGetsOutOfTheWayOfAnOpponentThatNeverGivesWay) {
 // that waits for the robot to leave): the circle test refuses every motion, moving away too,
 // so the follower hands such a disc to the exact check as a polygon, and the robot leaves.
 TEST(LegFollower, LeavesAStandingRobotItsCircumcircleOverlaps) {
-  const map::Bundle& b = eurobot();
-  const run::RunParams params;
-  run::Mission m;
-  run::Leg leg;
-  leg.goal = {500, 500, 0};
-  m.legs = {leg};
-  const Pose start{900, 500, 0};
-  run::MissionGeometry g(b, m, start, params);
-  const dwa::RobotLimits limits = limits_of(b.map.robot);
-  dwa::Controller controller(g.shape("default").world, limits, params.controller);
-  run::LegFollower follower(controller, params, start.position());
-  follower.start(m.legs[0], g.shape("default"), nullptr, 0.0);
-  sim::RobotModel model(run::simulated_robot_params(b, params), start);
-  const double robot_r = g.shape("default").exact.robot_radius_mm;
+  LegRig rig({900, 500, 0}, {500, 500, 0});
   // The robot's front is 140 mm ahead of its fulcrum: a 160 mm disc 330 mm ahead leaves its
   // outline 30 mm clear, the circles overlap by about 30 mm.
   const std::array<collision::MovingDisc, 1> discs{
       collision::MovingDisc{{1230, 500}, 160.0, {0.0, 0.0}}};
-  ASSERT_LT(330.0, robot_r + 160.0);
-  for (int i = 0; i < 200; ++i) {  // 4 s
-    run::LegInput in{
-        model.time_s(), model.true_pose(), {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}};
-    in.discs = discs;
-    const run::LegStep s = follower.step(in);
-    model.command(s.command.left_mm_s, s.command.right_mm_s);
-    model.advance(limits.cycle_s);
-  }
-  EXPECT_GT(geometry::distance(model.true_pose().position(), start.position()), 50.0);
+  ASSERT_LT(330.0, rig.robot_radius_mm() + 160.0);
+  for (int i = 0; i < 200; ++i) rig.step(discs);  // 4 s
+  EXPECT_GT(geometry::distance(rig.model.true_pose().position(), rig.start.position()), 50.0);
 }
 
 TEST(Controller, SpeedCapLimitsTheWindowAndABrakingRobotBrakesAtTheLimit) {
