@@ -376,9 +376,8 @@ bool PoseFilter::relocalise(const PoseMeasurement& m, const State& at_m) noexcep
     p.theta_rad += wrap_angle(m.theta_rad - at_m.pose.theta_rad);
     c(2, 2) = m.sigma_theta_rad * m.sigma_theta_rad;
   }
-  const double t = t_s_;
-  const double odometry_t = last_odometry_t_s_;
-  reset(p, c, t);
+  const double odometry_t = last_odometry_t_s_;  // reset() would move it to the state's time
+  reset(p, c, t_s_);
   last_odometry_t_s_ = odometry_t;
   ever_accepted_ = true;
   last_accept_s_ = m.t_s;

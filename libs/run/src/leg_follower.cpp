@@ -54,14 +54,13 @@ constexpr double kArriveSigmas = 3.0;
 // for good beside an opponent that waited for it to leave (found by the soak).
 constexpr double kDiscAsPolygonSlack_mm = 20.0;
 
-// How close the tracked robots' predicted ways come to a point over the threat horizon: the
-// least distance between it and a disc's edge.
-double closest_approach_mm(std::span<const collision::MovingDisc> discs, geometry::Vec2 at,
-                           bool moving_only) {
+// How close the moving tracked robots' predicted ways come to a point over the threat horizon:
+// the least distance between it and a disc's edge.
+double closest_approach_mm(std::span<const collision::MovingDisc> discs, geometry::Vec2 at) {
   double least = kInf;
   for (const collision::MovingDisc& d : discs) {
     // A standing robot is a standing obstacle: the ordinary checks keep the robot off it.
-    if (moving_only && geometry::norm(d.velocity_mm_s) < kThreatSpeed_mm_s) continue;
+    if (geometry::norm(d.velocity_mm_s) < kThreatSpeed_mm_s) continue;
     for (double t = 0.0; t <= kThreatHorizon_s + 1e-9; t += kThreatStep_s) {
       least =
           std::min(least, geometry::distance(d.center_mm + d.velocity_mm_s * t, at) - d.radius_mm);
@@ -390,7 +389,7 @@ bool LegFollower::evade(const LegInput& in, LegStep& out) {
   // and only when nothing else is left: waiting for a path, no admissible motion, or too slow
   // to get out of the way on the path's terms.
   if (in.discs.empty()) return false;
-  if (closest_approach_mm(in.discs, in.pose.position(), true) <
+  if (closest_approach_mm(in.discs, in.pose.position()) <
       shape_->exact.robot_radius_mm + kThreatGap_mm) {
     if (in.t_s > evade_until_s_) escape_chosen_s_ = -kInf;  // a new threat: a new escape
     evade_until_s_ = in.t_s + kEvadeHold_s;
