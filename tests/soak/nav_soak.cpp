@@ -58,6 +58,10 @@ struct Options {
   int tables = 0;  ///< random tables in the pool (0: one per 10 runs, at least 2)
   bool verbose = false;
   bool rude_opponents = false;  ///< opponents that never give way (to measure why they must)
+  /// The opponents' acceleration (mm/s², --opponent-accel): > 0, they brake to a stop at each
+  /// waypoint and start again, like a robot; 0, they keep their speed and turn round at once
+  /// (docs/testing.md has both soaks' figures).
+  double opponent_accel_mm_s2 = 0.0;
   /// The controller's base safety margin: nav-run's default. Without sensing (--no-sensing) the
   /// soak's paths run up to 4.5 m, where the dead-reckoning error reaches 35-45 mm; it was
   /// contact-free there only at 40 mm (docs/testing.md).
@@ -179,12 +183,14 @@ struct Run {
 // while its next step would come closer than 100 mm beyond touching the robot's circumcircle),
 // unless the run makes it one that never does: then the robot has to keep out of its predicted
 // way (docs/testing.md has the numbers).
-std::optional<nav::run::OpponentScript> random_opponent(Rng& rng, const World& w, const Run& r) {
+std::optional<nav::run::OpponentScript> random_opponent(Rng& rng, const World& w, const Run& r,
+                                                        double accel_mm_s2) {
   nav::run::OpponentScript o;
   o.radius_mm = 150.0;
   o.speed_mm_s = nav::test::uniform(rng, 150, 350);
   o.start_s = nav::test::uniform(rng, 0.0, 2.0);
   o.loop = true;
+  o.accel_mm_s2 = accel_mm_s2;
   o.give_way_mm = o.radius_mm + w.radius_mm + 100.0;
   const double keep_off = o.radius_mm + w.radius_mm + 150.0;
   const auto ok = [&](Vec2 p) {
@@ -366,7 +372,8 @@ int usage(const char* why) {
       stderr,
       "nav-soak: %s\nusage: nav-soak [--runs N] [--seed S] [--only I] [--log-dir DIR]\n"
       "  [--maps DIR] [--time-limit-s T] [--min-reached-pct P] [--tables K] "
-      "[--verbose]\n  [--rude-opponents] [--margin-mm M] [--no-sensing] [--max-disc-checks N]\n",
+      "[--verbose]\n  [--rude-opponents] [--opponent-accel A] [--margin-mm M] [--no-sensing]\n"
+      "  [--max-disc-checks N]\n",
       why);
   return 2;
 }
@@ -405,6 +412,8 @@ int main(int argc, char** argv) {
       o.sensing = false;
     } else if (a == "--rude-opponents") {
       o.rude_opponents = true;
+    } else if (a == "--opponent-accel") {
+      o.opponent_accel_mm_s2 = std::atof(value());
     } else if (a == "--verbose") {
       o.verbose = true;
     } else {
@@ -498,7 +507,8 @@ int main(int argc, char** argv) {
       // predicts their motion and must keep out of their way).
       const int count = o.sensing ? nav::test::uniform_int(rng, 1, 2) : 1;
       for (int k = 0; k < count; ++k) {
-        std::optional<nav::run::OpponentScript> opp = random_opponent(rng, *r.world, r);
+        std::optional<nav::run::OpponentScript> opp =
+            random_opponent(rng, *r.world, r, o.opponent_accel_mm_s2);
         if (!opp) continue;
         const bool rude = o.rude_opponents || (o.sensing && nav::test::uniform_int(rng, 0, 2) == 0);
         if (rude) opp->give_way_mm = 0.0;
@@ -577,10 +587,14 @@ int main(int argc, char** argv) {
       "summary: %d runs (%d with opponents, %d with two; %d opponents never give way) | %d with "
       "a path, %d reached (%.2f %%) | %d no path | %d blocked by an opponent | %d timed out | "
       "%d other misses | contacts %d (%d runs) | unexplained %d | slowest cycle %.2f ms (run "
-      "%d) | %lld cycles, %.0f s simulated, %.0f s wall | sensing %s, margin %.0f mm\n",
+      "%d) | %lld cycles, %.0f s simulated, %.0f s wall | sensing %s, margin %.0f mm | "
+      "opponents' acceleration %s\n",
       done, opponent_runs, two_opponent_runs, rude_opponents, with_path, reached, pct, no_path,
       blocked, timeouts, other_misses, contact_poses, contact_runs, unexplained, slowest_ms,
-      slowest_run, cycles, sim_s, wall_s, o.sensing ? "on" : "off", o.margin_mm);
+      slowest_run, cycles, sim_s, wall_s, o.sensing ? "on" : "off", o.margin_mm,
+      o.opponent_accel_mm_s2 > 0.0
+          ? (std::to_string(static_cast<int>(o.opponent_accel_mm_s2)) + " mm/s^2").c_str()
+          : "unbounded (they turn round at once)");
   std::printf(
       "opponent routes crossing every way from start to goal: %d runs, %d of them reached (the "
       "robot got through while the way was free)\n",

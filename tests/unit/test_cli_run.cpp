@@ -76,7 +76,8 @@ TEST_F(CliRun, SimulatedSensorsAndTheirParameters) {
                         "controller: {disc_dwell_s: 1.5, max_disc_checks: 8}\n");
   const fs::path opponent = dir_->path() / "opponent.yaml";
   nav::test::write_file(opponent,
-                        "opponent: {radius_mm: 150, speed_mm_s: 0, waypoints: [[2600, 1700]]}\n");
+                        "opponent: {radius_mm: 150, speed_mm_s: 0, accel_mm_s2: 1500,\n"
+                        "           waypoints: [[2600, 1700]]}\n");
   std::ostringstream out, err;
   nav::cli::NavRunOptions o = options();
   o.params = params.string();
@@ -97,6 +98,11 @@ TEST_F(CliRun, SimulatedSensorsAndTheirParameters) {
   err.str("");
   EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
   EXPECT_NE(err.str().find("at most 4 --opponent files"), std::string::npos) << err.str();
+  nav::test::write_file(opponent, "opponent: {accel_mm_s2: -1, waypoints: [[2600, 1700]]}\n");
+  o.opponents = {opponent.string()};
+  err.str("");
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
+  EXPECT_NE(err.str().find("opponent.accel_mm_s2"), std::string::npos) << err.str();
 }
 
 TEST_F(CliRun, AFailureAfterTheDrivesExistCommandsZero) {

@@ -99,6 +99,48 @@ TEST(CommandsInFlight, PushKeepsTheNewestCommands) {
   EXPECT_NEAR(p.x_mm, 2 * 0.02 + 2.5 * 0.005 + 3 * 0.015, 1e-12);
 }
 
+TEST(OpponentScript, ConstantSpeedTurnsRoundAtOnceWithoutAnAcceleration) {
+  run::OpponentScript o;
+  o.waypoints = {{0, 0}, {1000, 0}};
+  o.speed_mm_s = 250;
+  o.start_s = 1.0;
+  o.loop = true;
+  EXPECT_NEAR(o.position_at(0.5).x, 0.0, 1e-9);  // waits at the first waypoint
+  EXPECT_NEAR(o.position_at(2.0).x, 250.0, 1e-9);
+  EXPECT_NEAR(o.position_at(5.0).x, 1000.0, 1e-9);
+  EXPECT_NEAR(o.position_at(5.2).x, 950.0, 1e-9);  // and straight back at full speed
+  EXPECT_NEAR(o.position_at(9.0).x, 0.0, 1e-9);
+}
+
+TEST(OpponentScript, WithAnAccelerationItStartsAndStopsAtEachWaypoint) {
+  run::OpponentScript o;
+  o.waypoints = {{0, 0}, {1000, 0}};
+  o.speed_mm_s = 300;
+  o.accel_mm_s2 = 1500;
+  o.loop = true;
+  // Trapezoid: 0.2 s up to 300 mm/s (30 mm), 940 mm at 300 mm/s, 0.2 s down.
+  const double leg_s = 1000.0 / 300.0 + 300.0 / 1500.0;
+  EXPECT_NEAR(o.position_at(0.1).x, 0.5 * 1500 * 0.01, 1e-9);
+  EXPECT_NEAR(o.position_at(0.2).x, 30.0, 1e-9);
+  EXPECT_NEAR(o.position_at(1.2).x, 330.0, 1e-9);
+  EXPECT_NEAR(o.position_at(leg_s - 0.1).x, 1000.0 - 7.5, 1e-9);
+  EXPECT_NEAR(o.position_at(leg_s).x, 1000.0, 1e-9);
+  EXPECT_NEAR(o.position_at(leg_s + 0.1).x, 1000.0 - 7.5, 1e-9);  // starts back from a stop
+  EXPECT_NEAR(o.position_at(2.0 * leg_s).x, 0.0, 1e-9);
+  // Its speed never jumps: successive 20 ms steps differ by at most a · dt² (plus rounding).
+  double last_step = 0.0;
+  for (double t = 0.02; t < 3.0 * leg_s; t += 0.02) {
+    const double step = o.position_at(t).x - o.position_at(t - 0.02).x;
+    EXPECT_LE(std::abs(step - last_step), 1500 * 0.02 * 0.02 + 1e-6) << t;
+    last_step = step;
+  }
+  // A leg too short to reach the speed: a triangle, 2 sqrt(L / a) long.
+  o.waypoints = {{0, 0}, {0, 60}};
+  const double short_s = 2.0 * std::sqrt(60.0 / 1500.0);
+  EXPECT_NEAR(o.position_at(0.5 * short_s).y, 30.0, 1e-9);
+  EXPECT_NEAR(o.position_at(short_s).y, 60.0, 1e-9);
+}
+
 TEST(OpponentDiscs, HoldsUpToItsCapacityWithOutlinesAroundTheDisc) {
   run::OpponentDiscs d;
   for (std::size_t i = 0; i < run::OpponentDiscs::kCapacity; ++i) {

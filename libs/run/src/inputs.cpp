@@ -1,4 +1,5 @@
 // Parameters, missions and opponents from YAML, with FILE:LINE:COL errors.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
@@ -211,14 +212,17 @@ OpponentScript load_opponent_file(const std::string& path) {
   const auto top = r.mapping(root, "the opponent file", {"opponent"});
   const Reader::Entry& o =
       r.require(top, "opponent", "the opponent file", root, "the opponent's script");
-  const auto e =
-      r.mapping(o.value, "opponent",
-                {"radius_mm", "speed_mm_s", "start_s", "loop", "give_way_mm", "waypoints"}, &o.key);
+  const auto e = r.mapping(
+      o.value, "opponent",
+      {"radius_mm", "speed_mm_s", "accel_mm_s2", "start_s", "loop", "give_way_mm", "waypoints"},
+      &o.key);
   OpponentScript s;
   if (const YAML::Node* v = value(e, "radius_mm"))
     s.radius_mm = r.positive(*v, "opponent.radius_mm");
   if (const YAML::Node* v = value(e, "speed_mm_s"))
     s.speed_mm_s = r.non_negative(*v, "opponent.speed_mm_s");
+  if (const YAML::Node* v = value(e, "accel_mm_s2"))
+    s.accel_mm_s2 = r.non_negative(*v, "opponent.accel_mm_s2");
   if (const YAML::Node* v = value(e, "start_s")) s.start_s = r.non_negative(*v, "opponent.start_s");
   if (const YAML::Node* v = value(e, "loop")) s.loop = r.boolean(*v, "opponent.loop");
   if (const YAML::Node* v = value(e, "give_way_mm"))
@@ -232,27 +236,54 @@ OpponentScript load_opponent_file(const std::string& path) {
   return s;
 }
 
+namespace {
+// A leg of `length_mm` driven from a stop to a stop at up to `speed` with `accel` (a
+// trapezoidal or, when short, triangular speed profile): its duration, and how far along it
+// is after `t_s`.
+double leg_duration_s(double length_mm, double speed, double accel) {
+  if (accel <= 0.0) return length_mm / speed;
+  const double ramp_mm = speed * speed / accel;  // accelerating and braking together
+  return length_mm >= ramp_mm ? length_mm / speed + speed / accel
+                              : 2.0 * std::sqrt(length_mm / accel);
+}
+double leg_travel_mm(double length_mm, double speed, double accel, double t_s) {
+  if (accel <= 0.0) return std::min(length_mm, t_s * speed);
+  const double top = std::min(speed, std::sqrt(length_mm * accel));  // reached mid-leg
+  const double ramp_s = top / accel;
+  const double cruise_s = (length_mm - top * ramp_s) / top;
+  if (t_s <= ramp_s) return 0.5 * accel * t_s * t_s;
+  if (t_s <= ramp_s + cruise_s) return 0.5 * top * ramp_s + top * (t_s - ramp_s);
+  const double left_s = std::max(0.0, 2.0 * ramp_s + cruise_s - t_s);
+  return std::max(0.0, length_mm - 0.5 * accel * left_s * left_s);
+}
+}  // namespace
+
 geometry::Vec2 OpponentScript::position_at(double t_s) const {
   if (waypoints.size() == 1 || t_s <= start_s || speed_mm_s <= 0) return waypoints.front();
-  double travel = (t_s - start_s) * speed_mm_s;
-  // Total length of one pass (back to the start when looping).
-  double total = 0;
+  double t = t_s - start_s;
+  // Duration of one pass (back to the start when looping).
+  double total_s = 0;
   const std::size_t n = waypoints.size();
   const std::size_t segments = loop ? n : n - 1;
-  for (std::size_t i = 0; i < segments; ++i)
-    total += geometry::distance(waypoints[i], waypoints[(i + 1) % n]);
-  if (total <= 0) return waypoints.front();
+  for (std::size_t i = 0; i < segments; ++i) {
+    total_s += leg_duration_s(geometry::distance(waypoints[i], waypoints[(i + 1) % n]), speed_mm_s,
+                              accel_mm_s2);
+  }
+  if (total_s <= 0) return waypoints.front();
   if (loop) {
-    travel = std::fmod(travel, total);
-    if (travel < 0) travel += total;  // a script run backwards (an opponent turning back)
-  } else if (travel >= total) {
+    t = std::fmod(t, total_s);
+    if (t < 0) t += total_s;  // a script run backwards (an opponent turning back)
+  } else if (t >= total_s) {
     return waypoints.back();
   }
   for (std::size_t i = 0; i < segments; ++i) {
     const geometry::Vec2 a = waypoints[i], b = waypoints[(i + 1) % n];
     const double len = geometry::distance(a, b);
-    if (travel <= len) return len > 0 ? a + (b - a) * (travel / len) : a;
-    travel -= len;
+    const double leg_s = leg_duration_s(len, speed_mm_s, accel_mm_s2);
+    if (t <= leg_s) {
+      return len > 0 ? a + (b - a) * (leg_travel_mm(len, speed_mm_s, accel_mm_s2, t) / len) : a;
+    }
+    t -= leg_s;
   }
   return waypoints.back();
 }

@@ -32,10 +32,15 @@ Leg parse_goal_argument(const std::string& text, const map::Map& map);
 ///            ranking: dwa | gdwa-rhc}, ...]
 Mission load_mission_file(const std::string& path, const map::Map& map);
 
-/// An opponent driving through waypoints at constant speed (a disc).
+/// An opponent driving through waypoints (a disc): at constant speed, or, with accel_mm_s2,
+/// like a robot that starts, brakes to a stop at each waypoint and turns there.
 struct OpponentScript {
   std::vector<geometry::Vec2> waypoints;
   double speed_mm_s = 300.0;
+  /// > 0: it accelerates and brakes at this rate (mm/s²), stopping at every waypoint; 0: it
+  /// keeps speed_mm_s through the waypoints and turns round there at once (an unbounded
+  /// acceleration no robot has: the harshest case for a tracker).
+  double accel_mm_s2 = 0.0;
   double radius_mm = 150.0;
   double start_s = 0.0;  ///< it waits at the first waypoint until then
   bool loop = false;
@@ -66,8 +71,8 @@ class OpponentPlayer {
   double script_t_s_ = 0.0, last_t_s_ = 0.0, direction_ = 1.0, waiting_s_ = 0.0;
 };
 
-/// opponent: {radius_mm: R, speed_mm_s: V, start_s: T, loop: B, give_way_mm: D,
-///            waypoints: [[x, y], ...]}
+/// opponent: {radius_mm: R, speed_mm_s: V, accel_mm_s2: A, start_s: T, loop: B,
+///            give_way_mm: D, waypoints: [[x, y], ...]}
 OpponentScript load_opponent_file(const std::string& path);
 
 }  // namespace nav::run
