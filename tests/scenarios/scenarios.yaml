@@ -82,3 +82,12 @@ scenarios:
   - {name: harsh-dense-gdwa, map: tests/scenarios/maps/dense, arrive: [2750, 1000, 20], args: [--start, "300,1000,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/harsh.yaml]}
   - {name: harsh-never-yields-dwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, dwa, --params, tests/scenarios/params/harsh.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
   - {name: harsh-never-yields-gdwa, map: eurobot, arrive: [2600, 500, 20], args: [--start, "400,500,0", --goal, target, --ranking, gdwa-rhc, --params, tests/scenarios/params/harsh.yaml, --opponent, tests/scenarios/opponent-never-yields.yaml]}
+  # Docking (docs/docking.md): goals only the exact outline at the goal's heading fits, reached
+  # along a planned approach — into a pocket 20 mm wider than the robot, reversing up to a rack,
+  # facing the table's edge 15 mm from it; ideal (within 5 mm) and noisy (within 20 mm).
+  - {name: dock-pocket, map: tests/scenarios/maps/docking, arrive: [1500, 1550, 5], args: [--start, "500,1000,0", --goal, pocket]}
+  - {name: dock-rack-reversing, map: tests/scenarios/maps/docking, arrive: [2590, 500, 5], args: [--start, "500,1000,0", --goal, rack]}
+  - {name: dock-wall, map: tests/scenarios/maps/docking, arrive: [600, 155, 5], args: [--start, "500,1000,0", --goal, wall]}
+  - {name: dock-pocket-noisy, map: tests/scenarios/maps/docking, noisy: true, arrive: [1500, 1550, 20], args: [--start, "500,1000,0", --goal, pocket, --ranking, gdwa-rhc]}
+  - {name: dock-rack-reversing-noisy, map: tests/scenarios/maps/docking, noisy: true, arrive: [2590, 500, 20], args: [--start, "500,1000,0", --goal, rack, --ranking, gdwa-rhc]}
+  - {name: dock-wall-noisy, map: tests/scenarios/maps/docking, noisy: true, arrive: [600, 155, 20], args: [--start, "500,1000,0", --goal, wall]}

@@ -8,10 +8,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <new>
 #include <numbers>
+#include <random>
 #include <thread>
 
 #include "nav/collision/world.hpp"
@@ -21,6 +23,7 @@
 #include "nav/map/load.hpp"
 #include "nav/planning/artefacts.hpp"
 #include "nav/run/clearance.hpp"
+#include "nav/run/docking.hpp"
 #include "nav/run/latency.hpp"
 #include "nav/run/leg_follower.hpp"
 #include "nav/run/opponents.hpp"
@@ -304,10 +307,18 @@ TEST(LegFollower, ReportsNoPathAtOnceAndTimeOutAtTheLimit) {
   run::RunParams params;
   params.time_limit_s = 1.0;
   run::Mission m;
-  run::Leg inside;  // the centre of the totem: no path leads there for the default shape
+  run::Leg inside;  // the centre of the totem: refused at set-up, naming it
   inside.goal = {1500, 900, 0};
   m.legs = {inside};
   const Pose start{400, 300, 0};
+  try {
+    run::MissionGeometry refused(b, m, start, params);
+    ADD_FAILURE() << "a goal inside the totem was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("overlaps 'totem'"), std::string::npos) << e.what();
+  }
+  // Without a heading to dock at, the planner reports it: no path leads there.
+  m.legs[0].final_heading = false;
   run::MissionGeometry g(b, m, start, params);
   dwa::Controller controller(g.shape("default").world, limits_of(b.map.robot), params.controller);
   {
@@ -377,7 +388,7 @@ struct LegRig {
 // touch. (Backing straight away along the opponent's way, as the stop points alone chose, it
 // was caught against the table's edge.)
 TEST(LegFollower, StandingRobotGetsOutOfTheWayOfAnOpponentThatNeverGivesWay) {
-  LegRig rig({900, 500, 0}, {2000, 600, 0});
+  LegRig rig({900, 500, 0}, {2000, 450, 0});
   const double robot_r = rig.robot_radius_mm();
   const Vec2 opponent_start{2100, 500}, opponent_v{-350, 0};
   constexpr double kOpponentR_mm = 150.0;
@@ -545,3 +556,134 @@ TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
 }
 
 }  // namespace
+
+// Docking (docs/docking.md) on the Eurobot bundle: goals only the exact outline at their heading
+// fits. The plan's approach is checked against a dense reference: the outline grown by the
+// docking margin at every millimetre of it, and at every half degree of a turn at the pre-dock
+// pose.
+namespace docking {
+struct Worlds {
+  collision::CollisionWorld controller, dock;
+};
+const Worlds& worlds() {
+  static const Worlds w{
+      collision::make_collision_world(eurobot(), "default", run::RunParams{}.safety_margin_mm),
+      collision::make_collision_world(eurobot(), "default", run::RunParams{}.dock_margin_mm)};
+  return w;
+}
+std::vector<std::string> names() {
+  std::vector<std::string> n;
+  for (const map::ObstacleGeometry& o : eurobot().obstacles) n.push_back(o.name);
+  return n;
+}
+// The reference: every pose of the approach, every heading at the pre-dock pose.
+void expect_approach_free(const run::DockPlan& plan, const Pose& goal) {
+  const collision::CollisionWorld& w = worlds().dock;
+  for (double s = 0.0; s <= plan.approach_mm; s += 1.0) {
+    const Pose p = run::approach_pose(plan, goal, s);
+    ASSERT_FALSE(collision::footprint_touches(w, p)) << "approach touches " << s << " mm out";
+  }
+  const Pose pre = plan.predock;
+  EXPECT_NEAR(geometry::distance(run::approach_pose(plan, goal, plan.approach_mm).position(),
+                                 pre.position()),
+              0.0, 1e-6);
+  for (int k = 0; k < 720; ++k) {
+    ASSERT_FALSE(collision::footprint_touches(w, {pre.x_mm, pre.y_mm, k * std::numbers::pi / 360}))
+        << "pre-dock turn touches at " << k * 0.5 << " deg";
+  }
+}
+}  // namespace docking
+
+TEST(Docking, PlansAStraightOrCurvedApproachWhereTurningOnTheSpotIsBlocked) {
+  const auto& w = docking::worlds();
+  const std::vector<std::string> names = docking::names();
+  const double deg = std::numbers::pi / 180.0;
+  // In front of the totem, 35 mm from it: straight in from the north.
+  const Pose totem{1500, 1200, -90 * deg};
+  const run::DockPlan a = run::plan_dock(w.controller, w.dock, totem, {300, 1000}, true, names);
+  ASSERT_TRUE(a.needed()) << a.reason;
+  EXPECT_FALSE(run::turns_freely(w.controller, totem.position()));
+  docking::expect_approach_free(a, totem);
+  // Along the bottom edge between a depot and the border: no straight line, an arc.
+  const Pose edge{2563, 172, 1 * deg};
+  const run::DockPlan b = run::plan_dock(w.controller, w.dock, edge, {300, 1000}, true, names);
+  ASSERT_TRUE(b.needed()) << b.reason;
+  EXPECT_NE(b.curvature_per_mm, 0.0);
+  docking::expect_approach_free(b, edge);
+  // In the open: none needed.
+  EXPECT_EQ(run::plan_dock(w.controller, w.dock, {700, 1250, 0}, {300, 1000}, true, names).kind,
+            run::DockPlan::Kind::none);
+  // Inside the totem: impossible, naming it.
+  const run::DockPlan c = run::plan_dock(w.controller, w.dock, {1500, 900, 0}, {0, 0}, true, names);
+  EXPECT_EQ(c.kind, run::DockPlan::Kind::impossible);
+  EXPECT_NE(c.reason.find("'totem'"), std::string::npos) << c.reason;
+}
+
+// Seeded random goal poses the outline fits at (grown by the docking margin) but cannot turn at:
+// every plan found passes the dense reference; the share found is reported.
+TEST(Docking, RandomPlansPassTheDenseReference) {
+  const auto& w = docking::worlds();
+  const std::vector<std::string> names = docking::names();
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> x(0, 3000), y(0, 2000),
+      th(-std::numbers::pi, std::numbers::pi);
+  int tried = 0, planned = 0;
+  while (tried < 150) {
+    const Pose g{x(rng), y(rng), th(rng)};
+    if (collision::footprint_touches(w.dock, g) || run::turns_freely(w.controller, g.position())) {
+      continue;
+    }
+    ++tried;
+    const run::DockPlan p = run::plan_dock(w.controller, w.dock, g, {1500, 1000}, true, names);
+    if (p.kind == run::DockPlan::Kind::impossible) {
+      EXPECT_FALSE(p.reason.empty());
+      continue;
+    }
+    ASSERT_TRUE(p.needed());
+    ++planned;
+    docking::expect_approach_free(p, g);
+  }
+  std::printf("docking plans: %d of %d random poses that need one\n", planned, tried);
+  EXPECT_GT(planned, tried / 2);
+}
+
+// The approach controller on the ideal kinematics, from the pre-dock pose (and 8 mm, 2° off it
+// where the approach is 100 mm or longer): it stops on the goal within 2.5 mm and 1°, forward
+// and in reverse, without touching.
+TEST(Docking, TheApproachEndsOnTheGoal) {
+  const auto& w = docking::worlds();
+  const std::vector<std::string> names = docking::names();
+  const double deg = std::numbers::pi / 180.0;
+  const dwa::RobotLimits limits = limits_of(eurobot().map.robot);
+  run::DockLimits dl;
+  dl.wheel_base_mm = limits.wheel_base_mm;
+  dl.max_wheel_accel_mm_s2 = limits.wheels.max_accel_mm_s2;
+  dl.cycle_s = limits.cycle_s;
+  dl.accel_mm_s2 = 0.5 * dl.max_wheel_accel_mm_s2;
+  for (const Pose goal :
+       {Pose{1500, 1200, -90 * deg}, Pose{2563, 172, 1 * deg}, Pose{930, 445, 109 * deg}}) {
+    for (const bool allow_reverse : {true, false}) {
+      const run::DockPlan plan =
+          run::plan_dock(w.controller, w.dock, goal, {300, 1000}, allow_reverse, names);
+      if (!plan.needed()) continue;
+      for (const Pose off : {Pose{0, 0, 0}, Pose{8, -8, 2 * deg}}) {
+        // An offset is corrected on the way in: only an approach of some length can.
+        if (off.x_mm != 0.0 && plan.approach_mm < 100.0) continue;
+        Pose p{plan.predock.x_mm + off.x_mm, plan.predock.y_mm + off.y_mm,
+               plan.predock.theta_rad + off.theta_rad};
+        dwa::WheelSpeeds v{0, 0};
+        for (int i = 0; i < 1500; ++i) {
+          const run::DockStep s = run::dock_command(w.dock, plan, goal, p, v, dl);
+          p = geometry::advance_wheels(p, 0.5 * (v.left_mm_s + s.command.left_mm_s) * dl.cycle_s,
+                                       0.5 * (v.right_mm_s + s.command.right_mm_s) * dl.cycle_s,
+                                       dl.wheel_base_mm);
+          v = s.command;
+          ASSERT_FALSE(collision::footprint_touches(w.dock, p)) << i;
+        }
+        EXPECT_LT(geometry::distance(p.position(), goal.position()), 2.5)
+            << goal.x_mm << "," << goal.y_mm << (plan.reverse() ? " reverse" : " forward");
+        EXPECT_LT(std::abs(geometry::wrap_angle(p.theta_rad - goal.theta_rad)), 1.0 * deg);
+      }
+    }
+  }
+}

@@ -83,7 +83,9 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
       cp.no_reverse = r.boolean(*v, "controller.no_reverse");
   }
   if (const YAML::Node* g = value(top, "goal")) {
-    const auto e = r.mapping(*g, "goal", {"tolerance_mm", "heading_tolerance_deg", "time_limit_s"});
+    const auto e = r.mapping(*g, "goal",
+                             {"tolerance_mm", "heading_tolerance_deg", "time_limit_s",
+                              "dock_margin_mm", "dock_speed_mm_s"});
     if (const YAML::Node* v = value(e, "tolerance_mm"))
       p.goal_tolerance_mm = r.positive(*v, "goal.tolerance_mm");
     if (const YAML::Node* v = value(e, "heading_tolerance_deg")) {
@@ -91,6 +93,10 @@ RunParams load_params_file(const std::string& path, const RunParams& defaults) {
     }
     if (const YAML::Node* v = value(e, "time_limit_s"))
       p.time_limit_s = r.positive(*v, "goal.time_limit_s");
+    if (const YAML::Node* v = value(e, "dock_margin_mm"))
+      p.dock_margin_mm = r.non_negative(*v, "goal.dock_margin_mm");
+    if (const YAML::Node* v = value(e, "dock_speed_mm_s"))
+      p.dock_speed_mm_s = r.positive(*v, "goal.dock_speed_mm_s");
   }
   if (const YAML::Node* g = value(top, "path")) {
     const auto e =

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <optional>
 
 #include "nav/geometry/kinematics.hpp"
@@ -53,6 +54,15 @@ constexpr double kArriveSigmas = 3.0;
 // test): the circle test refuses every motion then, even moving away, and the robot stood
 // for good beside an opponent that waited for it to leave (found by the soak).
 constexpr double kDiscAsPolygonSlack_mm = 20.0;
+// Docking: the pre-dock pose is reached within this (mm) and turned to within this (rad): the
+// approach starts on its line, and a pocket leaves a few mm each side.
+constexpr double kPredockTolerance_mm = 10.0;
+constexpr double kPredockHeading_rad = 0.5 * std::numbers::pi / 180.0;
+// The approach ends this close along its line (mm), standing; or within kDockSettled_mm when
+// it has (nearly) stopped (the estimate's noise would keep it correcting otherwise).
+constexpr double kDockDone_mm = 2.0, kDockSettled_mm = 5.0, kDockSettledSpeed_mm_s = 3.0;
+// A tracked robot this close (mm, edge to circumcircle) holds the approach.
+constexpr double kDockDiscGap_mm = 100.0;
 
 // How close the moving tracked robots' predicted ways come to a point over the threat horizon:
 // the least distance between it and a disc's edge.
@@ -127,10 +137,14 @@ LegFollower::LegFollower(dwa::Controller& controller, const RunParams& params, g
   waypoints_.reserve(4096);
 }
 
-void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s) {
+void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s,
+                        const DockPlan* dock) {
   leg_ = &leg;
   shape_ = &shape;
   grid_ = grid;
+  dock_ = dock != nullptr && dock->needed() ? dock : nullptr;
+  docked_ = false;
+  drive_goal_ = dock_ != nullptr ? dock_->predock : leg.goal;
   phase_ = Phase::drive;
   need_plan_ = true;
   first_path_recorded_ = false;
@@ -173,37 +187,48 @@ LegStep LegFollower::step(const LegInput& in_all) {
   const LegInput in = split_discs(in_all);
   LegStep out;
   const dwa::RobotLimits& limits = controller_.limits();
-  controller_.set_world(shape_->world_at(in.pose, in.t_s < stall_until_s_, in.margin_mm));
+  // Turning at the pre-dock pose, docking and turning at a docked goal: the docking margin (the
+  // plan found those turns free with it, not necessarily with the safety margin).
+  const bool docking_world = dock_ != nullptr && phase_ != Phase::drive;
+  controller_.set_world(docking_world
+                            ? shape_->dock
+                            : shape_->world_at(in.pose, in.t_s < stall_until_s_, in.margin_mm));
   leg_params();
-  const double to_goal = geometry::distance(in.pose.position(), leg_->goal.position());
+  const double to_goal = geometry::distance(in.pose.position(), drive_goal_.position());
+  const double tolerance_mm = before_dock()
+                                  ? std::min(kPredockTolerance_mm, params_.goal_tolerance_mm)
+                                  : params_.goal_tolerance_mm;
+  const double heading_tolerance_rad =
+      before_dock() ? std::min(kPredockHeading_rad, params_.heading_tolerance_rad)
+                    : params_.heading_tolerance_rad;
 
   // At the goal only when also slow enough to stop within the tolerance (latency or a fast
   // approach would carry the robot past it); a turn that drifted off goes back to driving.
   const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
   const bool can_stop_here =
-      speed_mm_s * speed_mm_s <= limits.wheels.max_accel_mm_s2 * params_.goal_tolerance_mm;
+      speed_mm_s * speed_mm_s <= limits.wheels.max_accel_mm_s2 * tolerance_mm;
   // Where it will stop (a robot still moving brakes a little farther) inside half the
   // tolerance, or inside it and (nearly) standing: stopping as soon as the tolerance was entered
   // left true positions up to 31 mm off in the soak. The estimate's own error counts too: 3 σ
   // of it inside the tolerance (at least half of it), else the true final error reached 22 mm
   // with a 20 mm tolerance.
   const double sigma_mm = std::isfinite(in.sigma_mm) ? in.sigma_mm : 0.0;
-  const double settled_within_mm = std::max(0.5 * params_.goal_tolerance_mm,
-                                            params_.goal_tolerance_mm - kArriveSigmas * sigma_mm);
+  const double settled_within_mm =
+      std::max(0.5 * tolerance_mm, tolerance_mm - kArriveSigmas * sigma_mm);
   const double stops_at_mm =
       to_goal + speed_mm_s * speed_mm_s / (2.0 * limits.wheels.max_accel_mm_s2);
-  const bool arrived = stops_at_mm <= 0.5 * params_.goal_tolerance_mm ||
+  const bool arrived = stops_at_mm <= 0.5 * tolerance_mm ||
                        (stops_at_mm <= settled_within_mm && speed_mm_s <= kSettledSpeed_mm_s);
   if (phase_ == Phase::drive && arrived && can_stop_here) {
-    phase_ = leg_->final_heading ? Phase::final_turn : Phase::done;
-  } else if (phase_ == Phase::final_turn && to_goal > 2.0 * params_.goal_tolerance_mm) {
+    phase_ = leg_->final_heading || before_dock() ? Phase::final_turn : Phase::done;
+  } else if (phase_ == Phase::final_turn && to_goal > 2.0 * tolerance_mm) {
     phase_ = Phase::drive;
     need_plan_ = true;
   }
   if (phase_ == Phase::final_turn &&
-      std::abs(geometry::wrap_angle(leg_->goal.theta_rad - in.pose.theta_rad)) <=
-          params_.heading_tolerance_rad) {
-    phase_ = Phase::done;
+      std::abs(geometry::wrap_angle(drive_goal_.theta_rad - in.pose.theta_rad)) <=
+          heading_tolerance_rad) {
+    phase_ = before_dock() ? Phase::dock : Phase::done;
   }
   if (phase_ == Phase::done) {
     out.event = LegEvent::reached;
@@ -213,14 +238,64 @@ LegStep LegFollower::step(const LegInput& in_all) {
   }
   if (in.t_s - leg_start_s_ > params_.time_limit_s) {
     out.event = LegEvent::timed_out;
-    std::snprintf(out.message, sizeof out.message, "%sgoal not reached within %d s",
-                  phase_ == Phase::final_turn
-                      ? "goal position reached but the turn to its heading is blocked; "
-                      : "",
+    const char* why = "";
+    if (phase_ == Phase::dock) {
+      why = "the docking approach was blocked; ";
+    } else if (phase_ == Phase::final_turn) {
+      why = before_dock() ? "the turn at the pre-dock pose is blocked; "
+                          : "goal position reached but the turn to its heading is blocked; ";
+    }
+    std::snprintf(out.message, sizeof out.message, "%sgoal not reached within %d s", why,
                   static_cast<int>(params_.time_limit_s));
     return out;  // zero, status from the supervisor
   }
+  if (phase_ == Phase::dock) return dock(in, out);
   return phase_ == Phase::final_turn ? final_turn(in, out) : drive(in, to_goal, out);
+}
+
+LegStep LegFollower::dock(const LegInput& in, LegStep out) {
+  const dwa::RobotLimits& limits = controller_.limits();
+  DockLimits dl;
+  dl.speed_mm_s = params_.dock_speed_mm_s;
+  dl.accel_mm_s2 = 0.5 * limits.wheels.max_accel_mm_s2;
+  dl.wheel_base_mm = limits.wheel_base_mm;
+  dl.max_wheel_accel_mm_s2 = limits.wheels.max_accel_mm_s2;
+  dl.cycle_s = limits.cycle_s;
+  const DockStep s =
+      dock_command(shape_->dock, *dock_, leg_->goal, in.pose, in.measured, dl, in.moving);
+  const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
+  const double left_mm = std::abs(s.remaining_mm);
+  if ((left_mm <= kDockDone_mm && speed_mm_s <= kSettledSpeed_mm_s) ||
+      (left_mm <= kDockSettled_mm && speed_mm_s <= kDockSettledSpeed_mm_s)) {
+    docked_ = true;
+    drive_goal_ = leg_->goal;
+    const bool facing = std::abs(geometry::wrap_angle(leg_->goal.theta_rad - in.pose.theta_rad)) <=
+                        params_.heading_tolerance_rad;
+    if (facing) {
+      phase_ = Phase::done;
+      out.event = LegEvent::reached;
+      out.command =
+          dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+      out.status = "leg-done";
+      return out;
+    }
+    phase_ = Phase::final_turn;
+    return final_turn(in, out);
+  }
+  // A tracked robot close by: wait for it (the approach is checked against the walls only).
+  const double robot_r = shape_->exact.robot_radius_mm;
+  for (const collision::MovingDisc& d : in.discs) {
+    if (geometry::distance(d.center_mm, in.pose.position()) - d.radius_mm - robot_r <
+        kDockDiscGap_mm) {
+      out.command =
+          dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+      out.status = "dock-waiting";
+      return out;
+    }
+  }
+  out.command = s.command;
+  out.status = s.blocked ? "dock-blocked" : "docking";
+  return out;
 }
 
 LegStep LegFollower::final_turn(const LegInput& in, LegStep out) {
@@ -232,10 +307,12 @@ LegStep LegFollower::final_turn(const LegInput& in, LegStep out) {
   c.moving = in.moving;
   c.discs = in.discs;
   c.disc_check = in.discs.empty() ? nullptr : shape_->disc_check.get();
-  c.target = in.pose.position() + geometry::Vec2{1000.0 * std::cos(leg_->goal.theta_rad),
-                                                 1000.0 * std::sin(leg_->goal.theta_rad)};
+  c.target = in.pose.position() + geometry::Vec2{1000.0 * std::cos(drive_goal_.theta_rad),
+                                                 1000.0 * std::sin(drive_goal_.theta_rad)};
   cp.ranking = dwa::Ranking::dwa;
-  cp.turn_first_threshold_rad = params_.heading_tolerance_rad;
+  cp.turn_first_threshold_rad = before_dock()
+                                    ? std::min(kPredockHeading_rad, params_.heading_tolerance_rad)
+                                    : params_.heading_tolerance_rad;
   const dwa::CycleResult r = controller_.cycle(c);
   out.command =
       r.status == dwa::CycleStatus::turning_in_place
@@ -247,7 +324,7 @@ LegStep LegFollower::final_turn(const LegInput& in, LegStep out) {
 
 void LegFollower::plan(const LegInput& in, LegStep& out) {
   planning::PathPlanner& planner = *shape_->planner;
-  const geometry::Vec2 goal = leg_->goal.position();
+  const geometry::Vec2 goal = drive_goal_.position();
   const bool has_opponents = !in.planner_obstacles.empty();
   if (has_opponents) planner.set_moving_obstacles(in.planner_obstacles);
   const planning::PathResult path = planner.plan(in.pose.position(), goal);
@@ -296,7 +373,7 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   if (params_.global_planning || cp.ranking == dwa::Ranking::gdwa_rhc) {
     if (need_plan_ || t - last_plan_s_ >= params_.replan_period_s) plan(in, out);
   } else {
-    waypoints_.assign({in.pose.position(), leg_->goal.position()});
+    waypoints_.assign({in.pose.position(), drive_goal_.position()});
     recovering_ = false;
   }
   if (t - stall_check_s_ >= kStallPeriod_s) {

@@ -81,7 +81,8 @@ class MissionLoop {
     }
     tracking_ = setup.sensors != nullptr && setup.opponents_from_sensors;
     if (setup.log != nullptr) log_.emplace(*setup.log);
-    follower_.start(legs_.front(), geometry_.leg_shape(0), geometry_.leg_grid(0), 0.0);
+    follower_.start(legs_.front(), geometry_.leg_shape(0), geometry_.leg_grid(0), 0.0,
+                    &geometry_.leg_dock(0));
     last_position_ =
         setup.truth != nullptr ? setup.truth->true_pose().position() : setup.start.position();
   }
@@ -295,7 +296,7 @@ dwa::WheelSpeeds MissionLoop::follow(double t, const Pose& est, dwa::WheelSpeeds
         finish(RunOutcome::reached, "reached");
       } else {
         follower_.start(legs_[leg_index_], geometry_.leg_shape(leg_index_),
-                        geometry_.leg_grid(leg_index_), t);
+                        geometry_.leg_grid(leg_index_), t, &geometry_.leg_dock(leg_index_));
       }
       break;
     case LegEvent::timed_out:

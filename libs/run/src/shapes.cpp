@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 
 #include "nav/collision/free_distance.hpp"
 #include "nav/core/error.hpp"
@@ -56,6 +58,7 @@ MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& missi
       s.wider.push_back(collision::make_collision_world(bundle, leg.shape, s.wider_mm.back()));
     }
     s.exact = collision::make_collision_world(bundle, leg.shape);
+    s.dock = collision::make_collision_world(bundle, leg.shape, params.dock_margin_mm);
     s.disc_check = std::make_unique<collision::MovingDiscCheck>(s.exact);
     s.graph = planning::load_tangent_graph(bundle, leg.shape);
     s.radius_mm = geometry->radius_mm;
@@ -65,8 +68,23 @@ MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& missi
   computed_.reserve(mission.legs.size());  // leg_grid_ points into it
   leg_grid_.assign(mission.legs.size(), nullptr);
   geometry::Vec2 from = start.position();
+  std::vector<std::string> names;
+  for (const map::ObstacleGeometry& o : bundle.obstacles) names.push_back(o.name);
+  leg_dock_.resize(mission.legs.size());
   for (std::size_t i = 0; i < mission.legs.size(); ++i) {
     const Leg& leg = mission.legs[i];
+    if (leg.final_heading) {
+      const bool allow_reverse = !(leg.no_reverse || params.controller.no_reverse);
+      const ShapeRuntime& shape = shapes_.at(leg.shape);
+      leg_dock_[i] = plan_dock(shape.world, shape.dock, leg.goal, from, allow_reverse, names);
+      if (leg_dock_[i].kind == DockPlan::Kind::impossible) {
+        char at[96];
+        std::snprintf(at, sizeof at, "goal %zu (%.0f, %.0f, %.0f deg)", i + 1, leg.goal.x_mm,
+                      leg.goal.y_mm, leg.goal.theta_rad * 180.0 / std::numbers::pi);
+        throw Error(std::string(at) + " cannot be docked for shape '" + leg.shape +
+                    "': " + leg_dock_[i].reason);
+      }
+    }
     if (leg.ranking.value_or(params.controller.ranking) == dwa::Ranking::gdwa_rhc) {
       leg_grid_[i] =
           leg.goal_name.empty() ? nullptr : bundle.find_nav_grid(leg.goal_name, leg.shape);

@@ -19,6 +19,7 @@
 #include "nav/dwa/grid_field.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/planning/path_planner.hpp"
+#include "nav/run/docking.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
 #include "nav/run/shapes.hpp"
@@ -63,8 +64,10 @@ class LegFollower {
   /// (the stall watch's first anchor).
   LegFollower(dwa::Controller& controller, const RunParams& params, geometry::Vec2 start);
 
-  /// Starts following `leg` at t_s, with its shape's runtime and its NF (null: none).
-  void start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s);
+  /// Starts following `leg` at t_s, with its shape's runtime, its NF (null: none) and its
+  /// docking plan (null or Kind::none: none; it must outlive the leg).
+  void start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s,
+             const DockPlan* dock = nullptr);
 
   /// One cycle. Never throws, never allocates.
   LegStep step(const LegInput& in);
@@ -73,8 +76,13 @@ class LegFollower {
   std::span<const geometry::Vec2> waypoints() const { return waypoints_; }
 
  private:
-  enum class Phase { drive, final_turn, done };
+  // A docking leg: drive to the pre-dock pose, turn to the goal's heading there, dock along
+  // the approach line, and turn the rest of the way at the goal when the heading is still off.
+  enum class Phase { drive, final_turn, dock, done };
   LegStep final_turn(const LegInput& in, LegStep out);
+  LegStep dock(const LegInput& in, LegStep out);
+  /// Docking, and not yet along the approach (driving to, or turning at, the pre-dock pose).
+  bool before_dock() const { return dock_ != nullptr && !docked_; }
   LegStep drive(const LegInput& in, double to_goal_mm, LegStep out);
   void plan(const LegInput& in, LegStep& out);
   /// Out of the way of a tracked robot about to run into the robot (one that does not give
@@ -96,6 +104,11 @@ class LegFollower {
   const RunParams& params_;
   const Leg* leg_ = nullptr;
   ShapeRuntime* shape_ = nullptr;
+  const DockPlan* dock_ = nullptr;  ///< null: the leg needs no docking
+  bool docked_ = false;             ///< the approach is done (or under way: see Phase::dock)
+  /// Where the drive phase leads and the final turn turns to: the pre-dock pose before docking,
+  /// else the goal.
+  geometry::Pose drive_goal_;
   const map::NavGrid* grid_ = nullptr;
   dwa::GridField field_;
   std::vector<geometry::Vec2> waypoints_;

@@ -18,6 +18,11 @@ struct RunParams {
   dwa::ControllerParams controller;
   double goal_tolerance_mm = 20.0;
   double heading_tolerance_rad = 3.0 * 3.14159265358979323846 / 180.0;
+  /// Docking (docs/docking.md): a goal where the robot cannot turn on the spot is reached along a
+  /// straight approach, slowly, with the outline grown by this margin instead of the safety
+  /// margin (the approach is slow and straight: what the safety margin covers hardly arises).
+  double dock_margin_mm = 2.0;
+  double dock_speed_mm_s = 150.0;
   /// The controller checks motions with the robot outline grown by this much (mm): the margin
   /// for what the arc model leaves out (acceleration within a cycle, latency, slip).
   double safety_margin_mm = collision::kDefaultSafetyMargin_mm;

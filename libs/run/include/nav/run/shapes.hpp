@@ -16,6 +16,7 @@
 #include "nav/map/bundle.hpp"
 #include "nav/planning/path_planner.hpp"
 #include "nav/planning/tangent_graph.hpp"
+#include "nav/run/docking.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
 
@@ -42,6 +43,7 @@ struct ShapeRuntime {
   /// Outline grown by kStalledMarginShare of the margin (when the margin is > 0).
   std::optional<collision::CollisionWorld> stalled;
   collision::CollisionWorld exact;  ///< the real outline (true-pose clearance in simulation)
+  collision::CollisionWorld dock;   ///< outline grown by RunParams::dock_margin_mm (docking)
   planning::TangentGraph graph;
   std::unique_ptr<planning::PathPlanner> planner;
   double radius_mm = 0.0;  ///< circumcircle radius: the planner's clearance
@@ -58,10 +60,12 @@ struct ShapeRuntime {
   double margin_at(double margin_mm) const;
 };
 
-/// Every shape a mission uses, and each leg's NF (null where the leg's ranking needs none).
+/// Every shape a mission uses, each leg's NF (null where the leg's ranking needs none) and
+/// docking plan. Throws nav::Error for a leg that needs docking and has no approach.
 class MissionGeometry {
  public:
-  /// Throws nav::Error for a shape the bundle lacks.
+  /// Throws nav::Error for a shape the bundle lacks, or a goal that needs docking and has no
+  /// approach (the reason).
   MissionGeometry(const map::Bundle& bundle, const Mission& mission, const geometry::Pose& start,
                   const RunParams& params);
 
@@ -70,12 +74,16 @@ class MissionGeometry {
   /// The runtime of leg i's shape, looked up once at set-up (no string look-up per cycle).
   ShapeRuntime& leg_shape(std::size_t leg) const { return *leg_shape_[leg]; }
   const map::NavGrid* leg_grid(std::size_t leg) const { return leg_grid_[leg]; }
+  /// Leg i's docking plan (Kind::none when it needs none; never impossible: the constructor
+  /// throws nav::Error with the reason then).
+  const DockPlan& leg_dock(std::size_t leg) const { return leg_dock_[leg]; }
 
  private:
   std::map<std::string, ShapeRuntime> shapes_;
   std::vector<map::NavGrid> computed_;
   std::vector<ShapeRuntime*> leg_shape_;
   std::vector<const map::NavGrid*> leg_grid_;
+  std::vector<DockPlan> leg_dock_;
 };
 
 }  // namespace nav::run

@@ -1,0 +1,93 @@
+#pragma once
+// Docking: reaching a goal pose inside the circumcircle clearance, where the tangent graph (which
+// plans for the circumcircle) cannot lead and turning on the spot would sweep the outline into an
+// obstacle. See docs/docking.md.
+//
+// - plan_dock (set-up, no allocation but the reason's text): whether the goal needs docking (a
+//   full turn on the spot there with the controller's outline, grown by the safety margin, is
+//   not free), and if so the approach: a straight line or a gentle arc (radius >= 400 mm) that
+//   leads into the goal at its heading, forward or in reverse, searched out of the goal with the
+//   exact three-step check on the outline grown by the docking margin; the pre-dock pose is the
+//   nearest point on it where the robot can turn freely, plus a slack. No approach: the reason,
+//   naming what blocks it.
+// - dock_command (every cycle of the approach, no allocation): the wheel speeds that follow the
+//   approach into the goal, slowly, braking to stop at it; checked against the walls by the same
+//   exact check.
+
+#include <span>
+#include <string>
+
+#include "nav/collision/free_distance.hpp"
+#include "nav/collision/world.hpp"
+#include "nav/dwa/window.hpp"
+#include "nav/geometry/vec2.hpp"
+
+namespace nav::run {
+
+/// The approach's pre-dock pose lies up to this much beyond the first point where the robot can
+/// turn freely (mm): the approach corrects the pre-dock pose's error on the way in (a lateral
+/// error of 8 mm takes about 100 mm), and the tangent graph and the controller's margin need some
+/// room there.
+inline constexpr double kPredockSlack_mm = 150.0;
+/// Approaches longer than this are not searched (mm): a goal that deep in a pocket is refused.
+inline constexpr double kMaxApproach_mm = 1500.0;
+inline constexpr double kApproachStep_mm = 5.0;
+/// The approaches searched: straight, then arcs of these curvatures (1/mm) either way.
+inline constexpr double kApproachCurvatures_per_mm[] = {0.0, 1.0 / 2000.0, 1.0 / 1000.0,
+                                                        1.0 / 600.0, 1.0 / 400.0};
+
+struct DockPlan {
+  enum class Kind { none, forward, reverse, impossible };
+  Kind kind = Kind::none;
+  geometry::Pose predock;    ///< forward / reverse: where the approach starts, and its heading
+  double approach_mm = 0.0;  ///< from the pre-dock pose to the goal, along the approach
+  /// The approach's curvature (1/mm; > 0: its centre on the robot's left; 0: straight).
+  double curvature_per_mm = 0.0;
+  /// impossible: why, naming what blocks each way. Empty otherwise.
+  std::string reason;
+  bool needed() const { return kind == Kind::forward || kind == Kind::reverse; }
+  bool reverse() const { return kind == Kind::reverse; }
+};
+
+/// The docking plan for `goal` (its heading): needed when the robot cannot turn a full turn
+/// there with `controller_world` (the outline grown by the safety margin); the approach searched
+/// with `dock_world` (grown by the docking margin). Of the approaches found, the shortest (the
+/// straight one, then the gentler arc, on a tie), with up to 50 mm added for a pre-dock pose far
+/// from `from` (where the robot comes from); allow_reverse false searches only forward.
+/// `obstacle_names` (Bundle::obstacles' names, by index; may be empty) name what blocks.
+DockPlan plan_dock(const collision::CollisionWorld& controller_world,
+                   const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
+                   geometry::Vec2 from, bool allow_reverse,
+                   std::span<const std::string> obstacle_names = {});
+
+/// Whether the robot can turn a whole revolution on the spot at `at` without touching.
+bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at);
+
+/// The pose `s_mm` before the goal along `plan`'s approach (where the robot is then).
+geometry::Pose approach_pose(const DockPlan& plan, const geometry::Pose& goal, double s_mm);
+
+struct DockLimits {
+  double speed_mm_s = 150.0;   ///< along the approach
+  double accel_mm_s2 = 500.0;  ///< the approach brakes at this (below the robot's limit)
+  double wheel_base_mm = 0.0;
+  double max_wheel_accel_mm_s2 = 0.0;  ///< the robot's: the command changes by at most this
+  double cycle_s = 0.02;
+};
+
+struct DockStep {
+  dwa::WheelSpeeds command{0.0, 0.0};
+  double remaining_mm = 0.0;  ///< along the approach to the goal (< 0: past it)
+  double lateral_mm = 0.0;    ///< off the approach (signed, > 0 left of the travel direction)
+  bool blocked = false;       ///< the walls leave less room than it needs to stop: braking
+};
+
+/// One cycle of `plan`'s approach into `goal` from `pose` at `measured` wheel speeds: a speed
+/// along the approach that brakes to stop at the goal (and backs up when past it), a heading
+/// that follows the approach and steers back onto it, both within the wheels' acceleration; the
+/// motion is checked for its stopping distance plus a cycle against `world` (and `moving`).
+DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
+                      const geometry::Pose& goal, const geometry::Pose& pose,
+                      dwa::WheelSpeeds measured, const DockLimits& limits,
+                      std::span<const collision::MovingObstacle> moving = {});
+
+}  // namespace nav::run

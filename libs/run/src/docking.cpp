@@ -1,0 +1,234 @@
+#include "nav/run/docking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "nav/collision/motion.hpp"
+#include "nav/geometry/kinematics.hpp"
+
+namespace nav::run {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// The line-following law: the speed along the line is at most kAlongGain_per_s × the distance
+// left (and what braking at DockLimits::accel_mm_s2 allows); the heading steers back onto the
+// line by atan(lateral / kLateralScale_mm), at most kMaxSteer_rad, turned at kHeadingGain_per_s.
+// An 8 mm offset is corrected within about 100 mm of the approach (tests/unit/test_run.cpp).
+constexpr double kAlongGain_per_s = 2.0;
+constexpr double kLateralScale_mm = 30.0;
+constexpr double kMaxSteer_rad = 0.25;
+constexpr double kSteerFade_mm = 40.0;
+constexpr double kHeadingGain_per_s = 3.0;
+constexpr double kMaxTurnWheel_mm_s = 80.0;  // the share of a wheel's speed that turns
+constexpr double kCheckSlack_mm = 2.0;
+
+std::string obstacle_name(const collision::CollisionResult& r, std::span<const std::string> names) {
+  const int i = r.contact.obstacle;
+  if (i >= 0 && static_cast<std::size_t>(i) < names.size()) return "'" + names[i] + "'";
+  return i >= 0 ? "#" + std::to_string(i) : "an obstacle";
+}
+
+// The approach of one direction and curvature: the free stretch of it out of the goal, then
+// the nearest pre-dock point on it where the robot turns freely.
+struct Approach {
+  bool found = false;
+  geometry::Pose predock;
+  double approach_mm = 0.0;
+  double curvature_per_mm = 0.0;
+  std::string why;  ///< when not found
+};
+
+// Travelling forward into the goal, the robot comes along the motion out of the goal backwards
+// (and forwards for a reverse approach): the same swept area either way.
+collision::Motion out_of_goal(const geometry::Pose& goal, bool reverse, double curvature) {
+  return collision::arc_motion(goal, curvature, /*backward=*/!reverse);
+}
+
+Approach search(const collision::CollisionWorld& world, const geometry::Pose& goal, bool reverse,
+                double curvature, std::span<const std::string> names) {
+  Approach a;
+  a.curvature_per_mm = curvature;
+  const char* way = reverse ? "in reverse" : "forward";
+  const collision::Motion out = out_of_goal(goal, reverse, curvature);
+  // A gentle arc is searched over a quarter turn at most (longer, it leaves the goal's side).
+  const double longest =
+      curvature == 0.0 ? kMaxApproach_mm
+                       : std::min(kMaxApproach_mm, 0.5 * std::numbers::pi / std::abs(curvature));
+  const collision::CollisionResult r = free_distance_along(world, out, longest);
+  if (r.status == collision::CollisionStatus::already_overlapping || r.start_overlap) {
+    a.why = std::string(way) + ": the outline at the goal overlaps " + obstacle_name(r, names);
+    return a;
+  }
+  const double free_mm = r.status == collision::CollisionStatus::free ? longest : r.progress;
+  for (double s = kApproachStep_mm; s <= free_mm; s += kApproachStep_mm) {
+    if (!turns_freely(world, collision::pose_after(out, s).position())) continue;
+    double chosen = s;  // some room beyond the first free point, where there is any
+    for (double more = kPredockSlack_mm; more > 0.0; more -= kApproachStep_mm) {
+      if (s + more <= free_mm &&
+          turns_freely(world, collision::pose_after(out, s + more).position())) {
+        chosen = s + more;
+        break;
+      }
+    }
+    a.found = true;
+    a.predock = collision::pose_after(out, chosen);
+    a.approach_mm = chosen;
+    return a;
+  }
+  char b[200];
+  if (r.status == collision::CollisionStatus::free) {
+    std::snprintf(b, sizeof b, "%s: no point within %.0f mm of the goal where it can turn", way,
+                  longest);
+  } else {
+    std::snprintf(b, sizeof b, "%s: free for only %.0f mm (then %s) and it cannot turn there", way,
+                  free_mm, obstacle_name(r, names).c_str());
+  }
+  a.why = b;
+  return a;
+}
+}  // namespace
+
+bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at) {
+  const collision::CollisionResult r =
+      free_distance_along(world, collision::turn_in_place_motion({at.x, at.y, 0.0}, true), kTwoPi);
+  return r.status == collision::CollisionStatus::free && !r.start_overlap;
+}
+
+DockPlan plan_dock(const collision::CollisionWorld& controller_world,
+                   const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
+                   geometry::Vec2 from, bool allow_reverse,
+                   std::span<const std::string> obstacle_names) {
+  constexpr double kAsLong_mm = 50.0;
+  DockPlan plan;
+  if (turns_freely(controller_world, goal.position())) return plan;  // none needed
+  if (collision::footprint_touches(dock_world, goal)) {
+    // Which obstacle: the straight motion out of the goal names what it starts in.
+    const collision::CollisionResult r =
+        free_distance_along(dock_world, out_of_goal(goal, false, 0.0), kApproachStep_mm);
+    plan.kind = DockPlan::Kind::impossible;
+    plan.reason = "the outline at the goal overlaps " + obstacle_name(r, obstacle_names);
+    return plan;
+  }
+  std::string why_forward, why_reverse;
+  bool found = false;
+  double best_cost = 0.0;
+  for (const bool reverse : {false, true}) {
+    if (reverse && !allow_reverse) break;
+    for (const double k : kApproachCurvatures_per_mm) {
+      for (const double curvature : {k, -k}) {
+        if (k == 0.0 && curvature < 0.0) continue;  // -0: the same line
+        const Approach a = search(dock_world, goal, reverse, curvature, obstacle_names);
+        if (!a.found) {
+          // The straight approach's reason is the telling one (arcs fail the same way or worse).
+          if (k == 0.0) (reverse ? why_reverse : why_forward) = a.why;
+          continue;
+        }
+        // Shorter first; between about as long, the pre-dock pose nearer to where it comes from.
+        const double cost =
+            a.approach_mm +
+            kAsLong_mm * std::min(1.0, geometry::distance(a.predock.position(), from) / 3000.0);
+        if (!found || cost < best_cost - 1e-9) {
+          found = true;
+          best_cost = cost;
+          plan.kind = reverse ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
+          plan.predock = a.predock;
+          plan.approach_mm = a.approach_mm;
+          plan.curvature_per_mm = a.curvature_per_mm;
+        }
+      }
+    }
+  }
+  if (!found) {
+    plan.kind = DockPlan::Kind::impossible;
+    plan.reason =
+        "no approach into the goal at its heading, straight or along an arc of radius "
+        ">= 400 mm (" +
+        why_forward +
+        (allow_reverse ? "; " + why_reverse : std::string("; reversing not allowed")) + ")";
+  }
+  return plan;
+}
+
+geometry::Pose approach_pose(const DockPlan& plan, const geometry::Pose& goal, double s_mm) {
+  return collision::pose_after(out_of_goal(goal, plan.reverse(), plan.curvature_per_mm), s_mm);
+}
+
+DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
+                      const geometry::Pose& goal, const geometry::Pose& pose,
+                      dwa::WheelSpeeds measured, const DockLimits& limits,
+                      std::span<const collision::MovingObstacle> moving) {
+  DockStep out;
+  const double travel_sign = plan.reverse() ? -1.0 : 1.0;  // the fulcrum's, into the goal
+  const double k = plan.curvature_per_mm;
+  // Where on the approach the robot is: the distance left to the goal, the offset (left of the
+  // travel direction > 0) and the approach's heading there.
+  double ref_heading = goal.theta_rad;
+  if (k == 0.0) {
+    const geometry::Vec2 d =
+        geometry::Vec2{std::cos(goal.theta_rad), std::sin(goal.theta_rad)} * travel_sign;
+    const geometry::Vec2 off = pose.position() - goal.position();
+    out.remaining_mm = -geometry::dot(off, d);
+    out.lateral_mm = geometry::cross(d, off);
+  } else {
+    // On a circle the heading is the radius' direction plus a quarter turn (towards the centre
+    // on the left for k > 0); along the approach it changes by -k * travel_sign per mm before
+    // the goal.
+    const geometry::Vec2 centre =
+        goal.position() + geometry::Vec2{-std::sin(goal.theta_rad), std::cos(goal.theta_rad)} / k;
+    const geometry::Vec2 v = pose.position() - centre;
+    const double quarter = std::copysign(0.5 * std::numbers::pi, k);
+    ref_heading = std::atan2(v.y, v.x) + quarter;
+    out.remaining_mm = geometry::wrap_angle(goal.theta_rad - ref_heading) / (k * travel_sign);
+    out.lateral_mm = travel_sign * std::copysign(1.0, k) * (1.0 / std::abs(k) - geometry::norm(v));
+  }
+  // Along the approach: towards the goal, braking to stop there (back when past it).
+  const double left = std::abs(out.remaining_mm);
+  const double along =
+      std::copysign(std::min({limits.speed_mm_s, std::sqrt(2.0 * limits.accel_mm_s2 * left),
+                              kAlongGain_per_s * left}),
+                    out.remaining_mm);
+  const double forward_mm_s = travel_sign * along;  // the fulcrum's speed, robot frame
+  // Heading: the approach's, tilted to steer back onto it in the direction it moves, plus the
+  // arc's own turn rate.
+  // Fading out over the last kSteerFade_mm: at the goal its heading counts, not the last mm of
+  // offset.
+  const double steer =
+      std::clamp(std::atan(out.lateral_mm / kLateralScale_mm), -kMaxSteer_rad, kMaxSteer_rad) *
+      std::min(1.0, std::abs(out.remaining_mm) / kSteerFade_mm);
+  const double moving_sign = along > 0.0 ? 1.0 : (along < 0.0 ? -1.0 : 0.0);
+  const double want = ref_heading - moving_sign * steer;
+  const double half_base = 0.5 * limits.wheel_base_mm;
+  const double turn_wheel =
+      std::clamp(kHeadingGain_per_s * geometry::wrap_angle(want - pose.theta_rad) * half_base,
+                 -kMaxTurnWheel_mm_s, kMaxTurnWheel_mm_s) +
+      k * forward_mm_s * half_base;
+  const dwa::WheelSpeeds want_speeds{forward_mm_s - turn_wheel, forward_mm_s + turn_wheel};
+  const double dv = limits.max_wheel_accel_mm_s2 * limits.cycle_s;
+  out.command = {
+      measured.left_mm_s + std::clamp(want_speeds.left_mm_s - measured.left_mm_s, -dv, dv),
+      measured.right_mm_s + std::clamp(want_speeds.right_mm_s - measured.right_mm_s, -dv, dv)};
+  // The motion it commands, for a cycle and its stopping distance: free of the walls?
+  const collision::Motion m = collision::motion_from_wheel_speeds(
+      pose, out.command.left_mm_s, out.command.right_mm_s, limits.wheel_base_mm);
+  if (m.kind == collision::Motion::Kind::stationary) return out;
+  const double speed = collision::progress_per_s(out.command.left_mm_s, out.command.right_mm_s,
+                                                 limits.wheel_base_mm);
+  double need = speed * limits.cycle_s;
+  if (m.kind == collision::Motion::Kind::turn_in_place) {
+    need += 0.01;  // rad
+  } else {
+    need += speed * speed / (2.0 * limits.max_wheel_accel_mm_s2) + kCheckSlack_mm;
+  }
+  collision::QueryOptions q;
+  q.moving = moving;
+  const collision::CollisionResult r = free_distance_along(world, m, need, q);
+  if (r.status != collision::CollisionStatus::free) {
+    out.blocked = true;
+    out.command = dwa::braking_command(measured, limits.max_wheel_accel_mm_s2, limits.cycle_s);
+  }
+  return out;
+}
+
+}  // namespace nav::run
