@@ -123,6 +123,28 @@ endif()
 add_test(NAME soak_short COMMAND nav-soak --runs ${NAV_SOAK_SHORT_RUNS} --seed 1 --tables 4
   --no-sensing --margin-mm 40 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(soak_short PROPERTIES TIMEOUT 300)
+# The docking soak (docs/docking.md, docs/testing.md): goal poses 5-80 mm from the nearest
+# obstacle, ideal and noisy robot; ctest runs a short version of each.
+add_executable(nav-dock-soak soak/nav_dock_soak.cpp)
+target_link_libraries(nav-dock-soak PRIVATE nav::run nav::map_offline nav::planning
+  nav::geometry_exact)
+target_include_directories(nav-dock-soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(nav-dock-soak PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(nav-dock-soak PRIVATE ${NAV_WARNINGS})
+if(NAV_SANITIZED_BUILD)
+  set(NAV_DOCK_SOAK_SHORT_RUNS 6)
+else()
+  set(NAV_DOCK_SOAK_SHORT_RUNS 30)
+endif()
+# A refused goal (no approach) is an explained miss; in 30 runs one is 3 %, so the short
+# versions hold to 90 % and to no contact and nothing unexplained; the full runs (400 each,
+# scripts/dock-soak.sh) to 98 % ideal and 95 % noisy. The noisy one with localisation: dead
+# reckoning alone drifts up to 27 mm over the soak's paths, more than the margin (docs/docking.md).
+add_test(NAME dock_soak_short COMMAND nav-dock-soak --runs ${NAV_DOCK_SOAK_SHORT_RUNS} --seed 1
+  --tables 2 --min-reached-pct 90 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME dock_soak_short_sensing COMMAND nav-dock-soak --runs ${NAV_DOCK_SOAK_SHORT_RUNS}
+  --seed 2 --tables 2 --sensing --min-reached-pct 90 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(dock_soak_short dock_soak_short_sensing PROPERTIES TIMEOUT 300)
 # Fault injection on the bus (FaultyBus), nav-run's loop against simulated ODrive axes in
 # simulated time (docs/testing.md).
 nav_test(test_can_faults SOURCES unit/test_can_faults.cpp

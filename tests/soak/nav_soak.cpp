@@ -35,6 +35,7 @@
 #include "nav/run/simulated.hpp"
 #include "nav/trajectory/log.hpp"
 #include "random_polygons.hpp"
+#include "soak_worlds.hpp"
 #include "test_support.hpp"
 #include "true_contact.hpp"
 
@@ -45,6 +46,11 @@ using nav::geometry::Polygon;
 using nav::geometry::Pose;
 using nav::geometry::Vec2;
 using Rng = std::mt19937_64;
+using nav::soak::clearance_mm;
+using nav::soak::free_point;
+using nav::soak::load_worlds;
+using nav::soak::mix;
+using nav::soak::World;
 constexpr double kPi = std::numbers::pi;
 
 struct Options {
@@ -72,97 +78,6 @@ struct Options {
   bool sensing = true;
   int max_disc_checks = -1;  ///< controller.max_disc_checks (< 0: nav-run's default)
 };
-
-std::uint64_t mix(std::uint64_t x) {  // splitmix64: independent streams per run
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
-// One table the runs drive on: the bundle (graphs, no NF grids: goals are coordinates, nav-run
-// computes their NF at start-up within a corridor) and what the sampling needs.
-struct World {
-  std::string name;
-  nav::map::Bundle bundle;
-  std::unique_ptr<nav::planning::TangentGraph> graph;
-  double radius_mm = 0.0;  ///< default shape's circumcircle
-};
-
-std::unique_ptr<World> make_world(const std::string& name, nav::map::Map map,
-                                  const std::string& source, const std::string& bytes) {
-  auto w = std::make_unique<World>();
-  w->name = name;
-  map.goals.clear();  // no NF grids to build: the soak's goals are coordinates
-  w->bundle = nav::map::build_bundle(map, source, bytes);
-  nav::planning::add_planning_artefacts(w->bundle);
-  w->graph = std::make_unique<nav::planning::TangentGraph>(
-      nav::planning::load_tangent_graph(w->bundle, "default"));
-  w->radius_mm = w->bundle.find_shape("default")->radius_mm;
-  return w;
-}
-
-// A random table: the Eurobot robot, 4-9 obstacles (star-shaped polygons, often concave, and
-// discs) anywhere inside the table, touching or overlapping each other or the edges.
-std::string random_table_yaml(Rng& rng, int index) {
-  std::ostringstream y;
-  y << "format: tablenav-map/1\nname: random-" << index << "\n"
-    << "table: {width_mm: 3000, height_mm: 2000}\n"
-    << "robot:\n  wheel_base_mm: 260\n  max_wheel_speed_mm_s: 800\n"
-    << "  max_wheel_accel_mm_s2: 1500\n  cycle_s: 0.02\n"
-    << "  shapes:\n    default: [[-100, -140], [140, -140], [140, 140], [-100, 140]]\n"
-    << "obstacles:\n";
-  const int count = nav::test::uniform_int(rng, 4, 9);
-  for (int k = 0; k < count; ++k) {
-    if (nav::test::uniform(rng, 0, 1) < 0.3) {
-      const double r = std::round(nav::test::uniform(rng, 40, 150));
-      const double cx = std::round(nav::test::uniform(rng, r, 3000 - r));
-      const double cy = std::round(nav::test::uniform(rng, r, 2000 - r));
-      y << "  - {name: disc" << k << ", circle: {center: [" << cx << ", " << cy
-        << "], radius_mm: " << r << "}}\n";
-      continue;
-    }
-    nav::test::StarOptions so;
-    so.n = nav::test::uniform_int(rng, 3, 9);
-    so.r_min_mm = 60;
-    so.r_max_mm = nav::test::uniform(rng, 120, 380);
-    so.lattice_step = 5;
-    const Polygon star = nav::test::random_star(rng, so);
-    nav::geometry::Box box;
-    for (Vec2 v : star) box.add(v);
-    // Anywhere the whole polygon fits (it may touch an edge).
-    const double dx = std::round(nav::test::uniform(rng, -box.min.x, 3000 - box.max.x));
-    const double dy = std::round(nav::test::uniform(rng, -box.min.y, 2000 - box.max.y));
-    y << "  - {name: block" << k << ", polygon: [";
-    for (std::size_t i = 0; i < star.size(); ++i) {
-      y << (i ? ", " : "") << "[" << star[i].x + dx << ", " << star[i].y + dy << "]";
-    }
-    y << "]}\n";
-  }
-  return y.str();
-}
-
-// Distance from p to the nearest obstacle or table edge (negative inside an obstacle).
-double clearance_mm(const nav::map::Map& m, Vec2 p) {
-  double best = std::min({p.x, p.y, m.table.width_mm - p.x, m.table.height_mm - p.y});
-  for (const nav::map::Obstacle& o : m.obstacles) {
-    const double d = nav::geometry::distance_to_boundary(o.polygon, p);
-    if (nav::geometry::locate(o.polygon, p) != nav::geometry::Side::outside) return -d;
-    best = std::min(best, d);
-  }
-  return best;
-}
-
-// A point at least `clearance` from every obstacle and the table's edges.
-std::optional<Vec2> free_point(Rng& rng, const World& w, double clearance) {
-  const nav::map::Map& m = w.bundle.map;
-  for (int attempt = 0; attempt < 2000; ++attempt) {
-    const Vec2 p{nav::test::uniform(rng, 0, m.table.width_mm),
-                 nav::test::uniform(rng, 0, m.table.height_mm)};
-    if (clearance_mm(m, p) >= clearance) return p;
-  }
-  return std::nullopt;
-}
 
 struct Run {
   int index = 0;
@@ -426,23 +341,8 @@ int main(int argc, char** argv) {
   // The worlds: every bundled map, and a pool of random tables.
   std::vector<std::unique_ptr<World>> bundled, random_tables;
   try {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(o.maps_dir)) {
-      if (e.path().extension() == ".yaml") files.push_back(e.path());
-    }
-    std::sort(files.begin(), files.end());
-    for (const fs::path& f : files) {
-      bundled.push_back(make_world(f.stem().string(), nav::map::load_map_file(f.string()),
-                                   f.string(), nav::test::read_file(f)));
-    }
-    const int tables = o.tables > 0 ? o.tables : std::max(2, o.runs / 10);
-    Rng table_rng(mix(o.seed ^ 0x7AB1E5ULL));
-    for (int k = 0; k < tables; ++k) {
-      const std::string yaml = random_table_yaml(table_rng, k);
-      const std::string name = "random-" + std::to_string(k);
-      random_tables.push_back(
-          make_world(name, nav::map::load_map_string(yaml, name + ".yaml"), name + ".yaml", yaml));
-    }
+    load_worlds(o.maps_dir, o.tables > 0 ? o.tables : std::max(2, o.runs / 10), o.seed, bundled,
+                random_tables);
   } catch (const nav::Error& e) {
     std::fprintf(stderr, "nav-soak: error: %s\n", e.what());
     return 2;
@@ -489,19 +389,20 @@ int main(int argc, char** argv) {
     // outline (grown by the margin, up to sqrt(2) x at a square corner) and 20 mm to spare.
     const double clearance = r.world->radius_mm + 1.5 * o.margin_mm + 20.0;
     const std::optional<Vec2> s = free_point(rng, *r.world, clearance);
-    std::optional<Vec2> g;
-    for (int attempt = 0; attempt < 50 && s; ++attempt) {
-      g = free_point(rng, *r.world, clearance);
-      if (g && nav::geometry::distance(*s, *g) >= 400.0) break;
-      g.reset();
+    Vec2 goal_at{0.0, 0.0};
+    bool found = false;
+    for (int attempt = 0; attempt < 50 && s && !found; ++attempt) {
+      const std::optional<Vec2> g = free_point(rng, *r.world, clearance);
+      found = g && nav::geometry::distance(*s, *g) >= 400.0;
+      if (found) goal_at = *g;
     }
-    if (!s || !g) {
+    if (!s || !found) {
       std::printf("run %d (%s): no free start/goal pair found; skipped\n", i,
                   r.world->name.c_str());
       continue;
     }
     r.start = {s->x, s->y, nav::test::uniform(rng, -kPi, kPi)};
-    r.goal = {g->x, g->y, nav::test::uniform(rng, -kPi, kPi)};
+    r.goal = {goal_at.x, goal_at.y, nav::test::uniform(rng, -kPi, kPi)};
     if (with_opponent) {
       // One or two opponents; with sensing on, one in three never gives way (the controller
       // predicts their motion and must keep out of their way).

@@ -580,13 +580,20 @@ std::vector<std::string> names() {
 void expect_approach_free(const run::DockPlan& plan, const Pose& goal) {
   const collision::CollisionWorld& w = worlds().dock;
   for (double s = 0.0; s <= plan.approach_mm; s += 1.0) {
-    const Pose p = run::approach_pose(plan, goal, s);
+    const Pose p = run::approach_pose(plan, s);
     ASSERT_FALSE(collision::footprint_touches(w, p)) << "approach touches " << s << " mm out";
   }
+  // The turn on the spot at the goal from the entry heading to the goal's, where they differ.
+  const double turn = geometry::wrap_angle(goal.theta_rad - plan.entry.theta_rad);
+  EXPECT_NEAR(geometry::distance(plan.entry.position(), goal.position()), 0.0, 1e-9);
+  for (int k = 0; k <= 360; ++k) {
+    const Pose at{goal.x_mm, goal.y_mm, plan.entry.theta_rad + turn * k / 360.0};
+    ASSERT_FALSE(collision::footprint_touches(w, at)) << "turn at the goal touches";
+  }
   const Pose pre = plan.predock;
-  EXPECT_NEAR(geometry::distance(run::approach_pose(plan, goal, plan.approach_mm).position(),
-                                 pre.position()),
-              0.0, 1e-6);
+  EXPECT_NEAR(
+      geometry::distance(run::approach_pose(plan, plan.approach_mm).position(), pre.position()),
+      0.0, 1e-6);
   for (int k = 0; k < 720; ++k) {
     ASSERT_FALSE(collision::footprint_touches(w, {pre.x_mm, pre.y_mm, k * std::numbers::pi / 360}))
         << "pre-dock turn touches at " << k * 0.5 << " deg";
@@ -673,7 +680,7 @@ TEST(Docking, TheApproachEndsOnTheGoal) {
                plan.predock.theta_rad + off.theta_rad};
         dwa::WheelSpeeds v{0, 0};
         for (int i = 0; i < 1500; ++i) {
-          const run::DockStep s = run::dock_command(w.dock, plan, goal, p, v, dl);
+          const run::DockStep s = run::dock_command(w.dock, plan, p, v, dl);
           p = geometry::advance_wheels(p, 0.5 * (v.left_mm_s + s.command.left_mm_s) * dl.cycle_s,
                                        0.5 * (v.right_mm_s + s.command.right_mm_s) * dl.cycle_s,
                                        dl.wheel_base_mm);
@@ -682,7 +689,7 @@ TEST(Docking, TheApproachEndsOnTheGoal) {
         }
         EXPECT_LT(geometry::distance(p.position(), goal.position()), 2.5)
             << goal.x_mm << "," << goal.y_mm << (plan.reverse() ? " reverse" : " forward");
-        EXPECT_LT(std::abs(geometry::wrap_angle(p.theta_rad - goal.theta_rad)), 1.0 * deg);
+        EXPECT_LT(std::abs(geometry::wrap_angle(p.theta_rad - plan.entry.theta_rad)), 1.0 * deg);
       }
     }
   }

@@ -46,8 +46,11 @@ collision::Motion out_of_goal(const geometry::Pose& goal, bool reverse, double c
   return collision::arc_motion(goal, curvature, /*backward=*/!reverse);
 }
 
-Approach search(const collision::CollisionWorld& world, const geometry::Pose& goal, bool reverse,
-                double curvature, std::span<const std::string> names) {
+// `world` checks the approach, `turn_world` the turn at the pre-dock pose: the controller's
+// (the safety margin), since the robot arrives there only within its tolerance.
+Approach search(const collision::CollisionWorld& world, const collision::CollisionWorld& turn_world,
+                const geometry::Pose& goal, bool reverse, double curvature,
+                std::span<const std::string> names) {
   Approach a;
   a.curvature_per_mm = curvature;
   const char* way = reverse ? "in reverse" : "forward";
@@ -63,11 +66,11 @@ Approach search(const collision::CollisionWorld& world, const geometry::Pose& go
   }
   const double free_mm = r.status == collision::CollisionStatus::free ? longest : r.progress;
   for (double s = kApproachStep_mm; s <= free_mm; s += kApproachStep_mm) {
-    if (!turns_freely(world, collision::pose_after(out, s).position())) continue;
+    if (!turns_freely(turn_world, collision::pose_after(out, s).position())) continue;
     double chosen = s;  // some room beyond the first free point, where there is any
     for (double more = kPredockSlack_mm; more > 0.0; more -= kApproachStep_mm) {
       if (s + more <= free_mm &&
-          turns_freely(world, collision::pose_after(out, s + more).position())) {
+          turns_freely(turn_world, collision::pose_after(out, s + more).position())) {
         chosen = s + more;
         break;
       }
@@ -99,7 +102,8 @@ bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at) {
 DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
                    geometry::Vec2 from, bool allow_reverse,
-                   std::span<const std::string> obstacle_names) {
+                   std::span<const std::string> obstacle_names,
+                   const std::function<bool(geometry::Vec2)>& reachable) {
   constexpr double kAsLong_mm = 50.0;
   DockPlan plan;
   if (turns_freely(controller_world, goal.position())) return plan;  // none needed
@@ -113,53 +117,91 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
   }
   std::string why_forward, why_reverse;
   bool found = false;
+  int unreachable = 0;
   double best_cost = 0.0;
-  for (const bool reverse : {false, true}) {
-    if (reverse && !allow_reverse) break;
-    for (const double k : kApproachCurvatures_per_mm) {
-      for (const double curvature : {k, -k}) {
-        if (k == 0.0 && curvature < 0.0) continue;  // -0: the same line
-        const Approach a = search(dock_world, goal, reverse, curvature, obstacle_names);
-        if (!a.found) {
-          // The straight approach's reason is the telling one (arcs fail the same way or worse).
-          if (k == 0.0) (reverse ? why_reverse : why_forward) = a.why;
-          continue;
-        }
-        // Shorter first; between about as long, the pre-dock pose nearer to where it comes from.
-        const double cost =
-            a.approach_mm +
-            kAsLong_mm * std::min(1.0, geometry::distance(a.predock.position(), from) / 3000.0);
-        if (!found || cost < best_cost - 1e-9) {
-          found = true;
-          best_cost = cost;
-          plan.kind = reverse ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
-          plan.predock = a.predock;
-          plan.approach_mm = a.approach_mm;
-          plan.curvature_per_mm = a.curvature_per_mm;
+  // Arriving at the goal's heading first; where no approach does, at a heading up to 180° off
+  // it, then turning on the spot the rest of the way (where that turn is free): the nearest
+  // such heading that has an approach.
+  for (const double offset_deg : kArrivalOffsets_deg) {
+    for (const double sign : {1.0, -1.0}) {
+      if (offset_deg == 0.0 && sign < 0.0) continue;
+      const double offset_rad = sign * offset_deg * std::numbers::pi / 180.0;
+      const geometry::Pose entry{goal.x_mm, goal.y_mm,
+                                 geometry::wrap_angle(goal.theta_rad + offset_rad)};
+      if (offset_deg != 0.0) {
+        if (collision::footprint_touches(dock_world, entry)) continue;
+        // From the entry heading back to the goal's: turning by -offset.
+        const collision::CollisionResult turn = free_distance_along(
+            dock_world, collision::turn_in_place_motion(entry, offset_rad < 0.0),
+            std::abs(offset_rad));
+        if (turn.status != collision::CollisionStatus::free || turn.start_overlap) continue;
+      }
+      for (const bool reverse : {false, true}) {
+        if (reverse && !allow_reverse) break;
+        for (const double k : kApproachCurvatures_per_mm) {
+          for (const double curvature : {k, -k}) {
+            if (k == 0.0 && curvature < 0.0) continue;  // -0: the same line
+            const Approach a =
+                search(dock_world, controller_world, entry, reverse, curvature, obstacle_names);
+            if (!a.found) {
+              // The straight approach's reason is the telling one (arcs fail the same way).
+              if (k == 0.0 && offset_deg == 0.0) (reverse ? why_reverse : why_forward) = a.why;
+              continue;
+            }
+            if (reachable && !reachable(a.predock.position())) {
+              if (k == 0.0 && offset_deg == 0.0) {
+                (reverse ? why_reverse : why_forward) =
+                    std::string(reverse ? "in reverse" : "forward") +
+                    ": no path leads to where it would start";
+              }
+              ++unreachable;
+              continue;
+            }
+            // Shorter first; between about as long, the pre-dock pose nearer to where it comes
+            // from.
+            const double cost =
+                a.approach_mm +
+                kAsLong_mm * std::min(1.0, geometry::distance(a.predock.position(), from) / 3000.0);
+            if (!found || cost < best_cost - 1e-9) {
+              found = true;
+              best_cost = cost;
+              plan.kind = reverse ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
+              plan.entry = entry;
+              plan.predock = a.predock;
+              plan.approach_mm = a.approach_mm;
+              plan.curvature_per_mm = a.curvature_per_mm;
+            }
+          }
         }
       }
     }
+    if (found) break;  // the least offset that has an approach
   }
   if (!found) {
     plan.kind = DockPlan::Kind::impossible;
     plan.reason =
-        "no approach into the goal at its heading, straight or along an arc of radius "
-        ">= 400 mm (" +
+        "no approach into the goal, straight or along an arc of radius >= 300 mm, at its heading "
+        "or at one it can turn from to it (" +
         why_forward +
-        (allow_reverse ? "; " + why_reverse : std::string("; reversing not allowed")) + ")";
+        (allow_reverse ? "; " + why_reverse : std::string("; reversing not allowed")) +
+        (unreachable > 0
+             ? "; " + std::to_string(unreachable) + " approaches start where no path leads"
+             : std::string()) +
+        ")";
   }
   return plan;
 }
 
-geometry::Pose approach_pose(const DockPlan& plan, const geometry::Pose& goal, double s_mm) {
-  return collision::pose_after(out_of_goal(goal, plan.reverse(), plan.curvature_per_mm), s_mm);
+geometry::Pose approach_pose(const DockPlan& plan, double s_mm) {
+  return collision::pose_after(out_of_goal(plan.entry, plan.reverse(), plan.curvature_per_mm),
+                               s_mm);
 }
 
 DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
-                      const geometry::Pose& goal, const geometry::Pose& pose,
-                      dwa::WheelSpeeds measured, const DockLimits& limits,
-                      std::span<const collision::MovingObstacle> moving) {
+                      const geometry::Pose& pose, dwa::WheelSpeeds measured,
+                      const DockLimits& limits, std::span<const collision::MovingObstacle> moving) {
   DockStep out;
+  const geometry::Pose& goal = plan.entry;
   const double travel_sign = plan.reverse() ? -1.0 : 1.0;  // the fulcrum's, into the goal
   const double k = plan.curvature_per_mm;
   // Where on the approach the robot is: the distance left to the goal, the offset (left of the

@@ -225,9 +225,24 @@ LegStep LegFollower::step(const LegInput& in_all) {
     phase_ = Phase::drive;
     need_plan_ = true;
   }
+  // Facing the goal's heading where the turn will stop (a fast turn brakes past it: the soak
+  // of docking goals found 3.7° of overshoot on a 1° tolerance).
+  const double turn_rad_s = (in.measured.right_mm_s - in.measured.left_mm_s) / limits.wheel_base_mm;
+  const double turn_accel_rad_s2 = 2.0 * limits.wheels.max_accel_mm_s2 / limits.wheel_base_mm;
+  const double stops_at_rad =
+      in.pose.theta_rad + turn_rad_s * std::abs(turn_rad_s) / (2.0 * turn_accel_rad_s2);
   if (phase_ == Phase::final_turn &&
-      std::abs(geometry::wrap_angle(drive_goal_.theta_rad - in.pose.theta_rad)) <=
+      std::abs(geometry::wrap_angle(drive_goal_.theta_rad - stops_at_rad)) <=
           heading_tolerance_rad) {
+    // Brake the turn to a stand first: the goal is reached standing, facing its heading.
+    const double fastest_mm_s =
+        std::max(std::abs(in.measured.left_mm_s), std::abs(in.measured.right_mm_s));
+    if (fastest_mm_s > kSettledSpeed_mm_s) {
+      out.command =
+          dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+      out.status = "final-turn";
+      return out;
+    }
     phase_ = before_dock() ? Phase::dock : Phase::done;
   }
   if (phase_ == Phase::done) {
@@ -261,8 +276,7 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   dl.wheel_base_mm = limits.wheel_base_mm;
   dl.max_wheel_accel_mm_s2 = limits.wheels.max_accel_mm_s2;
   dl.cycle_s = limits.cycle_s;
-  const DockStep s =
-      dock_command(shape_->dock, *dock_, leg_->goal, in.pose, in.measured, dl, in.moving);
+  const DockStep s = dock_command(shape_->dock, *dock_, in.pose, in.measured, dl, in.moving);
   const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
   const double left_mm = std::abs(s.remaining_mm);
   if ((left_mm <= kDockDone_mm && speed_mm_s <= kSettledSpeed_mm_s) ||

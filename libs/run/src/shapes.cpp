@@ -75,8 +75,13 @@ MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& missi
     const Leg& leg = mission.legs[i];
     if (leg.final_heading) {
       const bool allow_reverse = !(leg.no_reverse || params.controller.no_reverse);
-      const ShapeRuntime& shape = shapes_.at(leg.shape);
-      leg_dock_[i] = plan_dock(shape.world, shape.dock, leg.goal, from, allow_reverse, names);
+      ShapeRuntime& shape = shapes_.at(leg.shape);
+      planning::PathPlanner& planner = *shape.planner;
+      const auto reachable = [&planner, from](geometry::Vec2 p) {
+        return static_cast<bool>(planner.plan(from, p));
+      };
+      leg_dock_[i] =
+          plan_dock(shape.world, shape.dock, leg.goal, from, allow_reverse, names, reachable);
       if (leg_dock_[i].kind == DockPlan::Kind::impossible) {
         char at[96];
         std::snprintf(at, sizeof at, "goal %zu (%.0f, %.0f, %.0f deg)", i + 1, leg.goal.x_mm,

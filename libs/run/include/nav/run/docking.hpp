@@ -5,8 +5,9 @@
 //
 // - plan_dock (set-up, no allocation but the reason's text): whether the goal needs docking (a
 //   full turn on the spot there with the controller's outline, grown by the safety margin, is
-//   not free), and if so the approach: a straight line or a gentle arc (radius >= 400 mm) that
-//   leads into the goal at its heading, forward or in reverse, searched out of the goal with the
+//   not free), and if so the approach: a straight line or a gentle arc (radius >= 300 mm) that
+//   leads into the goal at its heading (or, where none does, at a heading the robot can turn
+//   from to the goal's on the spot), forward or in reverse, searched out of the goal with the
 //   exact three-step check on the outline grown by the docking margin; the pre-dock pose is the
 //   nearest point on it where the robot can turn freely, plus a slack. No approach: the reason,
 //   naming what blocks it.
@@ -14,6 +15,7 @@
 //   approach into the goal, slowly, braking to stop at it; checked against the walls by the same
 //   exact check.
 
+#include <functional>
 #include <span>
 #include <string>
 
@@ -33,12 +35,18 @@ inline constexpr double kPredockSlack_mm = 150.0;
 inline constexpr double kMaxApproach_mm = 1500.0;
 inline constexpr double kApproachStep_mm = 5.0;
 /// The approaches searched: straight, then arcs of these curvatures (1/mm) either way.
-inline constexpr double kApproachCurvatures_per_mm[] = {0.0, 1.0 / 2000.0, 1.0 / 1000.0,
-                                                        1.0 / 600.0, 1.0 / 400.0};
+/// Where no approach arrives at the goal's heading: arrival headings this far off it (either
+/// way), the nearest first, with the turn on the spot from there to the goal's heading free.
+inline constexpr double kArrivalOffsets_deg[] = {0, 10, 20, 30, 45, 60, 90, 120, 150, 180};
+inline constexpr double kApproachCurvatures_per_mm[] = {0.0,         1.0 / 2000.0, 1.0 / 1000.0,
+                                                        1.0 / 600.0, 1.0 / 400.0,  1.0 / 300.0};
 
 struct DockPlan {
   enum class Kind { none, forward, reverse, impossible };
   Kind kind = Kind::none;
+  /// forward / reverse: where the approach ends, the goal's position at the heading it arrives
+  /// with (the goal's, or one it turns from to the goal's on the spot).
+  geometry::Pose entry;
   geometry::Pose predock;    ///< forward / reverse: where the approach starts, and its heading
   double approach_mm = 0.0;  ///< from the pre-dock pose to the goal, along the approach
   /// The approach's curvature (1/mm; > 0: its centre on the robot's left; 0: straight).
@@ -55,16 +63,19 @@ struct DockPlan {
 /// straight one, then the gentler arc, on a tie), with up to 50 mm added for a pre-dock pose far
 /// from `from` (where the robot comes from); allow_reverse false searches only forward.
 /// `obstacle_names` (Bundle::obstacles' names, by index; may be empty) name what blocks.
+/// `reachable` (may be empty): whether the robot can get to a pre-dock position from `from`
+/// (the tangent graph); approaches whose pre-dock pose it cannot reach are passed over.
 DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
                    geometry::Vec2 from, bool allow_reverse,
-                   std::span<const std::string> obstacle_names = {});
+                   std::span<const std::string> obstacle_names = {},
+                   const std::function<bool(geometry::Vec2)>& reachable = {});
 
 /// Whether the robot can turn a whole revolution on the spot at `at` without touching.
 bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at);
 
-/// The pose `s_mm` before the goal along `plan`'s approach (where the robot is then).
-geometry::Pose approach_pose(const DockPlan& plan, const geometry::Pose& goal, double s_mm);
+/// The pose `s_mm` before the entry pose along `plan`'s approach (where the robot is then).
+geometry::Pose approach_pose(const DockPlan& plan, double s_mm);
 
 struct DockLimits {
   double speed_mm_s = 150.0;   ///< along the approach
@@ -81,13 +92,13 @@ struct DockStep {
   bool blocked = false;       ///< the walls leave less room than it needs to stop: braking
 };
 
-/// One cycle of `plan`'s approach into `goal` from `pose` at `measured` wheel speeds: a speed
-/// along the approach that brakes to stop at the goal (and backs up when past it), a heading
+/// One cycle of `plan`'s approach into its entry pose from `pose` at `measured` wheel speeds: a
+/// speed along the approach that brakes to stop there (and backs up when past it), a heading
 /// that follows the approach and steers back onto it, both within the wheels' acceleration; the
 /// motion is checked for its stopping distance plus a cycle against `world` (and `moving`).
 DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
-                      const geometry::Pose& goal, const geometry::Pose& pose,
-                      dwa::WheelSpeeds measured, const DockLimits& limits,
+                      const geometry::Pose& pose, dwa::WheelSpeeds measured,
+                      const DockLimits& limits,
                       std::span<const collision::MovingObstacle> moving = {});
 
 }  // namespace nav::run
