@@ -23,6 +23,7 @@
 #include "nav/collision/world.hpp"
 #include "nav/core/error.hpp"
 #include "nav/dwa/controller.hpp"
+#include "nav/dwa/docking.hpp"
 #include "nav/geometry/polygon.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/bundle.hpp"
@@ -700,6 +701,42 @@ TEST_P(RenderMap, PathLayerDrawsThePlannersPath) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+// With a heading at --to the path layer draws the docking approach (docs/docking.md): for a
+// goal 35 mm in front of the totem, the pre-dock outline, the approach and the outline at the
+// goal, the path led to the pre-dock pose; inside the totem, only the outline at the goal; in
+// the open, nothing more than the path.
+TEST(RenderDocking, PathLayerDrawsTheApproachOrWhyThereIsNone) {
+  const map::Bundle& b = bundle_of("eurobot");
+  render::RenderOptions o = bare({"path"});
+  o.from = Vec2{300, 1000};
+  const auto count = [&](Vec2 to, std::optional<double> heading) -> int {
+    o.to = to;
+    o.to_heading_rad = heading;
+    render::RenderInfo info;
+    render::render_to_bytes(b, o, render::Format::svg, &info);
+    return info.layers.at(0).count;
+  };
+  const geometry::Pose goal{1500, 1200, -std::numbers::pi / 2};
+  std::vector<std::string> names;
+  for (const map::ObstacleGeometry& ob : b.obstacles) names.push_back(ob.name);
+  const dwa::DockPlan plan = dwa::plan_dock(
+      collision::make_collision_world(b, "default", collision::kDefaultSafetyMargin_mm),
+      collision::make_collision_world(b, "default", dwa::kDefaultDockMargin_mm), goal, *o.from,
+      true, names);
+  ASSERT_TRUE(plan.needed());
+  const planning::TangentGraph graph = planning::load_tangent_graph(b, "default");
+  planning::PathPlanner planner(graph, b.find_shape("default")->radius_mm);
+  const planning::PathResult to_predock = planner.plan(*o.from, plan.predock.position());
+  ASSERT_TRUE(to_predock);
+  // The path to the pre-dock pose; the pre-dock outline, the approach, its dot; the goal's.
+  EXPECT_EQ(count(goal.position(), goal.theta_rad),
+            1 + static_cast<int>(to_predock.waypoints.size()) + 3 + 1);
+  // Inside the totem: the path as without a heading, and the outline at the goal (red).
+  EXPECT_EQ(count({1500, 900}, 0.0), count({1500, 900}, std::nullopt) + 1);
+  // In the open: none needed, the outline at the goal.
+  EXPECT_EQ(count({700, 1250}, 0.0), count({700, 1250}, std::nullopt) + 1);
 }
 
 // The collision view: its contact is free_distance_along's, and the picture shows it there.

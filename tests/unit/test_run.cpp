@@ -18,12 +18,12 @@
 
 #include "nav/collision/world.hpp"
 #include "nav/dwa/controller.hpp"
+#include "nav/dwa/docking.hpp"
 #include "nav/geometry/kinematics.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
 #include "nav/planning/artefacts.hpp"
 #include "nav/run/clearance.hpp"
-#include "nav/run/docking.hpp"
 #include "nav/run/latency.hpp"
 #include "nav/run/leg_follower.hpp"
 #include "nav/run/opponents.hpp"
@@ -577,10 +577,10 @@ std::vector<std::string> names() {
   return n;
 }
 // The reference: every pose of the approach, every heading at the pre-dock pose.
-void expect_approach_free(const run::DockPlan& plan, const Pose& goal) {
+void expect_approach_free(const dwa::DockPlan& plan, const Pose& goal) {
   const collision::CollisionWorld& w = worlds().dock;
   for (double s = 0.0; s <= plan.approach_mm; s += 1.0) {
-    const Pose p = run::approach_pose(plan, s);
+    const Pose p = dwa::approach_pose(plan, s);
     ASSERT_FALSE(collision::footprint_touches(w, p)) << "approach touches " << s << " mm out";
   }
   // The turn on the spot at the goal from the entry heading to the goal's, where they differ.
@@ -592,7 +592,7 @@ void expect_approach_free(const run::DockPlan& plan, const Pose& goal) {
   }
   const Pose pre = plan.predock;
   EXPECT_NEAR(
-      geometry::distance(run::approach_pose(plan, plan.approach_mm).position(), pre.position()),
+      geometry::distance(dwa::approach_pose(plan, plan.approach_mm).position(), pre.position()),
       0.0, 1e-6);
   for (int k = 0; k < 720; ++k) {
     ASSERT_FALSE(collision::footprint_touches(w, {pre.x_mm, pre.y_mm, k * std::numbers::pi / 360}))
@@ -607,22 +607,22 @@ TEST(Docking, PlansAStraightOrCurvedApproachWhereTurningOnTheSpotIsBlocked) {
   const double deg = std::numbers::pi / 180.0;
   // In front of the totem, 35 mm from it: straight in from the north.
   const Pose totem{1500, 1200, -90 * deg};
-  const run::DockPlan a = run::plan_dock(w.controller, w.dock, totem, {300, 1000}, true, names);
+  const dwa::DockPlan a = dwa::plan_dock(w.controller, w.dock, totem, {300, 1000}, true, names);
   ASSERT_TRUE(a.needed()) << a.reason;
-  EXPECT_FALSE(run::turns_freely(w.controller, totem.position()));
+  EXPECT_FALSE(dwa::turns_freely(w.controller, totem.position()));
   docking::expect_approach_free(a, totem);
   // Along the bottom edge between a depot and the border: no straight line, an arc.
   const Pose edge{2563, 172, 1 * deg};
-  const run::DockPlan b = run::plan_dock(w.controller, w.dock, edge, {300, 1000}, true, names);
+  const dwa::DockPlan b = dwa::plan_dock(w.controller, w.dock, edge, {300, 1000}, true, names);
   ASSERT_TRUE(b.needed()) << b.reason;
   EXPECT_NE(b.curvature_per_mm, 0.0);
   docking::expect_approach_free(b, edge);
   // In the open: none needed.
-  EXPECT_EQ(run::plan_dock(w.controller, w.dock, {700, 1250, 0}, {300, 1000}, true, names).kind,
-            run::DockPlan::Kind::none);
+  EXPECT_EQ(dwa::plan_dock(w.controller, w.dock, {700, 1250, 0}, {300, 1000}, true, names).kind,
+            dwa::DockPlan::Kind::none);
   // Inside the totem: impossible, naming it.
-  const run::DockPlan c = run::plan_dock(w.controller, w.dock, {1500, 900, 0}, {0, 0}, true, names);
-  EXPECT_EQ(c.kind, run::DockPlan::Kind::impossible);
+  const dwa::DockPlan c = dwa::plan_dock(w.controller, w.dock, {1500, 900, 0}, {0, 0}, true, names);
+  EXPECT_EQ(c.kind, dwa::DockPlan::Kind::impossible);
   EXPECT_NE(c.reason.find("'totem'"), std::string::npos) << c.reason;
 }
 
@@ -637,12 +637,12 @@ TEST(Docking, RandomPlansPassTheDenseReference) {
   int tried = 0, planned = 0;
   while (tried < 150) {
     const Pose g{x(rng), y(rng), th(rng)};
-    if (collision::footprint_touches(w.dock, g) || run::turns_freely(w.controller, g.position())) {
+    if (collision::footprint_touches(w.dock, g) || dwa::turns_freely(w.controller, g.position())) {
       continue;
     }
     ++tried;
-    const run::DockPlan p = run::plan_dock(w.controller, w.dock, g, {1500, 1000}, true, names);
-    if (p.kind == run::DockPlan::Kind::impossible) {
+    const dwa::DockPlan p = dwa::plan_dock(w.controller, w.dock, g, {1500, 1000}, true, names);
+    if (p.kind == dwa::DockPlan::Kind::impossible) {
       EXPECT_FALSE(p.reason.empty());
       continue;
     }
@@ -662,7 +662,7 @@ TEST(Docking, TheApproachEndsOnTheGoal) {
   const std::vector<std::string> names = docking::names();
   const double deg = std::numbers::pi / 180.0;
   const dwa::RobotLimits limits = limits_of(eurobot().map.robot);
-  run::DockLimits dl;
+  dwa::DockLimits dl;
   dl.wheel_base_mm = limits.wheel_base_mm;
   dl.max_wheel_accel_mm_s2 = limits.wheels.max_accel_mm_s2;
   dl.cycle_s = limits.cycle_s;
@@ -670,8 +670,8 @@ TEST(Docking, TheApproachEndsOnTheGoal) {
   for (const Pose goal :
        {Pose{1500, 1200, -90 * deg}, Pose{2563, 172, 1 * deg}, Pose{930, 445, 109 * deg}}) {
     for (const bool allow_reverse : {true, false}) {
-      const run::DockPlan plan =
-          run::plan_dock(w.controller, w.dock, goal, {300, 1000}, allow_reverse, names);
+      const dwa::DockPlan plan =
+          dwa::plan_dock(w.controller, w.dock, goal, {300, 1000}, allow_reverse, names);
       if (!plan.needed()) continue;
       for (const Pose off : {Pose{0, 0, 0}, Pose{8, -8, 2 * deg}}) {
         // An offset is corrected on the way in: only an approach of some length can.
@@ -680,7 +680,7 @@ TEST(Docking, TheApproachEndsOnTheGoal) {
                plan.predock.theta_rad + off.theta_rad};
         dwa::WheelSpeeds v{0, 0};
         for (int i = 0; i < 1500; ++i) {
-          const run::DockStep s = run::dock_command(w.dock, plan, p, v, dl);
+          const dwa::DockStep s = dwa::dock_command(w.dock, plan, p, v, dl);
           p = geometry::advance_wheels(p, 0.5 * (v.left_mm_s + s.command.left_mm_s) * dl.cycle_s,
                                        0.5 * (v.right_mm_s + s.command.right_mm_s) * dl.cycle_s,
                                        dl.wheel_base_mm);

@@ -131,7 +131,18 @@ int run_render(const RenderCliOptions& options, std::ostream& out, std::ostream&
     if (!options.trajectory.empty()) ro.trajectory = trajectory::read_csv(options.trajectory);
     const map::Bundle bundle = map::read_bundle(options.bundle_dir);
     if (!options.from.empty()) ro.from = point_or_goal("--from", options.from, bundle);
-    if (!options.to.empty()) ro.to = point_or_goal("--to", options.to, bundle);
+    if (!options.to.empty()) {
+      // X,Y,DEG or a goal with a heading: the path layer draws the docking approach too.
+      if (const auto pose = geometry::try_parse_pose(options.to)) {
+        ro.to = pose->position();
+        ro.to_heading_rad = pose->theta_rad;
+      } else {
+        ro.to = point_or_goal("--to", options.to, bundle);
+        for (const map::Goal& g : bundle.map.goals) {
+          if (g.name == options.to) ro.to_heading_rad = g.pose.theta_rad;
+        }
+      }
+    }
     render::render_to_file(bundle, ro, options.output_path);
     out << "wrote " << options.output_path << "\n";
     return ExitCode::ok;
@@ -169,7 +180,11 @@ int nav_render_main(int argc, const char* const* argv, std::ostream& out, std::o
       ->capture_default_str();
   app.add_option("--from", o.from,
                  "X,Y (mm) or a goal name: start of the path layer's tangent-graph query");
-  app.add_option("--to", o.to, "X,Y (mm) or a goal name: end of the path layer's query");
+  app.add_option("--to", o.to,
+                 "X,Y (mm), X,Y,DEG or a goal name: end of the path layer's query; with a "
+                 "heading (DEG, or the goal's) it also draws the docking approach nav-run "
+                 "would take (pre-dock pose, approach, outline at the goal) or why there is "
+                 "none (docs/docking.md)");
   app.add_option("--goal", o.goal,
                  "goal name: the nf layer's navigation function, and the samples view's goal");
   app.add_option("--trajectory", o.trajectory,

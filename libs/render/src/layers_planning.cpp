@@ -10,6 +10,9 @@
 #include <string>
 
 #include "layers.hpp"
+#include "nav/collision/world.hpp"
+#include "nav/dwa/docking.hpp"
+#include "nav/geometry/kinematics.hpp"
 #include "nav/planning/artefacts.hpp"
 #include "nav/planning/path_planner.hpp"
 
@@ -199,15 +202,89 @@ int draw_graph(Canvas& canvas, const Scene& scene, const Style& style) {
   return n + nodes;
 }
 
+namespace {
+// The docking approach into `goal` (docs/docking.md), as nav-run plans it with its default
+// margins: the outline at the pre-dock pose (light) and at the goal, the approach between them
+// (dashed), and a legend row saying which approach or why there is none. `to` becomes the
+// pre-dock position when the goal is docked (the path leads there).
+int draw_docking(Canvas& canvas, const Scene& scene, const Style& style, const geometry::Pose& goal,
+                 Vec2& to) {
+  const collision::CollisionWorld controller = collision::make_collision_world(
+      scene.bundle, scene.options.shape, collision::kDefaultSafetyMargin_mm);
+  const collision::CollisionWorld dock = collision::make_collision_world(
+      scene.bundle, scene.options.shape, dwa::kDefaultDockMargin_mm);
+  std::vector<std::string> names;
+  for (const map::ObstacleGeometry& o : scene.bundle.obstacles) names.push_back(o.name);
+  const dwa::DockPlan plan =
+      dwa::plan_dock(controller, dock, goal, *scene.options.from, true, names);
+  const auto outline = [&](const geometry::Pose& at, const Style& st) {
+    geometry::Polygon world;
+    for (Vec2 v : scene.robot_shape.polygon) world.push_back(geometry::to_world(at, v));
+    canvas.polygon(world, st);
+  };
+  Style at_goal = style;
+  at_goal.fill = rgb(0xff006e, 0.12);
+  at_goal.line_width_px = 1.2;
+  std::string label;
+  int n = 0;
+  if (plan.kind == dwa::DockPlan::Kind::none) {
+    label = "docking: none needed (it turns freely at the goal)";
+  } else if (plan.kind == dwa::DockPlan::Kind::impossible) {
+    at_goal.stroke = rgb(0xd00000);
+    at_goal.fill = rgb(0xd00000, 0.15);
+    label = "no docking: " + plan.reason;
+  } else {
+    Style pre = style;
+    pre.stroke = rgb(0xff006e, 0.6);
+    pre.fill = rgb(0xff006e, 0.04);
+    pre.line_width_px = 0.9;
+    outline(plan.predock, pre);
+    Style line = style;
+    line.dash_px = {6.0, 4.0};
+    line.line_width_px = 1.6;
+    canvas.begin_path();
+    canvas.move_to(plan.predock.position());
+    for (double s_mm = plan.approach_mm; s_mm > 0.0; s_mm -= 10.0) {
+      canvas.line_to(dwa::approach_pose(plan, s_mm).position());
+    }
+    canvas.line_to(plan.entry.position());
+    canvas.paint_path(line);
+    Style dot = style;
+    dot.fill = style.stroke;
+    dot.stroke = {1, 1, 1, 1};
+    canvas.dot(plan.predock.position(), 3.5, dot);
+    to = plan.predock.position();
+    const double turn_deg = std::abs(geometry::wrap_angle(goal.theta_rad - plan.entry.theta_rad)) *
+                            180.0 / 3.14159265358979323846;
+    label = std::string("docking ") + (plan.reverse() ? "in reverse" : "forward") + ", " +
+            (plan.curvature_per_mm == 0.0
+                 ? std::string("straight")
+                 : "arc r " + fixed(1.0 / std::abs(plan.curvature_per_mm), 0) + " mm") +
+            ", " + fixed(plan.approach_mm, 0) + " mm from the pre-dock pose" +
+            (turn_deg > 0.5 ? ", then a " + fixed(turn_deg, 0) + " deg turn" : std::string());
+    n += 3;
+  }
+  outline(goal, at_goal);
+  scene.out->rows.push_back({label, at_goal, Swatch::area});
+  return n + 1;
+}
+}  // namespace
+
 int draw_path(Canvas& canvas, const Scene& scene, const Style& style) {
   if (!scene.options.from || !scene.options.to) {
     scene.out->label = "path (needs --from, --to)";
     return 0;
   }
+  int docking = 0;
+  Vec2 to = *scene.options.to;
+  if (scene.options.to_heading_rad) {
+    const geometry::Pose goal{to.x, to.y, *scene.options.to_heading_rad};
+    docking = draw_docking(canvas, scene, style, goal, to);
+  }
   const planning::TangentGraph graph =
       planning::load_tangent_graph(scene.bundle, scene.options.shape);
   planning::PathPlanner planner(graph, scene.expanded.radius_mm);
-  const planning::PathResult path = planner.plan(*scene.options.from, *scene.options.to);
+  const planning::PathResult path = planner.plan(*scene.options.from, to);
   Style end = style;
   end.fill = style.stroke;
   end.stroke = {1, 1, 1, 1};
@@ -215,8 +292,8 @@ int draw_path(Canvas& canvas, const Scene& scene, const Style& style) {
   if (!path) {
     scene.out->label = std::string("path: ") + planning::to_string(path.status);
     canvas.dot(*scene.options.from, 4.0, end);
-    canvas.dot(*scene.options.to, 4.0, end);
-    return 2;
+    canvas.dot(to, 4.0, end);
+    return 2 + docking;
   }
   canvas.begin_path();
   canvas.move_to(path.waypoints.front());
@@ -230,7 +307,7 @@ int draw_path(Canvas& canvas, const Scene& scene, const Style& style) {
     canvas.dot(path.waypoints[i], last ? 4.0 : 2.6, last ? end : bend);
   }
   scene.out->label = "path " + fixed(path.length_mm, 0) + " mm";
-  return 1 + static_cast<int>(path.waypoints.size());
+  return 1 + static_cast<int>(path.waypoints.size()) + docking;
 }
 
 }  // namespace nav::render

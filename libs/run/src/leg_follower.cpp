@@ -138,7 +138,7 @@ LegFollower::LegFollower(dwa::Controller& controller, const RunParams& params, g
 }
 
 void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s,
-                        const DockPlan* dock) {
+                        const dwa::DockPlan* dock) {
   leg_ = &leg;
   shape_ = &shape;
   grid_ = grid;
@@ -270,13 +270,14 @@ LegStep LegFollower::step(const LegInput& in_all) {
 
 LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   const dwa::RobotLimits& limits = controller_.limits();
-  DockLimits dl;
+  dwa::DockLimits dl;
   dl.speed_mm_s = params_.dock_speed_mm_s;
   dl.accel_mm_s2 = 0.5 * limits.wheels.max_accel_mm_s2;
   dl.wheel_base_mm = limits.wheel_base_mm;
   dl.max_wheel_accel_mm_s2 = limits.wheels.max_accel_mm_s2;
   dl.cycle_s = limits.cycle_s;
-  const DockStep s = dock_command(shape_->dock, *dock_, in.pose, in.measured, dl, in.moving);
+  const dwa::DockStep s =
+      dwa::dock_command(shape_->dock, *dock_, in.pose, in.measured, dl, in.moving);
   const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
   const double left_mm = std::abs(s.remaining_mm);
   if ((left_mm <= kDockDone_mm && speed_mm_s <= kSettledSpeed_mm_s) ||

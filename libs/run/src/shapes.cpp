@@ -81,8 +81,8 @@ MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& missi
         return static_cast<bool>(planner.plan(from, p));
       };
       leg_dock_[i] =
-          plan_dock(shape.world, shape.dock, leg.goal, from, allow_reverse, names, reachable);
-      if (leg_dock_[i].kind == DockPlan::Kind::impossible) {
+          dwa::plan_dock(shape.world, shape.dock, leg.goal, from, allow_reverse, names, reachable);
+      if (leg_dock_[i].kind == dwa::DockPlan::Kind::impossible) {
         char at[96];
         std::snprintf(at, sizeof at, "goal %zu (%.0f, %.0f, %.0f deg)", i + 1, leg.goal.x_mm,
                       leg.goal.y_mm, leg.goal.theta_rad * 180.0 / std::numbers::pi);

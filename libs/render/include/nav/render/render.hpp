@@ -67,6 +67,10 @@ struct RenderOptions {
   // ---- inputs of the planning, run and view layers (docs/render.md)
   /// `path` layer: a tangent-graph query from `from` to `to` (both needed, else nothing drawn).
   std::optional<geometry::Vec2> from, to;
+  /// `path` layer: the goal's heading at `to` (rad). Given, the docking approach nav-run would
+  /// take there is drawn as well (docs/docking.md): the pre-dock pose, the approach, the outline
+  /// at the goal; or why there is none.
+  std::optional<double> to_heading_rad;
   /// `nf` layer and the samples view: a named goal of the map.
   std::string goal;
   /// `trajectory` layer: a parsed log; robot outline every `every` rows (and at the last).

@@ -16,10 +16,10 @@
 
 #include "nav/collision/free_distance.hpp"
 #include "nav/dwa/controller.hpp"
+#include "nav/dwa/docking.hpp"
 #include "nav/dwa/grid_field.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/planning/path_planner.hpp"
-#include "nav/run/docking.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
 #include "nav/run/shapes.hpp"
@@ -67,7 +67,7 @@ class LegFollower {
   /// Starts following `leg` at t_s, with its shape's runtime, its NF (null: none) and its
   /// docking plan (null or Kind::none: none; it must outlive the leg).
   void start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid* grid, double t_s,
-             const DockPlan* dock = nullptr);
+             const dwa::DockPlan* dock = nullptr);
 
   /// One cycle. Never throws, never allocates.
   LegStep step(const LegInput& in);
@@ -104,8 +104,8 @@ class LegFollower {
   const RunParams& params_;
   const Leg* leg_ = nullptr;
   ShapeRuntime* shape_ = nullptr;
-  const DockPlan* dock_ = nullptr;  ///< null: the leg needs no docking
-  bool docked_ = false;             ///< the approach is done (or under way: see Phase::dock)
+  const dwa::DockPlan* dock_ = nullptr;  ///< null: the leg needs no docking
+  bool docked_ = false;                  ///< the approach is done (or under way: see Phase::dock)
   /// Where the drive phase leads and the final turn turns to: the pre-dock pose before docking,
   /// else the goal.
   geometry::Pose drive_goal_;

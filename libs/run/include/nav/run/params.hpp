@@ -6,6 +6,7 @@
 
 #include "nav/collision/world.hpp"
 #include "nav/dwa/controller.hpp"
+#include "nav/dwa/docking.hpp"
 #include "nav/estimate/pose_filter.hpp"
 #include "nav/estimate/tracker.hpp"
 #include "nav/planning/path_planner.hpp"
@@ -21,7 +22,7 @@ struct RunParams {
   /// Docking (docs/docking.md): a goal where the robot cannot turn on the spot is reached along a
   /// straight approach, slowly, with the outline grown by this margin instead of the safety
   /// margin (the approach is slow and straight: what the safety margin covers hardly arises).
-  double dock_margin_mm = 2.0;
+  double dock_margin_mm = dwa::kDefaultDockMargin_mm;
   double dock_speed_mm_s = 150.0;
   /// The controller checks motions with the robot outline grown by this much (mm): the margin
   /// for what the arc model leaves out (acceleration within a cycle, latency, slip).

@@ -13,10 +13,10 @@
 
 #include "nav/collision/moving_discs.hpp"
 #include "nav/collision/world.hpp"
+#include "nav/dwa/docking.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/planning/path_planner.hpp"
 #include "nav/planning/tangent_graph.hpp"
-#include "nav/run/docking.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
 
@@ -76,14 +76,14 @@ class MissionGeometry {
   const map::NavGrid* leg_grid(std::size_t leg) const { return leg_grid_[leg]; }
   /// Leg i's docking plan (Kind::none when it needs none; never impossible: the constructor
   /// throws nav::Error with the reason then).
-  const DockPlan& leg_dock(std::size_t leg) const { return leg_dock_[leg]; }
+  const dwa::DockPlan& leg_dock(std::size_t leg) const { return leg_dock_[leg]; }
 
  private:
   std::map<std::string, ShapeRuntime> shapes_;
   std::vector<map::NavGrid> computed_;
   std::vector<ShapeRuntime*> leg_shape_;
   std::vector<const map::NavGrid*> leg_grid_;
-  std::vector<DockPlan> leg_dock_;
+  std::vector<dwa::DockPlan> leg_dock_;
 };
 
 }  // namespace nav::run

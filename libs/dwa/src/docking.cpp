@@ -1,4 +1,4 @@
-#include "nav/run/docking.hpp"
+#include "nav/dwa/docking.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "nav/collision/motion.hpp"
 #include "nav/geometry/kinematics.hpp"
 
-namespace nav::run {
+namespace nav::dwa {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -273,4 +273,4 @@ DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& pl
   return out;
 }
 
-}  // namespace nav::run
+}  // namespace nav::dwa

@@ -24,7 +24,11 @@
 #include "nav/dwa/window.hpp"
 #include "nav/geometry/vec2.hpp"
 
-namespace nav::run {
+namespace nav::dwa {
+
+/// nav-run's default docking margin (mm, RunParams::dock_margin_mm): the outline is grown by
+/// this on the approach instead of the safety margin.
+inline constexpr double kDefaultDockMargin_mm = 2.0;
 
 /// The approach's pre-dock pose lies up to this much beyond the first point where the robot can
 /// turn freely (mm): the approach corrects the pre-dock pose's error on the way in (a lateral
@@ -101,4 +105,4 @@ DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& pl
                       const DockLimits& limits,
                       std::span<const collision::MovingObstacle> moving = {});
 
-}  // namespace nav::run
+}  // namespace nav::dwa
