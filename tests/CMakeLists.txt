@@ -132,7 +132,7 @@ nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
   DEPS nav::planning nav::map_offline nav::cli nav::can)
 
 # The run loop's parts and the loop's allocation-free cycles; the simulated robot.
-nav_test(test_run SOURCES unit/test_run.cpp DEPS nav::run nav::map_offline nav::geometry_exact)
+nav_test(test_run SOURCES unit/test_run.cpp unit/test_run_feasibility.cpp DEPS nav::run nav::map_offline nav::geometry_exact)
 nav_test(test_sim SOURCES unit/test_sim.cpp DEPS nav::sim)
 # python-can (Debian's python3-can) as the other end of nav-sim and nav-run (tests/interop,
 # docs/can.md): its slcan bus as the host and as the drives, its log reader and writer, a

@@ -11,7 +11,7 @@ nav_library(cli
   SOURCES src/nav_map.cpp src/nav_map_planning.cpp src/nav_render.cpp
   DEPS nav::core
   PRIVATE_DEPS nav::cli_tool nav::map nav::render nav::map_offline nav::planning nav::geometry
-               nav::geometry_exact nav::yamlio CLI11::CLI11 nlohmann_json::nlohmann_json)
+               nav::geometry_exact nav::yamlio nav::run CLI11::CLI11 nlohmann_json::nlohmann_json)
 endif()
 
 # nav::cli_run: nav-run's command line, apart so the robot's binary links only runtime

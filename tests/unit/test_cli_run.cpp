@@ -142,6 +142,121 @@ TEST_F(CliRun, AFailureAfterTheDrivesExistCommandsZero) {
   EXPECT_TRUE(zero[1]);
 }
 
+// Issue #17: impossible goals and starts on maps/eurobot.yaml are refused before the first
+// cycle: exit 2 naming the pose and the obstacle, no log left, the bus never opened.
+class CliRunEurobot : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new nav::test::ScratchDir("cli-run-eurobot");
+    nav::cli::BuildOptions b;
+    b.map_path = nav::test::source_path("maps/eurobot.yaml");
+    b.output_dir = (dir_->path() / "bundle").string();
+    b.resolution_mm = 100.0;
+    std::ostringstream out, err;
+    ASSERT_EQ(nav::cli::run_build(b, out, err), 0) << err.str();
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static nav::cli::NavRunOptions options(const std::string& goal) {
+    nav::cli::NavRunOptions o;
+    o.bundle = (dir_->path() / "bundle").string();
+    o.start = "400,500,0";
+    o.goal = goal;
+    o.log = (dir_->path() / "run.csv").string();
+    return o;
+  }
+  static std::size_t files_beside_bundle() {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(dir_->path())) n += e.is_regular_file();
+    return n;
+  }
+  static nav::test::ScratchDir* dir_;
+};
+nav::test::ScratchDir* CliRunEurobot::dir_ = nullptr;
+
+TEST_F(CliRunEurobot, ImpossibleGoalsAndStartsAreRefusedBeforeTheFirstCycle) {
+  const auto refused = [](const nav::cli::NavRunOptions& o) {
+    std::ostringstream out, err;
+    const int rc = nav::cli::run_nav_run(o, out, err);
+    EXPECT_EQ(out.str(), "");
+    EXPECT_EQ(files_beside_bundle(), 0u);  // no log, no temporary file
+    return std::make_pair(rc, err.str());
+  };
+  EXPECT_EQ(refused(options("1500,900")),
+            std::make_pair(2, std::string("nav-run: error: goal 1 (1500, 900): the outline of "
+                                          "shape 'default', grown by the 10 mm safety margin, "
+                                          "overlaps obstacle 'totem' at every heading, anywhere "
+                                          "within the 20 mm goal tolerance\n")));
+  EXPECT_EQ(refused(options("1500,1040")),
+            std::make_pair(2, std::string("nav-run: error: goal 1 (1500, 1040): the outline of "
+                                          "shape 'default', grown by the 10 mm safety margin, "
+                                          "overlaps obstacle 'totem' at every heading, anywhere "
+                                          "within the 20 mm goal tolerance\n")));
+  nav::cli::NavRunOptions o = options("target");
+  o.start = "1500,900,0";
+  EXPECT_EQ(refused(o), std::make_pair(2, std::string("nav-run: error: start (1500, 900, 0 deg): "
+                                                      "the outline of shape 'default' overlaps "
+                                                      "obstacle 'totem'\n")));
+  EXPECT_EQ(refused(options("3100,500")),
+            std::make_pair(2, std::string("nav-run: error: goal 1 (3100, 500): is outside the "
+                                          "table (3000 x 2000 mm)\n")));
+  // A mission: the second leg, with its own shape, is the impossible one.
+  const fs::path mission = dir_->path() / "mission.yaml";
+  nav::test::write_file(mission,
+                        "mission:\n"
+                        "  - {goal: target}\n"
+                        "  - {goal: [1100, 1180, 90], shape: arm_open}\n");
+  o = options("");
+  o.mission = mission.string();
+  const auto [rc, err] = [&] {
+    std::ostringstream out, e;
+    const int code = nav::cli::run_nav_run(o, out, e);
+    return std::make_pair(code, e.str());
+  }();
+  fs::remove(mission);
+  EXPECT_EQ(rc, 2);
+  EXPECT_EQ(err,
+            "nav-run: error: goal 2 (1100, 1180, 90 deg): the outline of shape 'arm_open', grown "
+            "by the 10 mm safety margin, overlaps obstacle 'pillar_a' anywhere within the 20 mm "
+            "goal tolerance\n");
+  EXPECT_EQ(files_beside_bundle(), 0u);
+}
+
+TEST_F(CliRunEurobot, TheBusIsNeverOpenedForAnImpossibleGoal) {
+  // The drives' end of a UDP bus: nothing arrives (nav-run stops before opening its end).
+  const auto base = static_cast<std::uint16_t>(30000 + (::getpid() + 7) % 20000);
+  nav::can::UdpOptions drives_end;
+  drives_end.remote_port = static_cast<std::uint16_t>(base + 1);
+  drives_end.local_port = base;
+  const auto bus = nav::can::open_udp(drives_end);
+  nav::cli::NavRunOptions o = options("1500,900");
+  o.bus = "udp:127.0.0.1:" + std::to_string(base) + ":" + std::to_string(base + 1);
+  std::ostringstream out, err;
+  EXPECT_EQ(nav::cli::run_nav_run(o, out, err), 2);
+  EXPECT_NE(err.str().find("overlaps obstacle 'totem' at every heading"), std::string::npos)
+      << err.str();
+  nav::can::RxBatch batch;
+  bus->poll(nav::can::from_seconds(0.2), batch);
+  EXPECT_EQ(batch.frame_count, 0u);
+}
+
+TEST_F(CliRunEurobot, AGoalThatFitsOnlyAtSomeHeadingsSaysWhichItEndsAt) {
+  // 20 mm above the ledge: only the back may face it. The run itself (a docking
+  // goal) is not this test's business: one second of it.
+  nav::cli::NavRunOptions o = options("2650,1210");
+  o.log.clear();
+  o.time_limit_s = 1;
+  std::ostringstream out, err;
+  nav::cli::run_nav_run(o, out, err);
+  EXPECT_EQ(out.str().rfind("goal 1 (2650, 1210): the outline fits only at some headings there; "
+                            "the robot ends at ",
+                            0),
+            0u)
+      << out.str();
+  EXPECT_NE(out.str().find("the fitting heading nearest to the bearing it arrives on (17.5 deg)"),
+            std::string::npos)
+      << out.str();
+}
+
 TEST(CliBuild, OptionsAreCheckedBeforeTheMapIsRead) {
   nav::cli::BuildOptions b;
   b.map_path = "/nonexistent/map.yaml";

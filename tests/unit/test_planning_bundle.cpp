@@ -188,14 +188,17 @@ TEST_F(PlanningBundle, PathCommand) {
   EXPECT_EQ(cli({"path", dir_.string(), "--from", "400,500", "--to", "2600,500"}, out, err), 0);
   EXPECT_EQ(out.substr(0, 38), "path (default): 2213.2 mm, 8 waypoints") << out;
 
-  // Inside the expanded stage: left by the nearest boundary point.
-  EXPECT_EQ(cli({"path", dir_.string(), "--from", "1500,1500", "--to", "400,500"}, out, err), 0)
+  // 5 mm below the stage, inside the circumcircle clearance, where the outline fits (backed
+  // up to it): left by the nearest boundary point.
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "1500,1445", "--to", "400,500"}, out, err), 0)
       << err;
-  EXPECT_NE(out.find("the start is inside an expanded obstacle"), std::string::npos) << out;
+  EXPECT_NE(out.find("the start lies inside the circumcircle clearance: leaving it first"),
+            std::string::npos)
+      << out;
 
   // For the wider arm_open shape the pocket below the stage is closed off by the pillars and the
   // totem: no path is a status (exit 1), not an error.
-  EXPECT_EQ(cli({"path", dir_.string(), "--from", "1500,1500", "--to", "400,500", "--shape",
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "1500,1445", "--to", "400,500", "--shape",
                  "arm_open", "--json"},
                 out, err),
             1);
@@ -207,6 +210,51 @@ TEST_F(PlanningBundle, PathCommand) {
   EXPECT_EQ(
       cli({"path", dir_.string(), "--from", "1,1", "--to", "2,2", "--shape", "wide"}, out, err), 2);
   EXPECT_NE(err.find("no robot shape 'wide' (it has default, arm_open)"), std::string::npos) << err;
+}
+
+// Issue #17: a start or goal the outline fits at no heading is refused (exit 2), naming the
+// obstacle; a goal only the exact outline reaches is a docking goal, and its path is printed.
+TEST_F(PlanningBundle, PathRefusesPosesTheOutlineCannotOccupy) {
+  std::string out, err;
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "400,500", "--to", "1500,900"}, out, err), 2);
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err,
+            "nav-map: error: goal (1500, 900): the outline of shape 'default', grown by the 10 mm "
+            "safety margin, overlaps obstacle 'totem' at every heading, anywhere within the 20 mm "
+            "goal tolerance\n");
+  // 15 mm above the totem's edge.
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "400,500", "--to", "1500,1040"}, out, err), 2);
+  EXPECT_NE(err.find("goal (1500, 1040): the outline of shape 'default', grown by the 10 mm "
+                     "safety margin, overlaps obstacle 'totem' at every heading"),
+            std::string::npos)
+      << err;
+  // Without the margin it fits no better: the fulcrum is 100 mm from the outline's sides, 35 mm
+  // from the totem.
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "400,500", "--to", "1500,1040",
+                 "--safety-margin-mm", "0", "--json"},
+                out, err),
+            2);
+  EXPECT_NE(err.find("goal (1500, 1040): the outline of shape 'default' overlaps obstacle "
+                     "'totem' at every heading"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "1500,900", "--to", "400,500"}, out, err), 2);
+  EXPECT_EQ(err,
+            "nav-map: error: start (1500, 900): the outline of shape 'default', shrunk by the 10 "
+            "mm safety margin, overlaps obstacle 'totem' at every heading\n");
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "400,500", "--to", "3100,500"}, out, err), 2);
+  EXPECT_EQ(err, "nav-map: error: goal (3100, 500): is outside the table (3000 x 2000 mm)\n");
+
+  // 20 mm above the ledge: the grown outline fits with its back to it only.
+  EXPECT_EQ(cli({"path", dir_.string(), "--from", "400,500", "--to", "2650,1210"}, out, err), 0)
+      << err;
+  EXPECT_NE(out.find("the goal lies inside the circumcircle clearance: docking needed"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("the outline fits at the goal only at some headings: nav-run ends at "),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("entering it last"), std::string::npos) << out;
 }
 
 TEST_F(PlanningBundle, ExportRos) {

@@ -243,13 +243,22 @@ int nav_map_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   CLI::App* path_cmd = app.add_subcommand(
       "path",
       "Shortest path for a robot shape on the tangent graph of BUNDLE, from --from to --to. A "
-      "start (goal) inside an expanded obstacle is left (entered) by its nearest boundary point. "
-      "Exit code 1 when there is no path.");
+      "start or goal where the outline fits at no heading (the start's shrunk by "
+      "--safety-margin-mm, the goal's grown by it) is refused, naming the obstacle (exit 2). A "
+      "start "
+      "(goal) inside the circumcircle clearance where the outline fits is left (entered) by its "
+      "nearest boundary point: the goal then needs docking. Exit code 1 when there is no path.");
   path_cmd->add_option("BUNDLE", path.bundle_dir, "bundle directory (nav-map build -o)")
       ->required();
   path_cmd->add_option("--from", path.from, "start X,Y in mm (world frame)")->required();
   path_cmd->add_option("--to", path.to, "goal X,Y in mm (world frame)")->required();
   path_cmd->add_option("--shape", path.shape, "robot shape name")->capture_default_str();
+  path_cmd
+      ->add_option("--safety-margin-mm", path.safety_margin_mm,
+                   "the goal's outline is checked grown by this (nav-run's safety_margin_mm), "
+                   "the start's shrunk by it")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   path_cmd->add_flag("--json", path.json,
                      "print one JSON document: {\"length_mm\":L, \"status\":\"found\"|\"no_path\", "
                      "\"waypoints\":[[x_mm,y_mm],...]}");

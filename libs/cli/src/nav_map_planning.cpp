@@ -10,15 +10,19 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
 #include "nav/cli/nav_map.hpp"
+#include "nav/collision/world.hpp"
 #include "nav/core/atomic_file.hpp"
 #include "nav/core/error.hpp"
 #include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
 #include "nav/planning/planning.hpp"
+#include "nav/run/feasibility.hpp"
 #include "nav_map_planning.hpp"
 #include "tool.hpp"
 
@@ -117,6 +121,24 @@ int run_path(const PathOptions& options, std::ostream& out, std::ostream& err) {
       for (const auto& s : bundle.shapes) known += (known.empty() ? "" : ", ") + s.shape;
       throw Error("the bundle has no robot shape '" + options.shape + "' (it has " + known + ")");
     }
+    // A start or goal the outline cannot occupy at any heading is refused before planning (a
+    // path "entering it last" would lead nowhere), as nav-run refuses them: the start with the
+    // outline shrunk by the margin (less is a placement error the robot backs out of), the goal
+    // grown by it (the controller's outline).
+    const collision::CollisionWorld shrunk =
+        run::make_shrunk_world(bundle, options.shape, options.safety_margin_mm);
+    const run::Feasibility start_check(bundle, shrunk);
+    const run::HeadingFit start_fit = start_check.any_heading(from, 0.0, 0.0);
+    if (!start_fit.fits_somewhere) {
+      throw Error(
+          "start " + run::describe_point(from) + ": " +
+          run::describe_misfit(start_check, start_fit.blocked, -options.safety_margin_mm, true));
+    }
+    run::RunParams params;  // nav-run's goal and heading tolerances
+    params.safety_margin_mm = options.safety_margin_mm;
+    const double bearing = std::atan2(to.y - from.y, to.x - from.x);
+    const std::optional<double> goal_heading = run::check_goal_feasibility(
+        bundle, options.shape, {to.x, to.y, 0.0}, false, bearing, params, "goal");
     const planning::TangentGraph graph = planning::load_tangent_graph(bundle, options.shape);
     planning::PathPlanner planner(graph, shape->radius_mm);
     const planning::PathResult r = planner.plan(from, to);
@@ -129,8 +151,19 @@ int run_path(const PathOptions& options, std::ostream& out, std::ostream& err) {
     } else if (r) {
       out << "path (" << options.shape << "): " << mm(r.length_mm) << " mm, " << r.waypoints.size()
           << " waypoints\n";
-      if (r.start_moved) out << "  the start is inside an expanded obstacle: leaving it first\n";
-      if (r.goal_moved) out << "  the goal is inside an expanded obstacle: entering it last\n";
+      // The outline fits there (checked above); only the circumcircle does not.
+      if (r.start_moved) {
+        out << "  the start lies inside the circumcircle clearance: leaving it first\n";
+      }
+      if (r.goal_moved) {
+        out << "  the goal lies inside the circumcircle clearance: docking needed\n";
+      }
+      if (goal_heading) {
+        out << "  the outline fits at the goal only at some headings: nav-run ends at "
+            << mm(*goal_heading * 180.0 / std::numbers::pi)
+            << " deg there (the nearest to the bearing from the start, "
+            << mm(bearing * 180.0 / std::numbers::pi) << " deg)\n";
+      }
       for (const geometry::Vec2 w : r.waypoints) out << "  " << mm(w.x) << ", " << mm(w.y) << "\n";
     } else {
       out << "no path (" << planning::to_string(r.status) << ")\n";

@@ -18,6 +18,7 @@
 #include "nav/core/error.hpp"
 #include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
+#include "nav/run/feasibility.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/opponents.hpp"
 #include "nav/run/params.hpp"
@@ -142,6 +143,26 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
     if (bundle.find_shape(leg.shape) == nullptr) {
       throw Error("the bundle has no robot shape '" + leg.shape + "'");
     }
+  }
+  // A start or goal the outline cannot occupy is refused here, before the bus, the drives or
+  // the log exist; a goal without a heading that fits only at some gets one (and must end at
+  // it: final_heading).
+  std::optional<geometry::Pose> true_start;
+  if (simulated) {
+    true_start = geometry::Pose{start.x_mm + params.sim_start_error.x_mm,
+                                start.y_mm + params.sim_start_error.y_mm,
+                                start.theta_rad + params.sim_start_error.theta_rad};
+  }
+  const std::vector<run::ChosenHeading> chosen =
+      run::check_mission_feasibility(bundle, setup.mission, start, params, true_start);
+  for (const run::ChosenHeading& c : chosen) {
+    const run::Leg& leg = setup.mission.legs[c.leg];
+    out << "goal " << c.leg + 1 << " " << run::describe_point(leg.goal.position())
+        << ": the outline fits only at some headings there; the robot ends at "
+        << run::describe_degrees(c.heading_rad)
+        << ", the fitting heading nearest to the bearing it arrives on ("
+        << run::describe_degrees(c.bearing_rad) << ")\n"
+        << std::flush;
   }
   std::vector<run::OpponentScript> opponents;
   for (const std::string& file : o.opponents) opponents.push_back(run::load_opponent_file(file));

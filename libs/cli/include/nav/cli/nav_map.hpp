@@ -42,11 +42,16 @@ struct PathOptions {
   std::string from;  ///< "X,Y" in mm (nav/geometry/parse.hpp)
   std::string to;    ///< "X,Y" in mm
   std::string shape = "default";
+  /// The goal is checked with the outline grown by this (nav-run's safety margin), the start
+  /// with it shrunk by this (nav/run/feasibility.hpp).
+  double safety_margin_mm = 10.0;
   bool json = false;
 };
 
 /// `nav-map path`: the tangent-graph shortest path; exit 1 (and status no_path) when there is
-/// none. JSON: {"length_mm":L,"status":"found","waypoints":[[x,y],...]}.
+/// none. JSON: {"length_mm":L,"status":"found","waypoints":[[x,y],...]}. A start or goal where
+/// the shape's outline fits at no heading is bad input (nav::Error, exit 2), named before any
+/// path is planned.
 int run_path(const PathOptions& options, std::ostream& out, std::ostream& err);
 
 struct ExportRosOptions {
