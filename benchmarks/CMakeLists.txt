@@ -22,3 +22,5 @@ nav_benchmark(bench_planning SOURCES bench_planning.cpp DEPS nav::planning nav::
 target_compile_definitions(bench_planning PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nav_benchmark(bench_render SOURCES bench_render.cpp DEPS nav::render nav::map_offline nav::planning)
 target_compile_definitions(bench_render PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+nav_benchmark(bench_run SOURCES bench_run.cpp DEPS nav::run nav::map_offline)
+target_compile_definitions(bench_run PRIVATE NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
