@@ -278,7 +278,8 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       "Plans with the tangent graph, follows it with DWA ranking or descends the navigation "
       "function with GDWA/RHC, at the map's control period.\n"
       "Units: mm, degrees on the command line. Exit codes: 0 goal reached, 1 the run failed "
-      "(not reached in time, no path, collision, drive fault), 2 bad input or usage.",
+      "(not reached in time, no path, collision, drive fault), 2 bad input or usage (also a "
+      "start or goal the robot cannot occupy, refused before it moves: docs/cli.md).",
       "nav-run"};
   NavRunOptions o;
   app.add_option("BUNDLE", o.bundle, "bundle directory (nav-map build MAP -o BUNDLE)")->required();
@@ -286,7 +287,8 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       ->required();
   app.add_option("--goal", o.goal,
                  "a goal name of the map, or X,Y (mm) or X,Y,DEG (then the robot turns to DEG "
-                 "at the end)");
+                 "at the end; for X,Y where the outline fits only at some headings, to the "
+                 "fitting one nearest to the bearing it arrives on)");
   app.add_option(
       "--mission", o.mission,
       "mission YAML: a list of legs {goal, shape, no_reverse, ranking} (docs/tuning.md)");

@@ -14,7 +14,9 @@ namespace nav::run {
 struct Leg {
   std::string goal_name;  ///< the map's goal name, or "" for a pose given by coordinates
   geometry::Pose goal;
-  bool final_heading = true;  ///< turn to goal.theta_rad at the end
+  /// Turn to goal.theta_rad at the end. check_mission_feasibility sets it (and the heading) for
+  /// a goal given without one where the outline fits only at some headings.
+  bool final_heading = true;
   std::string shape = "default";
   bool no_reverse = false;
   std::optional<dwa::Ranking> ranking;  ///< overrides the run's ranking for this leg
