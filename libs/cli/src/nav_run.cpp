@@ -18,6 +18,7 @@
 #include "nav/core/error.hpp"
 #include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
+#include "nav/run/feasibility.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/opponents.hpp"
 #include "nav/run/params.hpp"
@@ -143,6 +144,26 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
       throw Error("the bundle has no robot shape '" + leg.shape + "'");
     }
   }
+  // A start or goal the outline cannot occupy is refused here, before the bus, the drives or
+  // the log exist; a goal without a heading that fits only at some gets one (and must end at
+  // it: final_heading).
+  std::optional<geometry::Pose> true_start;
+  if (simulated) {
+    true_start = geometry::Pose{start.x_mm + params.sim_start_error.x_mm,
+                                start.y_mm + params.sim_start_error.y_mm,
+                                start.theta_rad + params.sim_start_error.theta_rad};
+  }
+  const std::vector<run::ChosenHeading> chosen =
+      run::check_mission_feasibility(bundle, setup.mission, start, params, true_start);
+  for (const run::ChosenHeading& c : chosen) {
+    const run::Leg& leg = setup.mission.legs[c.leg];
+    out << "goal " << c.leg + 1 << " " << run::describe_point(leg.goal.position())
+        << ": the outline fits only at some headings there; the robot ends at "
+        << run::describe_degrees(c.heading_rad)
+        << ", the fitting heading nearest to the bearing it arrives on ("
+        << run::describe_degrees(c.bearing_rad) << ")\n"
+        << std::flush;
+  }
   std::vector<run::OpponentScript> opponents;
   for (const std::string& file : o.opponents) opponents.push_back(run::load_opponent_file(file));
   setup.opponents = opponents;
@@ -257,7 +278,8 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       "Plans with the tangent graph, follows it with DWA ranking or descends the navigation "
       "function with GDWA/RHC, at the map's control period.\n"
       "Units: mm, degrees on the command line. Exit codes: 0 goal reached, 1 the run failed "
-      "(not reached in time, no path, collision, drive fault), 2 bad input or usage.",
+      "(not reached in time, no path, collision, drive fault), 2 bad input or usage (also a "
+      "start or goal the robot cannot occupy, refused before it moves: docs/cli.md).",
       "nav-run"};
   NavRunOptions o;
   app.add_option("BUNDLE", o.bundle, "bundle directory (nav-map build MAP -o BUNDLE)")->required();
@@ -265,7 +287,8 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
       ->required();
   app.add_option("--goal", o.goal,
                  "a goal name of the map, or X,Y (mm) or X,Y,DEG (then the robot turns to DEG "
-                 "at the end)");
+                 "at the end; for X,Y where the outline fits only at some headings, to the "
+                 "fitting one nearest to the bearing it arrives on)");
   app.add_option(
       "--mission", o.mission,
       "mission YAML: a list of legs {goal, shape, no_reverse, ranking} (docs/tuning.md)");

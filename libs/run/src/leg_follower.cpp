@@ -144,6 +144,7 @@ void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid*
   grid_ = grid;
   dock_ = dock != nullptr && dock->needed() ? dock : nullptr;
   docked_ = false;
+  settling_turn_ = false;
   drive_goal_ = dock_ != nullptr ? dock_->predock : leg.goal;
   phase_ = Phase::drive;
   need_plan_ = true;
@@ -231,19 +232,28 @@ LegStep LegFollower::step(const LegInput& in_all) {
   const double turn_accel_rad_s2 = 2.0 * limits.wheels.max_accel_mm_s2 / limits.wheel_base_mm;
   const double stops_at_rad =
       in.pose.theta_rad + turn_rad_s * std::abs(turn_rad_s) / (2.0 * turn_accel_rad_s2);
-  if (phase_ == Phase::final_turn &&
+  // Once the turn would stop inside the tolerance it brakes to a stand (latched: with latency
+  // the stop lands a little off, and re-deciding each cycle swung the robot round and round in
+  // the real-time runs); standing, the heading decides: done, or turn again.
+  const double fastest_mm_s =
+      std::max(std::abs(in.measured.left_mm_s), std::abs(in.measured.right_mm_s));
+  if (phase_ == Phase::final_turn && !settling_turn_ &&
       std::abs(geometry::wrap_angle(drive_goal_.theta_rad - stops_at_rad)) <=
           heading_tolerance_rad) {
-    // Brake the turn to a stand first: the goal is reached standing, facing its heading.
-    const double fastest_mm_s =
-        std::max(std::abs(in.measured.left_mm_s), std::abs(in.measured.right_mm_s));
+    settling_turn_ = true;
+  }
+  if (phase_ == Phase::final_turn && settling_turn_) {
     if (fastest_mm_s > kSettledSpeed_mm_s) {
       out.command =
           dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
       out.status = "final-turn";
       return out;
     }
-    phase_ = before_dock() ? Phase::dock : Phase::done;
+    settling_turn_ = false;
+    if (std::abs(geometry::wrap_angle(drive_goal_.theta_rad - in.pose.theta_rad)) <=
+        heading_tolerance_rad) {
+      phase_ = before_dock() ? Phase::dock : Phase::done;
+    }
   }
   if (phase_ == Phase::done) {
     out.event = LegEvent::reached;

@@ -106,6 +106,7 @@ class LegFollower {
   ShapeRuntime* shape_ = nullptr;
   const dwa::DockPlan* dock_ = nullptr;  ///< null: the leg needs no docking
   bool docked_ = false;                  ///< the approach is done (or under way: see Phase::dock)
+  bool settling_turn_ = false;           ///< braking a final turn to a stand (see step())
   /// Where the drive phase leads and the final turn turns to: the pre-dock pose before docking,
   /// else the goal.
   geometry::Pose drive_goal_;
