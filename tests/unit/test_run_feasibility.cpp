@@ -259,7 +259,11 @@ RandomField random_field(std::uint64_t seed) {
     const Vec2 c{test::uniform(rng, 300, m.table.width_mm - 300),
                  test::uniform(rng, 300, m.table.height_mm - 300)};
     for (Vec2& v : poly) v = v + c;
-    m.obstacles.push_back({"o" + std::to_string(i), poly, std::nullopt, {}});
+    // Not "o" + to_string(i): g++ 12 at -O3 warns of a bogus memcpy bound there
+    // (stringop-overflow).
+    std::string name = "o";
+    name += std::to_string(i);
+    m.obstacles.push_back({name, poly, std::nullopt, {}});
   }
   RandomField f;
   f.bundle = map::build_bundle(m, "", "");
