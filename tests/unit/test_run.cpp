@@ -428,7 +428,7 @@ TEST(Controller, SpeedCapLimitsTheWindowAndABrakingRobotBrakesAtTheLimit) {
   const run::RunParams params;
   run::Mission m;
   m.legs = {run::Leg{}};
-  m.legs[0].goal = {2000, 500, 0};
+  m.legs[0].goal = {2000, 450, 0};  // at y 500 its front corner would touch crate_b
   run::MissionGeometry g(b, m, {900, 500, 0}, params);
   const dwa::RobotLimits limits = limits_of(b.map.robot);
   dwa::Controller controller(g.shape("default").world, limits, params.controller);

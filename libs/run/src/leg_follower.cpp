@@ -61,6 +61,9 @@ constexpr double kPredockHeading_rad = 0.5 * std::numbers::pi / 180.0;
 // The approach ends this close along its line (mm), standing; or within kDockSettled_mm when
 // it has (nearly) stopped (the estimate's noise would keep it correcting otherwise).
 constexpr double kDockDone_mm = 2.0, kDockSettled_mm = 5.0, kDockSettledSpeed_mm_s = 3.0;
+// Blocked this long on the approach, the robot backs out along it by kDockBackOff_mm (for at
+// most kDockBackingFor_s) and tries again.
+constexpr double kDockBlockedFor_s = 0.5, kDockBackOff_mm = 60.0, kDockBackingFor_s = 3.0;
 // A tracked robot this close (mm, edge to circumcircle) holds the approach.
 constexpr double kDockDiscGap_mm = 100.0;
 
@@ -145,6 +148,7 @@ void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid*
   dock_ = dock != nullptr && dock->needed() ? dock : nullptr;
   docked_ = false;
   settling_turn_ = false;
+  dock_blocked_since_s_ = dock_backing_until_s_ = -kInf;
   drive_goal_ = dock_ != nullptr ? dock_->predock : leg.goal;
   phase_ = Phase::drive;
   need_plan_ = true;
@@ -317,6 +321,31 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
       out.status = "dock-waiting";
       return out;
     }
+  }
+  // Blocked on the approach (off it near the walls, as the soak found): back out along it,
+  // straightening on the way, and try again.
+  const double t = in.t_s;
+  if (t < dock_backing_until_s_) {
+    dwa::DockPlan back = *dock_;
+    back.entry = dwa::approach_pose(*dock_, dock_back_to_mm_);
+    const dwa::DockStep b =
+        dwa::dock_command(shape_->dock, back, in.pose, in.measured, dl, in.moving);
+    if (std::abs(b.remaining_mm) <= kDockSettled_mm && speed_mm_s <= kSettledSpeed_mm_s) {
+      dock_backing_until_s_ = -kInf;  // out again: the approach from here
+    }
+    out.command = b.command;
+    out.status = "dock-backing";
+    return out;
+  }
+  if (!s.blocked) {
+    dock_blocked_since_s_ = -kInf;
+  } else if (!std::isfinite(dock_blocked_since_s_)) {
+    dock_blocked_since_s_ = t;
+  } else if (t - dock_blocked_since_s_ >= kDockBlockedFor_s) {
+    dock_blocked_since_s_ = -kInf;
+    dock_backing_until_s_ = t + kDockBackingFor_s;
+    dock_back_to_mm_ =
+        std::min(dock_->approach_mm, std::max(0.0, s.remaining_mm) + kDockBackOff_mm);
   }
   out.command = s.command;
   out.status = s.blocked ? "dock-blocked" : "docking";

@@ -107,6 +107,8 @@ class LegFollower {
   const dwa::DockPlan* dock_ = nullptr;  ///< null: the leg needs no docking
   bool docked_ = false;                  ///< the approach is done (or under way: see Phase::dock)
   bool settling_turn_ = false;           ///< braking a final turn to a stand (see step())
+  double dock_blocked_since_s_ = -1.0, dock_backing_until_s_ = -1.0;  ///< see dock()
+  double dock_back_to_mm_ = 0.0;  ///< backing out to this far before the goal
   /// Where the drive phase leads and the final turn turns to: the pre-dock pose before docking,
   /// else the goal.
   geometry::Pose drive_goal_;
