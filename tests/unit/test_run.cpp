@@ -478,7 +478,7 @@ class CountingClock final : public run::CycleClock {
 
 // Also with the match's sensors: the pose filter, two tracked robots as moving discs, the
 // margin following σ.
-TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
+TEST(RunMission, NoCycleAllocatesWithAnOpponentReplanningAndDocking) {
   const map::Bundle& b = eurobot();
   g_counting = true;  // every cycle of the runs below is counted
   const long before = g_allocations.load();
@@ -510,10 +510,12 @@ TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
       setup.bundle = &b;
       run::Leg leg;
       leg.goal = {2500, 400, 0};  // a coordinate goal: its NF computed at set-up
+      run::Leg docked;            // below crate_a, facing it: docked (docs/docking.md)
+      docked.goal = {930, 445, 109 * std::numbers::pi / 180};
       run::Leg back;
       back.goal_name = "start";
       back.goal = b.map.find_goal("start")->pose;
-      setup.mission.legs = {leg, back};
+      setup.mission.legs = {leg, docked, back};
       setup.start = b.map.find_goal("start")->pose;
       setup.params = params;
       setup.opponents = sensing ? std::span<const run::OpponentScript>(both)
@@ -537,7 +539,7 @@ TEST(RunMission, NoCycleAllocatesWithAnOpponentAndReplanning) {
       setup.supervisor.heartbeat_stale_s = 10 * b.map.robot.cycle_s;
       const run::RunReport r = run::run_mission(setup);
       ASSERT_GT(clock.per_cycle.size(), 100u) << r.message;
-      EXPECT_GT(r.legs_reached, 0) << r.message;
+      EXPECT_GE(r.legs_reached, 2) << r.message;  // the docked goal too
       // The cycle that ends the run writes its one-line message; no other cycle allocates.
       int allocating = 0;
       for (std::size_t i = 0; i < clock.per_cycle.size(); ++i) {

@@ -199,9 +199,10 @@ geometry::Pose approach_pose(const DockPlan& plan, double s_mm) {
 
 DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
                       const geometry::Pose& pose, dwa::WheelSpeeds measured,
-                      const DockLimits& limits, std::span<const collision::MovingObstacle> moving) {
+                      const DockLimits& limits, std::span<const collision::MovingObstacle> moving,
+                      const geometry::Pose* entry) {
   DockStep out;
-  const geometry::Pose& goal = plan.entry;
+  const geometry::Pose& goal = entry != nullptr ? *entry : plan.entry;
   const double travel_sign = plan.reverse() ? -1.0 : 1.0;  // the fulcrum's, into the goal
   const double k = plan.curvature_per_mm;
   // Where on the approach the robot is: the distance left to the goal, the offset (left of the

@@ -326,10 +326,10 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   // straightening on the way, and try again.
   const double t = in.t_s;
   if (t < dock_backing_until_s_) {
-    dwa::DockPlan back = *dock_;
-    back.entry = dwa::approach_pose(*dock_, dock_back_to_mm_);
+    // No copy of the plan here (it holds a string): the same approach, ended farther out.
+    const geometry::Pose back_to = dwa::approach_pose(*dock_, dock_back_to_mm_);
     const dwa::DockStep b =
-        dwa::dock_command(shape_->dock, back, in.pose, in.measured, dl, in.moving);
+        dwa::dock_command(shape_->dock, *dock_, in.pose, in.measured, dl, in.moving, &back_to);
     if (std::abs(b.remaining_mm) <= kDockSettled_mm && speed_mm_s <= kSettledSpeed_mm_s) {
       dock_backing_until_s_ = -kInf;  // out again: the approach from here
     }

@@ -100,9 +100,12 @@ struct DockStep {
 /// speed along the approach that brakes to stop there (and backs up when past it), a heading
 /// that follows the approach and steers back onto it, both within the wheels' acceleration; the
 /// motion is checked for its stopping distance plus a cycle against `world` (and `moving`).
+/// `entry` (may be null: plan.entry) ends the approach elsewhere on its line or arc (backing out
+/// along it).
 DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
                       const geometry::Pose& pose, dwa::WheelSpeeds measured,
                       const DockLimits& limits,
-                      std::span<const collision::MovingObstacle> moving = {});
+                      std::span<const collision::MovingObstacle> moving = {},
+                      const geometry::Pose* entry = nullptr);
 
 }  // namespace nav::dwa
