@@ -719,12 +719,10 @@ TEST(RenderDocking, PathLayerDrawsTheApproachOrWhyThereIsNone) {
     return info.layers.at(0).count;
   };
   const geometry::Pose goal{1500, 1200, -std::numbers::pi / 2};
-  std::vector<std::string> names;
-  for (const map::ObstacleGeometry& ob : b.obstacles) names.push_back(ob.name);
   const dwa::DockPlan plan = dwa::plan_dock(
       collision::make_collision_world(b, "default", collision::kDefaultSafetyMargin_mm),
       collision::make_collision_world(b, "default", dwa::kDefaultDockMargin_mm), goal, *o.from,
-      true, names);
+      true, b.obstacles);
   ASSERT_TRUE(plan.needed());
   const planning::TangentGraph graph = planning::load_tangent_graph(b, "default");
   planning::PathPlanner planner(graph, b.find_shape("default")->radius_mm);

@@ -573,11 +573,7 @@ const Worlds& worlds() {
       collision::make_collision_world(eurobot(), "default", run::RunParams{}.dock_margin_mm)};
   return w;
 }
-std::vector<std::string> names() {
-  std::vector<std::string> n;
-  for (const map::ObstacleGeometry& o : eurobot().obstacles) n.push_back(o.name);
-  return n;
-}
+std::span<const map::ObstacleGeometry> names() { return eurobot().obstacles; }
 // The reference: every pose of the approach, every heading at the pre-dock pose.
 void expect_approach_free(const dwa::DockPlan& plan, const Pose& goal) {
   const collision::CollisionWorld& w = worlds().dock;
@@ -605,7 +601,7 @@ void expect_approach_free(const dwa::DockPlan& plan, const Pose& goal) {
 
 TEST(Docking, PlansAStraightOrCurvedApproachWhereTurningOnTheSpotIsBlocked) {
   const auto& w = docking::worlds();
-  const std::vector<std::string> names = docking::names();
+  const std::span<const map::ObstacleGeometry> names = docking::names();
   const double deg = std::numbers::pi / 180.0;
   // In front of the totem, 35 mm from it: straight in from the north.
   const Pose totem{1500, 1200, -90 * deg};
@@ -632,7 +628,7 @@ TEST(Docking, PlansAStraightOrCurvedApproachWhereTurningOnTheSpotIsBlocked) {
 // every plan found passes the dense reference; the share found is reported.
 TEST(Docking, RandomPlansPassTheDenseReference) {
   const auto& w = docking::worlds();
-  const std::vector<std::string> names = docking::names();
+  const std::span<const map::ObstacleGeometry> names = docking::names();
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> x(0, 3000), y(0, 2000),
       th(-std::numbers::pi, std::numbers::pi);
@@ -661,7 +657,7 @@ TEST(Docking, RandomPlansPassTheDenseReference) {
 // and in reverse, without touching.
 TEST(Docking, TheApproachEndsOnTheGoal) {
   const auto& w = docking::worlds();
-  const std::vector<std::string> names = docking::names();
+  const std::span<const map::ObstacleGeometry> names = docking::names();
   const double deg = std::numbers::pi / 180.0;
   const dwa::RobotLimits limits = limits_of(eurobot().map.robot);
   dwa::DockLimits dl;

@@ -24,9 +24,12 @@ constexpr double kHeadingGain_per_s = 3.0;
 constexpr double kMaxTurnWheel_mm_s = 80.0;  // the share of a wheel's speed that turns
 constexpr double kCheckSlack_mm = 2.0;
 
-std::string obstacle_name(const collision::CollisionResult& r, std::span<const std::string> names) {
+std::string obstacle_name(const collision::CollisionResult& r,
+                          std::span<const map::ObstacleGeometry> obstacles) {
   const int i = r.contact.obstacle;
-  if (i >= 0 && static_cast<std::size_t>(i) < names.size()) return "'" + names[i] + "'";
+  if (i >= 0 && static_cast<std::size_t>(i) < obstacles.size()) {
+    return "'" + obstacles[static_cast<std::size_t>(i)].name + "'";
+  }
   return i >= 0 ? "#" + std::to_string(i) : "an obstacle";
 }
 
@@ -50,7 +53,7 @@ collision::Motion out_of_goal(const geometry::Pose& goal, bool reverse, double c
 // (the safety margin), since the robot arrives there only within its tolerance.
 Approach search(const collision::CollisionWorld& world, const collision::CollisionWorld& turn_world,
                 const geometry::Pose& goal, bool reverse, double curvature,
-                std::span<const std::string> names) {
+                std::span<const map::ObstacleGeometry> names) {
   Approach a;
   a.curvature_per_mm = curvature;
   const char* way = reverse ? "in reverse" : "forward";
@@ -102,7 +105,7 @@ bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at) {
 DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
                    geometry::Vec2 from, bool allow_reverse,
-                   std::span<const std::string> obstacle_names,
+                   std::span<const map::ObstacleGeometry> obstacle_names,
                    const std::function<bool(geometry::Vec2)>& reachable) {
   constexpr double kAsLong_mm = 50.0;
   DockPlan plan;

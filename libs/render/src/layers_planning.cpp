@@ -213,10 +213,8 @@ int draw_docking(Canvas& canvas, const Scene& scene, const Style& style, const g
       scene.bundle, scene.options.shape, collision::kDefaultSafetyMargin_mm);
   const collision::CollisionWorld dock = collision::make_collision_world(
       scene.bundle, scene.options.shape, dwa::kDefaultDockMargin_mm);
-  std::vector<std::string> names;
-  for (const map::ObstacleGeometry& o : scene.bundle.obstacles) names.push_back(o.name);
   const dwa::DockPlan plan =
-      dwa::plan_dock(controller, dock, goal, *scene.options.from, true, names);
+      dwa::plan_dock(controller, dock, goal, *scene.options.from, true, scene.bundle.obstacles);
   const auto outline = [&](const geometry::Pose& at, const Style& st) {
     geometry::Polygon world;
     for (Vec2 v : scene.robot_shape.polygon) world.push_back(geometry::to_world(at, v));

@@ -165,6 +165,18 @@ dwa::ControllerParams& LegFollower::leg_params() {
   return cp;
 }
 
+dwa::WheelSpeeds LegFollower::brake(dwa::WheelSpeeds measured) const {
+  const dwa::RobotLimits& limits = controller_.limits();
+  return dwa::braking_command(measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+}
+
+LegStep LegFollower::reached(const LegInput& in, LegStep out) const {
+  out.event = LegEvent::reached;
+  out.command = brake(in.measured);
+  out.status = "leg-done";
+  return out;
+}
+
 LegInput LegFollower::split_discs(const LegInput& in) {
   if (in.discs.empty() || !in.moving.empty()) return in;
   const double robot_r = shape_->exact.robot_radius_mm;
@@ -248,8 +260,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
   }
   if (phase_ == Phase::final_turn && settling_turn_) {
     if (fastest_mm_s > kSettledSpeed_mm_s) {
-      out.command =
-          dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+      out.command = brake(in.measured);
       out.status = "final-turn";
       return out;
     }
@@ -259,12 +270,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
       phase_ = before_dock() ? Phase::dock : Phase::done;
     }
   }
-  if (phase_ == Phase::done) {
-    out.event = LegEvent::reached;
-    out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
-    out.status = "leg-done";
-    return out;
-  }
+  if (phase_ == Phase::done) return reached(in, out);
   if (in.t_s - leg_start_s_ > params_.time_limit_s) {
     out.event = LegEvent::timed_out;
     const char* why = "";
@@ -302,11 +308,7 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
                         params_.heading_tolerance_rad;
     if (facing) {
       phase_ = Phase::done;
-      out.event = LegEvent::reached;
-      out.command =
-          dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
-      out.status = "leg-done";
-      return out;
+      return reached(in, out);
     }
     phase_ = Phase::final_turn;
     return final_turn(in, out);
@@ -316,8 +318,7 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   for (const collision::MovingDisc& d : in.discs) {
     if (geometry::distance(d.center_mm, in.pose.position()) - d.radius_mm - robot_r <
         kDockDiscGap_mm) {
-      out.command =
-          dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+      out.command = brake(in.measured);
       out.status = "dock-waiting";
       return out;
     }
@@ -353,7 +354,6 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
 }
 
 LegStep LegFollower::final_turn(const LegInput& in, LegStep out) {
-  const dwa::RobotLimits& limits = controller_.limits();
   dwa::ControllerParams& cp = controller_.params();
   dwa::CycleInput c;
   c.pose = in.pose;
@@ -368,10 +368,7 @@ LegStep LegFollower::final_turn(const LegInput& in, LegStep out) {
                                     ? std::min(kPredockHeading_rad, params_.heading_tolerance_rad)
                                     : params_.heading_tolerance_rad;
   const dwa::CycleResult r = controller_.cycle(c);
-  out.command =
-      r.status == dwa::CycleStatus::turning_in_place
-          ? r.command
-          : dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+  out.command = r.status == dwa::CycleStatus::turning_in_place ? r.command : brake(in.measured);
   out.status = "final-turn";
   return out;
 }
@@ -439,7 +436,7 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   }
   if (out.event != LegEvent::driving || waypoints_.size() < 2) {
     if (out.event == LegEvent::driving && evade(in, out)) return out;
-    out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+    out.command = brake(in.measured);
     out.status = "waiting-for-path";
     return out;
   }
@@ -529,7 +526,6 @@ bool LegFollower::evade(const LegInput& in, LegStep& out) {
   // checked against nothing.
   if (in.t_s > evade_until_s_) return false;
   if (in.t_s - escape_chosen_s_ >= kEscapeRechoose_s) choose_escape(in);
-  const dwa::RobotLimits& limits = controller_.limits();
   dwa::CycleInput c;
   c.pose = in.pose;
   c.measured = in.measured;
@@ -550,7 +546,7 @@ bool LegFollower::evade(const LegInput& in, LegStep& out) {
   bool any_admissible = false;
   for (const dwa::Sample& x : controller_.samples()) any_admissible |= x.admissible;
   double best = kInf;
-  out.command = dwa::braking_command(in.measured, limits.wheels.max_accel_mm_s2, limits.cycle_s);
+  out.command = brake(in.measured);
   for (const dwa::Sample& x : controller_.samples()) {
     if (any_admissible ? !x.admissible : !x.disc_blocked) continue;
     const double off = std::hypot(x.speeds.left_mm_s - escape_.left_mm_s,

@@ -68,8 +68,6 @@ MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& missi
   computed_.reserve(mission.legs.size());  // leg_grid_ points into it
   leg_grid_.assign(mission.legs.size(), nullptr);
   geometry::Vec2 from = start.position();
-  std::vector<std::string> names;
-  for (const map::ObstacleGeometry& o : bundle.obstacles) names.push_back(o.name);
   leg_dock_.resize(mission.legs.size());
   for (std::size_t i = 0; i < mission.legs.size(); ++i) {
     const Leg& leg = mission.legs[i];
@@ -80,8 +78,8 @@ MissionGeometry::MissionGeometry(const map::Bundle& bundle, const Mission& missi
       const auto reachable = [&planner, from](geometry::Vec2 p) {
         return static_cast<bool>(planner.plan(from, p));
       };
-      leg_dock_[i] =
-          dwa::plan_dock(shape.world, shape.dock, leg.goal, from, allow_reverse, names, reachable);
+      leg_dock_[i] = dwa::plan_dock(shape.world, shape.dock, leg.goal, from, allow_reverse,
+                                    bundle.obstacles, reachable);
       if (leg_dock_[i].kind == dwa::DockPlan::Kind::impossible) {
         char at[96];
         std::snprintf(at, sizeof at, "goal %zu (%.0f, %.0f, %.0f deg)", i + 1, leg.goal.x_mm,

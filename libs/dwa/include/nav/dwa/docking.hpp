@@ -23,6 +23,7 @@
 #include "nav/collision/world.hpp"
 #include "nav/dwa/window.hpp"
 #include "nav/geometry/vec2.hpp"
+#include "nav/map/bundle.hpp"
 
 namespace nav::dwa {
 
@@ -66,13 +67,14 @@ struct DockPlan {
 /// with `dock_world` (grown by the docking margin). Of the approaches found, the shortest (the
 /// straight one, then the gentler arc, on a tie), with up to 50 mm added for a pre-dock pose far
 /// from `from` (where the robot comes from); allow_reverse false searches only forward.
-/// `obstacle_names` (Bundle::obstacles' names, by index; may be empty) name what blocks.
+/// `obstacle_names` (Bundle::obstacles, whose indices the worlds' pieces carry; may be empty)
+/// name what blocks.
 /// `reachable` (may be empty): whether the robot can get to a pre-dock position from `from`
 /// (the tangent graph); approaches whose pre-dock pose it cannot reach are passed over.
 DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
                    geometry::Vec2 from, bool allow_reverse,
-                   std::span<const std::string> obstacle_names = {},
+                   std::span<const map::ObstacleGeometry> obstacle_names = {},
                    const std::function<bool(geometry::Vec2)>& reachable = {});
 
 /// Whether the robot can turn a whole revolution on the spot at `at` without touching.

@@ -81,6 +81,10 @@ class LegFollower {
   enum class Phase { drive, final_turn, dock, done };
   LegStep final_turn(const LegInput& in, LegStep out);
   LegStep dock(const LegInput& in, LegStep out);
+  /// The leg is done: reported reached, braking.
+  LegStep reached(const LegInput& in, LegStep out) const;
+  /// Braking at the acceleration limit along the current arc.
+  dwa::WheelSpeeds brake(dwa::WheelSpeeds measured) const;
   /// Docking, and not yet along the approach (driving to, or turning at, the pre-dock pose).
   bool before_dock() const { return dock_ != nullptr && !docked_; }
   LegStep drive(const LegInput& in, double to_goal_mm, LegStep out);
