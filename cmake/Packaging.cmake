@@ -16,7 +16,7 @@ if(NOT NAV_DEB_ARCH)
   set(NAV_DEB_ARCH "${_nav_deb_arch}" CACHE STRING "Debian architecture of the packages")
 endif()
 
-install(TARGETS nav-run nav-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(TARGETS nav-run nav-sim nav-cmd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 if(NAV_OFFLINE_TOOLS)
   install(TARGETS nav-map nav-render nav-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
           COMPONENT tools)

@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 # FUZZ_BUILD_DIR: another NAV_FUZZ tree (scripts/test.sh uses its sanitizer build, build/asan).
 build=${FUZZ_BUILD_DIR:-build/fuzz}
 harnesses=(map_yaml bundle npy run_inputs drive_config drive_frames trajectory_csv candump slcan
-           cannelloni cli sensors_yaml sensor_json sensor_can)
+           cannelloni cli sensors_yaml sensor_json sensor_can service_command)
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

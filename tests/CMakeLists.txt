@@ -156,6 +156,9 @@ nav_test(test_fuzz_regressions SOURCES unit/test_fuzz_regressions.cpp
 # The run loop's parts and the loop's allocation-free cycles; the simulated robot.
 nav_test(test_run SOURCES unit/test_run.cpp unit/test_run_feasibility.cpp DEPS nav::run nav::map_offline nav::geometry_exact)
 nav_test(test_sim SOURCES unit/test_sim.cpp DEPS nav::sim)
+# The navigation service: codec, link, the loop in service mode under a scripted strategy.
+nav_test(test_service SOURCES unit/test_service.cpp DEPS nav::service nav::run nav::map_offline
+         nav::planning nav::trajectory)
 # python-can (Debian's python3-can) as the other end of nav-sim and nav-run (tests/interop,
 # docs/can.md): its slcan bus as the host and as the drives, its log reader and writer, a
 # CANopen exchange. Skipped (exit 77) only where python3-can is missing; real time, so alone.

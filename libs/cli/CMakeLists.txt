@@ -19,7 +19,13 @@ endif()
 nav_library(cli_run
   SOURCES src/nav_run.cpp
   DEPS nav::core
-  PRIVATE_DEPS nav::cli_tool nav::run nav::map nav::sim CLI11::CLI11)
+  PRIVATE_DEPS nav::cli_tool nav::run nav::map nav::sim nav::service CLI11::CLI11)
+
+# nav::cli_cmd: nav-cmd, the navigation service's command-line client.
+nav_library(cli_cmd
+  SOURCES src/nav_cmd.cpp
+  DEPS nav::core
+  PRIVATE_DEPS nav::cli_tool nav::service nav::geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The default drive configuration (config/drives-odrive.yaml), built into nav-run and nav-sim.
 file(READ ${PROJECT_SOURCE_DIR}/config/drives-odrive.yaml NAV_DEFAULT_DRIVES_YAML)
@@ -61,7 +67,7 @@ endif()
 # that include it; the others skip it.
 if(NAV_PCH)
   target_precompile_headers(nav_cli_tool PRIVATE <CLI/CLI.hpp>)
-  foreach(t nav_cli nav_cli_run nav_cli_sim nav_cli_bench)
+  foreach(t nav_cli nav_cli_run nav_cli_sim nav_cli_bench nav_cli_cmd)
     if(TARGET ${t})
       nav_use_pch(nav_cli_tool ${t})
     endif()

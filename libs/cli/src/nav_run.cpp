@@ -26,8 +26,10 @@
 #include "nav/run/replay_clock.hpp"
 #include "nav/run/runner.hpp"
 #include "nav/run/sensor_feed.hpp"
+#include "nav/run/shapes.hpp"
 #include "nav/run/simulated.hpp"
 #include "nav/sensing/sensors_config.hpp"
+#include "nav/service/server.hpp"
 #include "tool.hpp"
 
 namespace nav::cli {
@@ -47,7 +49,18 @@ struct Robot {
   std::unique_ptr<can::BusWheelDrives> drives;
   std::unique_ptr<run::RealtimeClock> real_clock;
   std::unique_ptr<run::ReplayClock> replay_clock;
+  // The navigation service (--serve): the shapes it prepares goals with, its link to the loop
+  // and its thread (stopped before the rest goes).
+  std::unique_ptr<run::ShapeSet> shapes;
+  std::unique_ptr<run::ServiceLink> link;
+  std::unique_ptr<service::NavService> service;
 };
+
+// The map's symmetry as the service and --side B use it (none: side B is refused).
+std::optional<service::Mirror> mirror_of(const map::Bundle& bundle) {
+  (void)bundle;
+  return std::nullopt;
+}
 
 // One line on what the sensors gave: measurements used and refused, tracks, bad input.
 std::string describe_sensing(const run::RunReport& r, const Robot& robot) {
@@ -95,10 +108,22 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
   const can::DriveConfig drive_config =
       o.drives.empty() ? can::load_drive_config_string(kDefaultDrivesYaml, kDefaultDrivesName)
                        : can::load_drive_config_file(o.drives);
-  const geometry::Pose start = geometry::parse_pose(o.start, "--start");
-  if (o.mission.empty() && o.goal.empty()) {
-    throw Error("give --goal NAME|X,Y[,DEG] or --mission FILE");
+  geometry::Pose start = geometry::parse_pose(o.start, "--start");
+  const bool serving = !o.serve.empty();
+  if (serving && (!o.mission.empty() || !o.goal.empty())) {
+    throw Error("--serve takes its goals from the strategy: no --goal or --mission with it");
   }
+  if (!serving && o.mission.empty() && o.goal.empty()) {
+    throw Error("give --goal NAME|X,Y[,DEG], --mission FILE or --serve ENDPOINT");
+  }
+  if (!serving && (o.match_s > 0 || o.strategy_timeout_s > 0)) {
+    throw Error("--match-s and --strategy-timeout-s are the service's (--serve)");
+  }
+  if (o.side != "A" && o.side != "B") throw Error("--side '" + o.side + "': expected A or B");
+  if (o.on_strategy_loss != "stop" && o.on_strategy_loss != "finish") {
+    throw Error("--on-strategy-loss '" + o.on_strategy_loss + "': expected stop or finish");
+  }
+  if (!simulated && o.sim_speed >= 0) throw Error("--sim-speed is for --bus sim");
   const auto ranking = o.ranking.empty() ? std::nullopt : dwa::parse_ranking(o.ranking);
   if (!o.ranking.empty() && !ranking) {
     throw Error("--ranking '" + o.ranking + "': expected dwa or gdwa-rhc");
@@ -129,40 +154,71 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
   if (o.no_global) params.global_planning = false;
   if (o.time_limit_s > 0) params.time_limit_s = o.time_limit_s;
 
+  // Side B: the strategy's poses (start, goals, missions) are mirrored onto the table.
+  const std::optional<service::Mirror> mirror = mirror_of(bundle);
+  if (o.side == "B" && !mirror) {
+    throw Error(
+        "--side B needs a map that declares its symmetry (symmetry: in the map, "
+        "docs/map-format.md)");
+  }
+  const auto to_table = [&](const geometry::Pose& p) {
+    return o.side == "B" ? mirror->apply(p) : p;
+  };
+  start = to_table(start);
+
   run::RunSetup setup;
   setup.bundle = &bundle;
   setup.start = start;
-  if (!o.mission.empty()) {
-    setup.mission = run::load_mission_file(o.mission, bundle.map);
-  } else {
-    run::Leg leg = run::parse_goal_argument(o.goal, bundle.map);
-    leg.shape = o.shape;
-    setup.mission.legs.push_back(leg);
-  }
-  for (const run::Leg& leg : setup.mission.legs) {
-    if (bundle.find_shape(leg.shape) == nullptr) {
-      throw Error("the bundle has no robot shape '" + leg.shape + "'");
-    }
-  }
-  // A start or goal the outline cannot occupy is refused here, before the bus, the drives or
-  // the log exist; a goal without a heading that fits only at some gets one (and must end at
-  // it: final_heading).
   std::optional<geometry::Pose> true_start;
   if (simulated) {
     true_start = geometry::Pose{start.x_mm + params.sim_start_error.x_mm,
                                 start.y_mm + params.sim_start_error.y_mm,
                                 start.theta_rad + params.sim_start_error.theta_rad};
   }
-  const std::vector<run::ChosenHeading> chosen =
-      run::check_mission_feasibility(bundle, setup.mission, start, params, true_start);
-  for (const run::ChosenHeading& c : chosen) {
-    const run::Leg& leg = setup.mission.legs[c.leg];
-    out << "goal " << c.leg + 1 << " " << run::describe_point(leg.goal.position())
-        << ": the outline fits only at some headings there; the robot ends at "
-        << run::describe_degrees(c.heading_rad)
-        << ", the fitting heading nearest to the bearing it arrives on ("
-        << run::describe_degrees(c.bearing_rad) << ")\n"
-        << std::flush;
+  if (serving) {
+    if (bundle.find_shape(o.shape) == nullptr) {
+      throw Error("the bundle has no robot shape '" + o.shape + "'");
+    }
+    run::check_start_feasibility(bundle, o.shape, start, params, true_start);
+    setup.initial_shape = o.shape;
+    setup.match_s = o.match_s;
+  } else {
+    if (!o.mission.empty()) {
+      setup.mission = run::load_mission_file(o.mission, bundle.map);
+    } else {
+      run::Leg leg = run::parse_goal_argument(o.goal, bundle.map);
+      leg.shape = o.shape;
+      setup.mission.legs.push_back(leg);
+    }
+    for (run::Leg& leg : setup.mission.legs) {
+      if (bundle.find_shape(leg.shape) == nullptr) {
+        throw Error("the bundle has no robot shape '" + leg.shape + "'");
+      }
+      if (o.side == "B") {
+        leg.goal = to_table(leg.goal);
+        // The mirrored goal keeps a name only where the map has a goal there (its NF).
+        const std::string name = leg.goal_name;
+        leg.goal_name.clear();
+        for (const map::Goal& g : bundle.map.goals) {
+          if (!name.empty() && geometry::distance(g.pose.position(), leg.goal.position()) < 1.0)
+            leg.goal_name = g.name;
+        }
+      }
+    }
+    // A start or goal the outline cannot occupy is refused here, before the bus, the drives or
+    // the log exist; a goal without a heading that fits only at some gets one (and must end at
+    // it: final_heading).
+    const std::vector<run::ChosenHeading> chosen =
+        run::check_mission_feasibility(bundle, setup.mission, start, params, true_start);
+    for (const run::ChosenHeading& c : chosen) {
+      const run::Leg& leg = setup.mission.legs[c.leg];
+      out << "goal " << c.leg + 1 << " " << run::describe_point(leg.goal.position())
+          << ": the outline fits only at some headings there; the robot ends at "
+          << run::describe_degrees(c.heading_rad)
+          << ", the fitting heading nearest to the bearing it arrives on ("
+          << run::describe_degrees(c.bearing_rad) << ")\n"
+          << std::flush;
+    }
   }
   std::vector<run::OpponentScript> opponents;
   for (const std::string& file : o.opponents) opponents.push_back(run::load_opponent_file(file));
@@ -218,7 +274,37 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
     log.emplace(o.log);
     setup.log = &log->stream();
   }
-  const run::RunReport r = simulated ? run::run_simulated(setup) : run::run_mission(setup);
+  if (serving) {
+    // Every shape of the bundle (a goal may ask for any), the link and the service thread; the
+    // endpoint is bound here, before the robot moves.
+    std::vector<std::string> names;
+    for (const map::ShapeGeometry& shape : bundle.shapes) names.push_back(shape.shape);
+    robot.shapes = std::make_unique<run::ShapeSet>(bundle, names, params);
+    robot.link = std::make_unique<run::ServiceLink>();
+    service::ServiceOptions so;
+    so.strategy_timeout_s = o.strategy_timeout_s;
+    so.stop_on_loss = o.on_strategy_loss == "stop";
+    so.side = o.side[0];
+    so.mirror = mirror;
+    so.match_s = o.match_s;
+    robot.service = std::make_unique<service::NavService>(
+        bundle, *robot.shapes, setup.params, *robot.link, service::parse_endpoint(o.serve), so);
+    setup.service = robot.link.get();
+    setup.shapes = robot.shapes.get();
+    robot.service->start();
+    out << "nav-run: serving " << service::parse_endpoint(o.serve).describe()
+        << (robot.service->port() != service::parse_endpoint(o.serve).port
+                ? " (port " + std::to_string(robot.service->port()) + ")"
+                : std::string())
+        << ", protocol "
+        << "tablenav-service/1"
+        << "\n"
+        << std::flush;
+  }
+  const double sim_speed = o.sim_speed >= 0 ? o.sim_speed : serving ? 1.0 : 0.0;
+  const run::RunReport r =
+      simulated ? run::run_simulated(setup, sim_speed) : run::run_mission(setup);
+  if (robot.service) robot.service->stop();
   if (recording != nullptr) recording->flush();
   if (log) log->commit();
 
@@ -325,6 +411,31 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
   app.add_flag("--no-global", o.no_global,
                "no tangent-graph path: DWA aims straight at the goal (shows local minima)");
   app.add_option("--time-limit-s", o.time_limit_s, "time limit per goal in s (default 60)");
+  app.add_option("--serve", o.serve,
+                 "run as the robot's navigation service: goals from a strategy program over "
+                 "PORT or HOST:PORT (TCP, e.g. 127.0.0.1:5555) or a Unix socket path, one JSON "
+                 "object per line (docs/service.md); runs until SIGINT/SIGTERM");
+  app.add_option("--match-s", o.match_s,
+                 "service: the match lasts this long (Eurobot: 100) from the start command; "
+                 "goals are refused before it, and at its end every motion stops for good")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--strategy-timeout-s", o.strategy_timeout_s,
+                 "service: a strategy whose goal runs and that sends nothing for this long "
+                 "counts as lost, like one that disconnects (default: only a disconnect)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--on-strategy-loss", o.on_strategy_loss,
+                 "service: what a lost strategy means for its goal: stop, or finish it")
+      ->check(CLI::IsMember({"stop", "finish"}))
+      ->capture_default_str();
+  app.add_option("--side", o.side,
+                 "team side: A as given, B mirrors the start, goals, missions and the service's "
+                 "coordinates across the map's symmetry (one strategy for both colours)")
+      ->check(CLI::IsMember({"A", "B"}))
+      ->capture_default_str();
+  app.add_option("--sim-speed", o.sim_speed,
+                 "--bus sim: run at this many times real time (0: as fast as possible; "
+                 "default 0, with --serve 1)")
+      ->check(CLI::NonNegativeNumber);
   if (const auto rc = parse_command_line(app, argc, argv, out, err)) return *rc;
   return run_nav_run(o, out, err, interrupt);
 }

@@ -208,12 +208,9 @@ collision::CollisionWorld make_shrunk_world(const map::Bundle& bundle, const std
   return collision::make_collision_world(shrunk, geometry->pieces, shape);
 }
 
-std::vector<ChosenHeading> check_mission_feasibility(
-    const map::Bundle& bundle, Mission& mission, const geometry::Pose& start,
-    const RunParams& params, const std::optional<geometry::Pose>& true_start) {
-  std::vector<ChosenHeading> chosen;
-  if (mission.legs.empty()) return chosen;
-  const std::string& first_shape = mission.legs.front().shape;
+void check_start_feasibility(const map::Bundle& bundle, const std::string& first_shape,
+                             const geometry::Pose& start, const RunParams& params,
+                             const std::optional<geometry::Pose>& true_start) {
   if (true_start) {
     // The simulated robot stands there: any touch is a collision at the first cycle.
     const collision::CollisionWorld exact = collision::make_collision_world(bundle, first_shape);
@@ -240,6 +237,14 @@ std::vector<ChosenHeading> check_mission_feasibility(
                   describe_misfit(check, fit, -std::max(params.safety_margin_mm, 0.0), false));
     }
   }
+}
+
+std::vector<ChosenHeading> check_mission_feasibility(
+    const map::Bundle& bundle, Mission& mission, const geometry::Pose& start,
+    const RunParams& params, const std::optional<geometry::Pose>& true_start) {
+  std::vector<ChosenHeading> chosen;
+  if (mission.legs.empty()) return chosen;
+  check_start_feasibility(bundle, mission.legs.front().shape, start, params, true_start);
   geometry::Vec2 from = start.position();
   double from_heading = start.theta_rad;
   for (std::size_t i = 0; i < mission.legs.size(); ++i) {

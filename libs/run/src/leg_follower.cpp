@@ -156,6 +156,25 @@ void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid*
   leg_start_s_ = t_s;
 }
 
+double LegFollower::remaining_mm(geometry::Vec2 position) const {
+  if (leg_ == nullptr) return 0.0;
+  if (phase_ == Phase::done) return 0.0;
+  double mm = 0.0;
+  geometry::Vec2 at = position;
+  if (phase_ == Phase::drive && waypoints_.size() >= 2 && target_ < waypoints_.size()) {
+    for (std::size_t i = target_; i < waypoints_.size(); ++i) {
+      mm += geometry::distance(at, waypoints_[i]);
+      at = waypoints_[i];
+    }
+  } else {
+    mm += geometry::distance(at, drive_goal_.position());
+    at = drive_goal_.position();
+  }
+  // Docking: the approach from the pre-dock pose to the goal is still to come.
+  if (before_dock()) mm += geometry::distance(at, leg_->goal.position());
+  return mm;
+}
+
 // The ranking policy's starting point each cycle: the run's parameters with the leg's options.
 dwa::ControllerParams& LegFollower::leg_params() {
   dwa::ControllerParams& cp = controller_.params();
@@ -212,9 +231,11 @@ LegStep LegFollower::step(const LegInput& in_all) {
                             : shape_->world_at(in.pose, in.t_s < stall_until_s_, in.margin_mm));
   leg_params();
   const double to_goal = geometry::distance(in.pose.position(), drive_goal_.position());
-  const double tolerance_mm = before_dock()
-                                  ? std::min(kPredockTolerance_mm, params_.goal_tolerance_mm)
-                                  : params_.goal_tolerance_mm;
+  const double leg_tolerance_mm =
+      leg_->tolerance_mm > 0.0 ? leg_->tolerance_mm : params_.goal_tolerance_mm;
+  const double time_limit_s = leg_->time_limit_s > 0.0 ? leg_->time_limit_s : params_.time_limit_s;
+  const double tolerance_mm =
+      before_dock() ? std::min(kPredockTolerance_mm, leg_tolerance_mm) : leg_tolerance_mm;
   const double heading_tolerance_rad =
       before_dock() ? std::min(kPredockHeading_rad, params_.heading_tolerance_rad)
                     : params_.heading_tolerance_rad;
@@ -271,7 +292,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
     }
   }
   if (phase_ == Phase::done) return reached(in, out);
-  if (in.t_s - leg_start_s_ > params_.time_limit_s) {
+  if (in.t_s - leg_start_s_ > time_limit_s) {
     out.event = LegEvent::timed_out;
     const char* why = "";
     if (phase_ == Phase::dock) {
@@ -281,7 +302,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
                           : "goal position reached but the turn to its heading is blocked; ";
     }
     std::snprintf(out.message, sizeof out.message, "%sgoal not reached within %d s", why,
-                  static_cast<int>(params_.time_limit_s));
+                  static_cast<int>(time_limit_s));
     return out;  // zero, status from the supervisor
   }
   if (phase_ == Phase::dock) return dock(in, out);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "nav/collision/free_distance.hpp"
 #include "nav/core/cpu_time.hpp"
 #include "nav/core/error.hpp"
 #include "nav/drive/drive_session.hpp"
@@ -46,6 +47,46 @@ const char* to_string(RunOutcome outcome) {
   return "?";
 }
 
+const char* to_string(FailReason reason) {
+  switch (reason) {
+    case FailReason::no_path:
+      return "no_path";
+    case FailReason::timed_out:
+      return "timed_out";
+    case FailReason::blocked:
+      return "blocked";
+    case FailReason::drive_fault:
+      return "drive_fault";
+    case FailReason::cancelled:
+      return "cancelled";
+    case FailReason::superseded:
+      return "superseded";
+    case FailReason::estop:
+      return "estop";
+    case FailReason::match_over:
+      return "match_over";
+    case FailReason::strategy_lost:
+      return "strategy_lost";
+    case FailReason::collision:
+      return "collision";
+  }
+  return "?";
+}
+
+const char* to_string(MatchState state) {
+  switch (state) {
+    case MatchState::none:
+      return "none";
+    case MatchState::waiting:
+      return "waiting";
+    case MatchState::running:
+      return "running";
+    case MatchState::over:
+      return "over";
+  }
+  return "?";
+}
+
 namespace {
 
 using geometry::Pose;
@@ -55,6 +96,11 @@ using geometry::Vec2;
 // that it is about to drive into is no way.
 constexpr double kPlannerSweep_s = 1.0;
 
+// Service: the robot counts as at rest (set_pose, set_shape at rest) below this wheel speed.
+constexpr double kAtRest_mm_s = 5.0;
+// Service: the ETA's speed floor (a goal that has not yet got going).
+constexpr double kEtaFloor_mm_s = 200.0;
+
 // The loop's state between cycles, and its steps. Built once per run (allocates, may throw);
 // cycle() never allocates (the finishing message aside) and never throws.
 class MissionLoop {
@@ -62,10 +108,14 @@ class MissionLoop {
   explicit MissionLoop(const RunSetup& setup)
       : setup_(setup),
         params_(setup.params),
-        legs_(setup.mission.legs),
-        geometry_(*setup.bundle, setup.mission, setup.start, setup.params),
+        service_(setup.service),
+        geometry_(make_geometry(setup)),
+        shapes_(geometry_ ? &geometry_->shapes() : setup.shapes),
+        shape_(first_shape(setup)),
+        shape_name_(setup.service != nullptr ? &setup.initial_shape
+                                             : &setup.mission.legs.front().shape),
         limits_(limits_of(setup.bundle->map.robot)),
-        controller_(geometry_.leg_shape(0).world, limits_, params_.controller),
+        controller_(shape_->world, limits_, params_.controller),
         session_(*setup.drives, supervisor_limits_of(setup)),
         filter_(filter_params_of(setup), setup.start, 0.0),
         tracker_(setup.params.tracker),
@@ -81,10 +131,12 @@ class MissionLoop {
     }
     tracking_ = setup.sensors != nullptr && setup.opponents_from_sensors;
     if (setup.log != nullptr) log_.emplace(*setup.log);
-    follower_.start(legs_.front(), geometry_.leg_shape(0), geometry_.leg_grid(0), 0.0,
-                    &geometry_.leg_dock(0));
+    if (geometry_) start_leg(geometry_->leg(0), 0.0);
+    if (service_ != nullptr) shape_names_ = shapes_->names();
+    match_ = setup.match_s > 0 ? MatchState::waiting : MatchState::none;
     last_position_ =
         setup.truth != nullptr ? setup.truth->true_pose().position() : setup.start.position();
+    last_estimate_ = setup.start.position();
   }
 
   /// One control cycle at t_s; false once the run is over.
@@ -97,6 +149,21 @@ class MissionLoop {
   }
 
  private:
+  static std::optional<MissionGeometry> make_geometry(const RunSetup& setup) {
+    if (setup.service != nullptr) {
+      if (setup.shapes == nullptr) throw Error("the service needs the shapes' runtimes");
+      return std::nullopt;
+    }
+    if (setup.mission.legs.empty()) throw Error("the mission has no goals");
+    return std::optional<MissionGeometry>(std::in_place, *setup.bundle, setup.mission, setup.start,
+                                          setup.params);
+  }
+  ShapeRuntime* first_shape(const RunSetup& setup) {
+    if (geometry_) return &geometry_->leg_shape(0);
+    ShapeRuntime* s = shapes_->find(setup.initial_shape);
+    if (s == nullptr) throw Error("the bundle has no robot shape '" + setup.initial_shape + "'");
+    return s;
+  }
   static dwa::RobotLimits limits_of(const map::Robot& r) {
     return {r.wheel_base_mm, {r.max_wheel_speed_mm_s, r.max_wheel_accel_mm_s2}, r.cycle_s};
   }
@@ -115,8 +182,13 @@ class MissionLoop {
   }
   void finish(RunOutcome outcome, const char* message) {
     if (finished_) return;
+    if (service_ != nullptr && outcome != RunOutcome::interrupted) return;
     finished_ = true;
     report_.outcome = outcome;
+    // A service ends when told to (a signal): that is its normal end, unless the drives died.
+    if (service_ != nullptr) {
+      report_.outcome = drives_stopped_ ? RunOutcome::drive_fault : RunOutcome::reached;
+    }
     report_.message = message;  // allocates once, at the end of the run
     session_.request_shutdown();
   }
@@ -128,14 +200,48 @@ class MissionLoop {
   /// The leg follower's cycle and what its event means for the mission.
   dwa::WheelSpeeds follow(double t_s, const Pose& est, dwa::WheelSpeeds measured,
                           const char*& status);
+  /// Starts following `leg` (a mission's or one the service prepared).
+  void start_leg(const PreparedLeg& leg, double t_s) {
+    current_ = &leg;
+    shape_ = leg.shape;
+    shape_name_ = &leg.leg.shape;
+    follower_.start(leg.leg, *leg.shape, leg.grid(), t_s, &leg.dock);
+    goal_started_s_ = t_s;
+    goal_travel_mm_ = 0.0;
+  }
+  /// Service: the commands that arrived since the last cycle (before the leg follower's step).
+  void serve(double t_s, const estimate::PoseEstimate& estimate, bool at_rest);
+  /// Service: the current goal ended (not reached); the robot holds still from now on.
+  void fail_goal(double t_s, FailReason reason, const char* message);
+  void emit(LoopEventKind kind, std::int64_t id, double t_s, const char* message = "") {
+    LoopEvent e;
+    e.kind = kind;
+    e.id = id;
+    e.t_s = t_s;
+    std::snprintf(e.message, sizeof e.message, "%s", message);
+    service_->emit(e);
+  }
+  /// Service: the status snapshot, only while a client is connected.
+  void publish(double t_s, const estimate::PoseEstimate& estimate, dwa::WheelSpeeds measured,
+               const char* status);
   /// Travelled path, true clearance, the log row.
   void book(double t_s, const estimate::PoseEstimate& estimate, dwa::WheelSpeeds measured,
             dwa::WheelSpeeds sent, const char* status, double compute_ms);
 
   const RunSetup& setup_;
   const RunParams& params_;
-  const std::vector<Leg>& legs_;
-  MissionGeometry geometry_;
+  ServiceLink* service_;
+  std::optional<MissionGeometry> geometry_;  ///< a mission's legs (null: the service's)
+  ShapeSet* shapes_;
+  ShapeRuntime* shape_;                   ///< the shape the robot has now
+  const std::string* shape_name_;         ///< its name
+  const PreparedLeg* current_ = nullptr;  ///< the leg being followed (null: holding still)
+  std::vector<std::string> shape_names_;  ///< service: the shapes' names (stable strings)
+  std::int64_t goal_id_ = -1;             ///< service: the current goal's id
+  double goal_started_s_ = 0.0, goal_travel_mm_ = 0.0;
+  MatchState match_ = MatchState::none;
+  double match_start_s_ = 0.0;
+  bool estop_ = false, drives_stopped_ = false;
   const dwa::RobotLimits limits_;
   dwa::Controller controller_;
   drive::DriveSession session_;
@@ -159,7 +265,8 @@ class MissionLoop {
   RunReport report_;
   std::size_t leg_index_ = 0;
   Vec2 last_position_;
-  bool finished_ = false;
+  Vec2 last_estimate_;
+  bool finished_ = false, touching_ = false;
   int stopped_cycles_ = 0;
 };
 
@@ -253,10 +360,29 @@ bool MissionLoop::cycle(drive::MonoTime now, double t) {
   if (decision.mode == drive::SupervisorMode::stopped && !finished_) {
     char text[120];
     std::snprintf(text, sizeof text, "drives stopped: %s", drive::to_string(decision.reason));
+    if (service_ != nullptr && !drives_stopped_) {
+      drives_stopped_ = true;
+      if (current_ != nullptr) fail_goal(t, FailReason::drive_fault, text);
+      emit(LoopEventKind::drives_stopped, -1, t, text);
+    }
     finish(RunOutcome::drive_fault, text);
   }
-  if (decision.mode == drive::SupervisorMode::running && !finished_ && leg_index_ < legs_.size()) {
+  if (service_ != nullptr) {
+    const bool at_rest =
+        std::max(std::abs(measured.left_mm_s), std::abs(measured.right_mm_s)) < kAtRest_mm_s;
+    if (service_->has_command()) serve(t, estimate, at_rest);
+    // The match time is over: zero from this very cycle on, whatever arrives.
+    if (match_ == MatchState::running && t - match_start_s_ >= setup_.match_s - 1e-9) {
+      match_ = MatchState::over;
+      if (current_ != nullptr) fail_goal(t, FailReason::match_over, "the match time is over");
+      emit(LoopEventKind::match_over, -1, t, "the match time is over: stopped for good");
+    }
+  }
+  const bool may_move = !estop_ && match_ != MatchState::over && !finished_;
+  if (decision.mode == drive::SupervisorMode::running && may_move && current_ != nullptr) {
     command = follow(t, est, measured, status);
+  } else if (service_ != nullptr && decision.mode == drive::SupervisorMode::running) {
+    status = estop_ ? "estop" : match_ == MatchState::over ? "match-over" : "idle";
   }
   // Send what the supervisor allows; what went out joins the commands in flight.
   const drive::CycleReport sent = session_.apply(command.left_mm_s, command.right_mm_s);
@@ -266,10 +392,14 @@ bool MissionLoop::cycle(drive::MonoTime now, double t) {
   report_.worst_cycle_ms = std::max(report_.worst_cycle_ms, compute_ms);
   ++report_.cycles;
   book(t, estimate, measured, out, status, compute_ms);
+  if (service_ != nullptr && service_->client_connected()) publish(t, estimate, measured, status);
 
   if (decision.mode == drive::SupervisorMode::done) return false;
   // Zero went out this cycle; one more, then report.
-  if (decision.mode == drive::SupervisorMode::stopped && ++stopped_cycles_ >= 2) return false;
+  if (decision.mode == drive::SupervisorMode::stopped && service_ == nullptr &&
+      ++stopped_cycles_ >= 2) {
+    return false;
+  }
   report_.time_s = t;
   return true;
 }
@@ -287,16 +417,42 @@ dwa::WheelSpeeds MissionLoop::follow(double t, const Pose& est, dwa::WheelSpeeds
   const LegStep step = follower_.step(in);
   if (step.status != nullptr) status = step.status;
   report_.shortest_mm += step.first_path_mm;
+  if (service_ != nullptr) {
+    switch (step.event) {
+      case LegEvent::driving:
+        break;
+      case LegEvent::reached: {
+        ++report_.legs_reached;
+        LoopEvent e;
+        e.kind = LoopEventKind::reached;
+        e.id = goal_id_;
+        e.t_s = t;
+        e.pose = est;
+        e.value = geometry::distance(est.position(), current_->leg.goal.position());
+        service_->emit(e);
+        current_ = nullptr;
+        goal_id_ = -1;
+        service_->hold(0);
+        break;
+      }
+      case LegEvent::timed_out:
+        fail_goal(t, FailReason::timed_out, step.message);
+        break;
+      case LegEvent::no_path:
+        fail_goal(t, FailReason::no_path, step.message);
+        break;
+    }
+    return step.command;
+  }
   switch (step.event) {
     case LegEvent::driving:
       break;
     case LegEvent::reached:
       ++report_.legs_reached;
-      if (++leg_index_ == legs_.size()) {
+      if (++leg_index_ == geometry_->size()) {
         finish(RunOutcome::reached, "reached");
       } else {
-        follower_.start(legs_[leg_index_], geometry_.leg_shape(leg_index_),
-                        geometry_.leg_grid(leg_index_), t, &geometry_.leg_dock(leg_index_));
+        start_leg(geometry_->leg(leg_index_), t);
       }
       break;
     case LegEvent::timed_out:
@@ -309,19 +465,207 @@ dwa::WheelSpeeds MissionLoop::follow(double t, const Pose& est, dwa::WheelSpeeds
   return step.command;
 }
 
+void MissionLoop::fail_goal(double t, FailReason reason, const char* message) {
+  LoopEvent e;
+  e.kind = LoopEventKind::failed;
+  e.id = goal_id_;
+  e.reason = reason;
+  e.t_s = t;
+  std::snprintf(e.message, sizeof e.message, "%s", message);
+  service_->emit(e);
+  ++report_.goals_failed;
+  current_ = nullptr;
+  goal_id_ = -1;
+  service_->hold(0);
+}
+
+void MissionLoop::serve(double t, const estimate::PoseEstimate& estimate, bool at_rest) {
+  ServiceCommand c;
+  while (service_->next_command(c)) {
+    const bool over = match_ == MatchState::over;
+    // What no command may undo: the emergency stop, the end of the match, dead drives.
+    const char* refusal = estop_            ? "the emergency stop is on"
+                          : over            ? "the match time is over"
+                          : drives_stopped_ ? "the drives are stopped"
+                                            : nullptr;
+    switch (c.kind) {
+      case ServiceCommandKind::go: {
+        if (refusal == nullptr && match_ == MatchState::waiting) {
+          refusal = "the match has not started";
+        }
+        if (refusal != nullptr) {
+          service_->taken(c.seq);
+          emit(LoopEventKind::rejected, c.id, t, refusal);
+          break;
+        }
+        if (current_ != nullptr) {
+          char text[80];
+          std::snprintf(text, sizeof text, "superseded by goal %lld",
+                        static_cast<long long>(c.goal_id));
+          fail_goal(t, FailReason::superseded, text);
+        }
+        goal_id_ = c.goal_id;
+        start_leg(*c.leg, t);
+        service_->hold(c.seq);
+        LoopEvent e;
+        e.kind = LoopEventKind::started;
+        e.id = c.goal_id;
+        e.t_s = t;
+        e.pose = c.leg->leg.goal;
+        service_->emit(e);
+        break;
+      }
+      case ServiceCommandKind::reshape: {
+        if (refusal != nullptr || current_ == nullptr || goal_id_ != c.goal_id) {
+          service_->taken(c.seq);
+          emit(LoopEventKind::rejected, c.id, t,
+               refusal != nullptr ? refusal : "the goal it was for has ended");
+          break;
+        }
+        // Checked again here, where the robot is now: the outline must not overlap anything.
+        if (collision::footprint_touches(c.leg->shape->world, estimate.pose)) {
+          service_->taken(c.seq);
+          char text[200];
+          std::snprintf(text, sizeof text,
+                        "shape '%s' does not fit where the robot stands now (%.0f, %.0f)",
+                        c.leg->leg.shape.c_str(), estimate.pose.x_mm, estimate.pose.y_mm);
+          emit(LoopEventKind::rejected, c.id, t, text);
+          break;
+        }
+        const double started_s = goal_started_s_;
+        const double travel_mm = goal_travel_mm_;
+        start_leg(*c.leg, t);
+        goal_started_s_ = started_s;
+        goal_travel_mm_ = travel_mm;
+        service_->hold(c.seq);
+        emit(LoopEventKind::shape_set, c.id, t, shape_name_->c_str());
+        break;
+      }
+      case ServiceCommandKind::set_shape:
+        if (refusal != nullptr && !over) {
+          emit(LoopEventKind::rejected, c.id, t, refusal);
+        } else if (current_ != nullptr) {
+          emit(LoopEventKind::rejected, c.id, t,
+               "a goal is being followed: its shape changes with the goal");
+        } else if (collision::footprint_touches(c.shape->world, estimate.pose)) {
+          char text[200];
+          std::snprintf(text, sizeof text,
+                        "shape '%s' does not fit where the robot stands now (%.0f, %.0f)",
+                        c.shape_name, estimate.pose.x_mm, estimate.pose.y_mm);
+          emit(LoopEventKind::rejected, c.id, t, text);
+        } else {
+          shape_ = c.shape;
+          shape_name_ = nullptr;
+          for (const std::string& name : shape_names_) {
+            if (name == c.shape_name) shape_name_ = &name;
+          }
+          if (shape_name_ == nullptr) shape_name_ = &setup_.initial_shape;
+          emit(LoopEventKind::shape_set, c.id, t, c.shape_name);
+        }
+        break;
+      case ServiceCommandKind::cancel:
+        if (current_ == nullptr || (c.goal_id >= 0 && c.goal_id != goal_id_)) {
+          emit(LoopEventKind::rejected, c.id, t, "no such goal is being followed");
+        } else {
+          fail_goal(t, FailReason::cancelled, "cancelled");
+          emit(LoopEventKind::done, c.id, t, "cancelled");
+        }
+        break;
+      case ServiceCommandKind::stop:
+        if (current_ != nullptr) fail_goal(t, FailReason::cancelled, "stopped");
+        emit(LoopEventKind::done, c.id, t, "stopped");
+        break;
+      case ServiceCommandKind::set_pose:
+        if (current_ != nullptr || !at_rest) {
+          emit(LoopEventKind::rejected, c.id, t, "set_pose needs the robot at rest, with no goal");
+        } else if (match_ == MatchState::running || over) {
+          emit(LoopEventKind::rejected, c.id, t, "set_pose is for before the match");
+        } else {
+          filter_.reset(c.pose, t);
+          in_flight_ = CommandsInFlight(params_.latency_compensation_s, limits_.cycle_s);
+          if (setup_.placer != nullptr) setup_.placer->place(c.pose);
+          emit(LoopEventKind::done, c.id, t, "pose set");
+        }
+        break;
+      case ServiceCommandKind::start_match:
+        if (match_ != MatchState::waiting) {
+          emit(LoopEventKind::rejected, c.id, t,
+               match_ == MatchState::none ? "no match clock (nav-run --match-s)"
+                                          : "the match has already started");
+        } else {
+          match_ = MatchState::running;
+          match_start_s_ = t;
+          emit(LoopEventKind::match_started, c.id, t, "the match clock started");
+        }
+        break;
+      case ServiceCommandKind::estop:
+        if (current_ != nullptr) fail_goal(t, FailReason::estop, "emergency stop");
+        estop_ = true;
+        emit(LoopEventKind::done, c.id, t, "emergency stop: stopped for good");
+        break;
+      case ServiceCommandKind::strategy_lost:
+        if (c.stop_on_loss && current_ != nullptr) {
+          fail_goal(t, FailReason::strategy_lost, "the strategy disconnected or fell silent");
+        }
+        break;
+    }
+  }
+}
+
+void MissionLoop::publish(double t, const estimate::PoseEstimate& estimate,
+                          dwa::WheelSpeeds measured, const char* status) {
+  LoopStatus s;
+  s.t_s = t;
+  s.pose = estimate.pose;
+  s.sigma_mm = estimate.sigma_position_mm;
+  s.sigma_theta_rad = estimate.sigma_theta_rad;
+  s.localisation = estimate::to_string(estimate.status);
+  s.state = status;
+  s.speed_mm_s = 0.5 * (measured.left_mm_s + measured.right_mm_s);
+  s.moving = std::max(std::abs(measured.left_mm_s), std::abs(measured.right_mm_s)) >= kAtRest_mm_s;
+  s.goal_id = current_ != nullptr ? goal_id_ : -1;
+  if (current_ != nullptr) {
+    s.goal_elapsed_s = t - goal_started_s_;
+    s.remaining_mm = follower_.remaining_mm(estimate.pose.position());
+    const double mean_mm_s =
+        s.goal_elapsed_s > 0 ? goal_travel_mm_ / s.goal_elapsed_s : kEtaFloor_mm_s;
+    s.eta_s = s.remaining_mm / std::max(mean_mm_s, kEtaFloor_mm_s);
+  }
+  s.shape = shape_name_->c_str();
+  s.match = match_;
+  s.match_elapsed_s = match_ == MatchState::running ? t - match_start_s_
+                      : match_ == MatchState::over  ? setup_.match_s
+                                                    : 0.0;
+  s.estop = estop_;
+  s.drives_stopped = drives_stopped_;
+  s.tracks = static_cast<int>(tracking_ ? tracker_.size() : 0);
+  s.cycle = static_cast<std::uint64_t>(report_.cycles);
+  service_->publish(s);
+}
+
 void MissionLoop::book(double t, const estimate::PoseEstimate& estimate, dwa::WheelSpeeds measured,
                        dwa::WheelSpeeds sent, const char* status, double compute_ms) {
   const sim::GroundTruth* truth = setup_.truth;
   const Pose shown = truth != nullptr ? truth->true_pose() : estimate.pose;
   report_.path_length_mm += geometry::distance(shown.position(), last_position_);
   last_position_ = shown.position();
-  const std::size_t shown_leg = std::min(leg_index_, legs_.size() - 1);
-  const ShapeRuntime& shape = geometry_.leg_shape(shown_leg);
+  goal_travel_mm_ += geometry::distance(estimate.pose.position(), last_estimate_);
+  last_estimate_ = estimate.pose.position();
+  const ShapeRuntime& shape = *shape_;
   if (truth != nullptr) {
     const double c = true_clearance_mm(shape.exact, shown, truth_);
     report_.min_clearance_mm =
         std::isnan(report_.min_clearance_mm) ? c : std::min(report_.min_clearance_mm, c);
-    if (c <= 0.0) finish(RunOutcome::collision, "collision: the robot touched an obstacle");
+    if (c <= 0.0) {
+      if (service_ != nullptr && current_ != nullptr && !touching_) {
+        fail_goal(t, FailReason::collision, "collision: the robot touched an obstacle");
+      }
+      if (service_ != nullptr && !touching_) ++report_.contacts;
+      touching_ = c <= 0.0;
+      finish(RunOutcome::collision, "collision: the robot touched an obstacle");
+    } else {
+      touching_ = false;
+    }
   }
   if (!log_) return;
   trajectory::RowView row;
@@ -331,7 +675,7 @@ void MissionLoop::book(double t, const estimate::PoseEstimate& estimate, dwa::Wh
   row.v_right_mm_s = truth != nullptr ? truth->wheel_speed_mm_s(1) : measured.right_mm_s;
   row.cmd_left_mm_s = sent.left_mm_s;
   row.cmd_right_mm_s = sent.right_mm_s;
-  row.shape = legs_[shown_leg].shape.c_str();
+  row.shape = shape_name_->c_str();
   row.est = estimate.pose;
   row.est_sigma_mm = estimate.sigma_position_mm;
   row.est_sigma_theta_rad = estimate.sigma_theta_rad;
@@ -359,7 +703,12 @@ RunReport run_mission(const RunSetup& setup) {
     setup.clock->next_cycle(setup.bundle->map.robot.cycle_s);
   }
   RunReport& report = loop.report();
-  if (report.outcome == RunOutcome::reached) {
+  if (setup.service != nullptr) {
+    char text[200];
+    std::snprintf(text, sizeof text, "served: %d goals reached, %d failed", report.legs_reached,
+                  report.goals_failed);
+    report.message = text;
+  } else if (report.outcome == RunOutcome::reached) {
     char text[200];
     std::snprintf(text, sizeof text, "reached %d of %zu goals", report.legs_reached,
                   setup.mission.legs.size());

@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "nav/run/realtime_clock.hpp"
 #include "nav/run/sensor_feed.hpp"
 #include "nav/sim/model_drives.hpp"
 
@@ -14,6 +15,32 @@ class SimClock final : public CycleClock {
   explicit SimClock(sim::RobotModel& model) : model_(model) {}
   drive::MonoTime now() override { return sim::model_time(model_); }
   void next_cycle(double cycle_s) override { model_.advance(cycle_s); }
+
+ private:
+  sim::RobotModel& model_;
+};
+
+// Simulated time paced on the monotonic clock: a cycle of cycle_s lasts cycle_s / factor.
+class PacedSimClock final : public CycleClock {
+ public:
+  PacedSimClock(sim::RobotModel& model, double factor) : model_(model), factor_(factor) {}
+  drive::MonoTime now() override { return sim::model_time(model_); }
+  void next_cycle(double cycle_s) override {
+    model_.advance(cycle_s);
+    wall_.next_cycle(cycle_s / factor_);
+  }
+
+ private:
+  sim::RobotModel& model_;
+  double factor_;
+  RealtimeClock wall_;
+};
+
+// set_pose before a match: the simulated robot is put there (wheels stopped).
+class ModelPlacer final : public RobotPlacer {
+ public:
+  explicit ModelPlacer(sim::RobotModel& model) : model_(model) {}
+  void place(const geometry::Pose& pose) override { model_.reset(pose); }
 
  private:
   sim::RobotModel& model_;
@@ -33,7 +60,7 @@ sim::RobotModelParams simulated_robot_params(const map::Bundle& bundle, const Ru
   return p;
 }
 
-RunReport run_simulated(RunSetup setup) {
+RunReport run_simulated(RunSetup setup, double real_time_factor) {
   const RunParams& params = setup.params;
   // The simulated robot may truly stand elsewhere than it believes (dead-reckoning error at
   // start, sim.start_error in the parameters).
@@ -42,9 +69,13 @@ RunReport run_simulated(RunSetup setup) {
                                   setup.start.theta_rad + params.sim_start_error.theta_rad};
   sim::RobotModel model(simulated_robot_params(*setup.bundle, params), true_start);
   sim::ModelDrives drives(model);
-  SimClock clock(model);
+  SimClock fast_clock(model);
+  std::optional<PacedSimClock> paced;
+  if (real_time_factor > 0) paced.emplace(model, real_time_factor);
+  ModelPlacer placer(model);
   setup.drives = &drives;
-  setup.clock = &clock;
+  setup.clock = paced ? static_cast<CycleClock*>(&*paced) : &fast_clock;
+  setup.placer = &placer;
   setup.truth = &model;
   // The simulated sensors of the parameters file look at the model and the scripted opponents;
   // with the detector on, the controller sees the opponents only through it.

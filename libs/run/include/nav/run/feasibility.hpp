@@ -101,6 +101,12 @@ collision::CollisionWorld make_shrunk_world(const map::Bundle& bundle, const std
 /// Throws nav::Error naming the pose and what is in the way ("goal 1 (1500, 900): the outline
 /// of shape 'default', grown by the 10 mm safety margin, overlaps obstacle 'totem' at every
 /// heading"). Returns the headings it chose.
+/// The start part of check_mission_feasibility, for `shape` (the service's, which has no legs
+/// before the robot starts). Throws nav::Error like it.
+void check_start_feasibility(const map::Bundle& bundle, const std::string& shape,
+                             const geometry::Pose& start, const RunParams& params,
+                             const std::optional<geometry::Pose>& true_start = std::nullopt);
+
 std::vector<ChosenHeading> check_mission_feasibility(
     const map::Bundle& bundle, Mission& mission, const geometry::Pose& start,
     const RunParams& params, const std::optional<geometry::Pose>& true_start = std::nullopt);

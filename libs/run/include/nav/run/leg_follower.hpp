@@ -74,6 +74,9 @@ class LegFollower {
 
   /// The path being followed (start first), for the log and the service.
   std::span<const geometry::Vec2> waypoints() const { return waypoints_; }
+  /// The length of the way left from `position` (mm): to the waypoint being aimed at and along
+  /// the rest of the path (the straight line to the goal before the first plan). No allocation.
+  double remaining_mm(geometry::Vec2 position) const;
 
  private:
   // A docking leg: drive to the pre-dock pose, turn to the goal's heading there, dock along

@@ -20,6 +20,9 @@ struct Leg {
   std::string shape = "default";
   bool no_reverse = false;
   std::optional<dwa::Ranking> ranking;  ///< overrides the run's ranking for this leg
+  /// > 0: this leg's own goal tolerance (mm) and time limit (s) instead of the run's.
+  double tolerance_mm = 0.0;
+  double time_limit_s = 0.0;
 };
 
 struct Mission {

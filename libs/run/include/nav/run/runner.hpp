@@ -21,9 +21,19 @@
 #include "nav/run/mission.hpp"
 #include "nav/run/params.hpp"
 #include "nav/run/sensor_feed.hpp"
+#include "nav/run/service_link.hpp"
 #include "nav/sim/truth.hpp"
 
 namespace nav::run {
+
+class ShapeSet;
+
+/// Moves the simulated robot when the service sets the pose before a match (set_pose).
+class RobotPlacer {
+ public:
+  virtual ~RobotPlacer() = default;
+  virtual void place(const geometry::Pose& pose) = 0;
+};
 
 enum class RunOutcome : int {
   reached = 0,      ///< every leg's goal reached (and its heading)
@@ -45,6 +55,8 @@ struct RunReport {
   int cycles = 0;
   double worst_cycle_ms = 0.0;  ///< longest computation of one cycle (thread CPU time)
   int legs_reached = 0;
+  int goals_failed = 0;  ///< service: goals that ended without being reached
+  int contacts = 0;      ///< service in simulation: times the true robot touched something
   /// The pose filter's measurement counts (accepted, gated out, too old) and replays.
   estimate::PoseFilterCounters localisation;
   double max_sigma_mm = 0.0;  ///< largest 1-σ position radius of the estimate
@@ -76,6 +88,16 @@ struct RunSetup {
   std::ostream* log = nullptr;              ///< trajectory CSV (docs/trajectory-log.md)
   drive::SupervisorLimits supervisor;
   const volatile std::sig_atomic_t* interrupt = nullptr;  ///< set by a signal handler
+
+  /// The navigation service (nav-run --serve, docs/service.md): goals come from it, `mission`
+  /// stays empty, and the loop runs until interrupted, holding still between goals.
+  ServiceLink* service = nullptr;
+  /// Service: every shape's runtime, shared with the service thread (which prepares legs).
+  ShapeSet* shapes = nullptr;
+  std::string initial_shape = "default";  ///< service: the shape the robot starts with
+  /// Service: > 0, the match lasts this long from the start signal (docs/service.md).
+  double match_s = 0.0;
+  RobotPlacer* placer = nullptr;  ///< simulation: set_pose moves the simulated robot too
 };
 
 /// Runs the mission. Throws nav::Error only during set-up (unknown shape, bad bundle); the loop

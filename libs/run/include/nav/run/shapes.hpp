@@ -60,6 +60,43 @@ struct ShapeRuntime {
   double margin_at(double margin_mm) const;
 };
 
+/// The runtimes of a set of robot shapes, built at set-up (allocates, may throw). The service
+/// builds every shape of the bundle (a goal may ask for any); a mission only the ones it uses.
+class ShapeSet {
+ public:
+  /// Throws nav::Error for a shape the bundle lacks.
+  ShapeSet(const map::Bundle& bundle, const std::vector<std::string>& names,
+           const RunParams& params);
+  ShapeRuntime* find(const std::string& name);
+  const ShapeRuntime* find(const std::string& name) const;
+  ShapeRuntime& at(const std::string& name) { return shapes_.at(name); }
+  const ShapeRuntime& at(const std::string& name) const { return shapes_.at(name); }
+  std::vector<std::string> names() const;
+
+ private:
+  std::map<std::string, ShapeRuntime> shapes_;
+};
+
+/// A leg ready to be followed: its shape's runtime, its NF (null where the leg's ranking needs
+/// none) and its docking plan. Made outside the control cycle (allocates, may throw).
+struct PreparedLeg {
+  Leg leg;
+  ShapeRuntime* shape = nullptr;
+  const map::NavGrid* bundle_grid = nullptr;  ///< the bundle's NF of a named goal
+  std::optional<map::NavGrid> computed_grid;  ///< the NF computed for a goal by coordinates
+  dwa::DockPlan dock;                         ///< Kind::none when the leg needs no docking
+  const map::NavGrid* grid() const { return computed_grid ? &*computed_grid : bundle_grid; }
+};
+
+/// Prepares `leg` starting from `from` with the runtime of its shape in `shapes`. `planner` is
+/// the tangent-graph planner of that shape that the docking plan asks whether its pre-dock pose
+/// is reachable (the caller's own: a planner is not shared between threads). Throws nav::Error
+/// "WHAT cannot be docked for shape 'S': REASON" for a goal that needs docking and has no
+/// approach.
+PreparedLeg prepare_leg(const map::Bundle& bundle, ShapeSet& shapes, const Leg& leg,
+                        geometry::Vec2 from, const RunParams& params,
+                        planning::PathPlanner& planner, const std::string& what);
+
 /// Every shape a mission uses, each leg's NF (null where the leg's ranking needs none) and
 /// docking plan. Throws nav::Error for a leg that needs docking and has no approach.
 class MissionGeometry {
@@ -71,19 +108,19 @@ class MissionGeometry {
 
   ShapeRuntime& shape(const std::string& name) { return shapes_.at(name); }
   const ShapeRuntime& shape(const std::string& name) const { return shapes_.at(name); }
+  ShapeSet& shapes() { return shapes_; }
   /// The runtime of leg i's shape, looked up once at set-up (no string look-up per cycle).
-  ShapeRuntime& leg_shape(std::size_t leg) const { return *leg_shape_[leg]; }
-  const map::NavGrid* leg_grid(std::size_t leg) const { return leg_grid_[leg]; }
+  ShapeRuntime& leg_shape(std::size_t leg) const { return *legs_[leg].shape; }
+  const map::NavGrid* leg_grid(std::size_t leg) const { return legs_[leg].grid(); }
   /// Leg i's docking plan (Kind::none when it needs none; never impossible: the constructor
   /// throws nav::Error with the reason then).
-  const dwa::DockPlan& leg_dock(std::size_t leg) const { return leg_dock_[leg]; }
+  const dwa::DockPlan& leg_dock(std::size_t leg) const { return legs_[leg].dock; }
+  const PreparedLeg& leg(std::size_t i) const { return legs_[i]; }
+  std::size_t size() const { return legs_.size(); }
 
  private:
-  std::map<std::string, ShapeRuntime> shapes_;
-  std::vector<map::NavGrid> computed_;
-  std::vector<ShapeRuntime*> leg_shape_;
-  std::vector<const map::NavGrid*> leg_grid_;
-  std::vector<dwa::DockPlan> leg_dock_;
+  ShapeSet shapes_;
+  std::vector<PreparedLeg> legs_;
 };
 
 }  // namespace nav::run

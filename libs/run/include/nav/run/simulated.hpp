@@ -14,8 +14,11 @@ namespace nav::run {
 /// params.sim_start_error).
 sim::RobotModelParams simulated_robot_params(const map::Bundle& bundle, const RunParams& params);
 
-/// Runs `setup` against the simulated robot: setup.drives, clock, truth and supervisor are
-/// filled in here (whatever they held). Throws nav::Error only during set-up, like run_mission.
-RunReport run_simulated(RunSetup setup);
+/// Runs `setup` against the simulated robot: setup.drives, clock, truth, placer and supervisor
+/// are filled in here (whatever they held). Throws nav::Error only during set-up, like
+/// run_mission. real_time_factor > 0 paces the simulation on the monotonic clock at that many
+/// times real time (1: real time; the service, whose client lives in real time); 0: as fast as
+/// the computer goes.
+RunReport run_simulated(RunSetup setup, double real_time_factor = 0.0);
 
 }  // namespace nav::run
