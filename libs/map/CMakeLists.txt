@@ -2,7 +2,7 @@
 # No CGAL and no YAML: nav-run loads bundles on the robot with this alone.
 find_package(OpenSSL REQUIRED)
 nav_library(map
-  SOURCES src/map.cpp src/bundle.cpp src/digest.cpp src/npy.cpp
+  SOURCES src/map.cpp src/symmetry.cpp src/bundle.cpp src/digest.cpp src/npy.cpp
   DEPS nav::geometry nav::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json OpenSSL::Crypto)
 

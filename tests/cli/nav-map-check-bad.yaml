@@ -187,7 +187,7 @@ cases:
     exit: 2
     stdout: ""
     stderr: |
-      tests/fixtures/bad/unknown-key-top.yaml:3:1: error: unknown key 'colour' in the map: expected one of format, name, table, robot, obstacles, goals
+      tests/fixtures/bad/unknown-key-top.yaml:3:1: error: unknown key 'colour' in the map: expected one of format, name, table, robot, obstacles, goals, symmetry
   - name: wrong-format
     args: [check, tests/fixtures/bad/wrong-format.yaml]
     exit: 2
@@ -247,3 +247,57 @@ cases:
     args: [--help]
     exit: 0
     stdout_contains: "Exit codes: 0 done, 1 failed, 2 bad input or usage."
+  - name: symmetry-at-outside
+    args: [check, tests/fixtures/bad/symmetry-at-outside.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-at-outside.yaml:18:28: error: symmetry.at_mm is 2000: the mirror line must cross the table, strictly between 0 and 2000 along y
+  - name: symmetry-bad-axis
+    args: [check, tests/fixtures/bad/symmetry-bad-axis.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-bad-axis.yaml:18:18: error: symmetry.axis must be one of x, y, got 'z'
+  - name: symmetry-missing-at
+    args: [check, tests/fixtures/bad/symmetry-missing-at.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-missing-at.yaml:18:1: error: symmetry is missing key 'at_mm': expected the mirror line's position in mm
+  - name: symmetry-unknown-key
+    args: [check, tests/fixtures/bad/symmetry-unknown-key.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-unknown-key.yaml:18:34: error: unknown key 'mirror_goals' in symmetry: expected one of axis, at_mm, one_sided
+  - name: symmetry-unknown-one-sided
+    args: [check, tests/fixtures/bad/symmetry-unknown-one-sided.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-unknown-one-sided.yaml:18:46: error: symmetry.one_sided names 'rock_c', which is not an obstacle of the map: expected obstacle names
+  - name: symmetry-one-sided-twice
+    args: [check, tests/fixtures/bad/symmetry-one-sided-twice.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-one-sided-twice.yaml:18:53: error: symmetry.one_sided lists 'totem' twice
+  - name: symmetry-no-mirror
+    args: [check, tests/fixtures/bad/symmetry-no-mirror.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-no-mirror.yaml:14:5: error: obstacle 'totem' has no mirror image across x = 1500 mm: expected a circle of radius 125 mm at (1800, 1500); if it stands on one side only, add 'totem' to symmetry.one_sided
+  - name: symmetry-near-miss
+    args: [check, tests/fixtures/bad/symmetry-near-miss.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-near-miss.yaml:12:5: error: obstacle 'rock_a' has no mirror image across x = 1500 mm: expected a polygon [[2000, 900], [1600, 900], [1600, 600], [2000, 600]]; the nearest, 'rock_b', is 0.60 mm off (at most 0.5 mm); if it stands on one side only, add 'rock_a' to symmetry.one_sided
+  - name: symmetry-mirror-is-one-sided
+    args: [check, tests/fixtures/bad/symmetry-mirror-is-one-sided.yaml]
+    exit: 2
+    stdout: ""
+    stderr: |
+      tests/fixtures/bad/symmetry-mirror-is-one-sided.yaml:12:5: error: obstacle 'rock_a' has no mirror image across x = 1500 mm: expected a polygon [[2000, 900], [1600, 900], [1600, 600], [2000, 600]]; 'rock_b' is its mirror image but is listed in symmetry.one_sided: take 'rock_b' off the list, or list 'rock_a' too

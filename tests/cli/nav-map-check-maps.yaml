@@ -1,4 +1,5 @@
-# Golden tests of 'nav-map check' on the bundled maps: the exact summary.
+# Golden tests of 'nav-map check' on the bundled maps (and the symmetric scenario map): the
+# exact summary.
 program: nav-map
 cases:
   - name: concave-fig1
@@ -16,6 +17,7 @@ cases:
         start: (400, 1000) 0 deg
         target: (2600, 1000) 0 deg
         notch: (1500, 1700) -90 deg
+      symmetry: holds across x = 1500 mm: 0 mirrored pairs, 1 on the axis, one-sided: none
   - name: eurobot
     args: [check, maps/eurobot.yaml]
     exit: 0
@@ -47,6 +49,7 @@ cases:
         stage_front: (1500, 1250) 90 deg
         far_left: (450, 1775) 0 deg
         far_right: (2550, 1750) 0 deg
+      symmetry: holds across x = 1500 mm: 3 mirrored pairs, 3 on the axis, one-sided: crate_a, crate_b, dock_corner, ledge, buoy
   - name: paper-fig5
     args: [check, maps/paper-fig5.yaml]
     exit: 0
@@ -80,3 +83,34 @@ cases:
         start: (500, 1000) 0 deg
         target: (2600, 1000) 0 deg
         pocket: (1500, 1000) 0 deg
+      symmetry: holds across y = 1000 mm: 0 mirrored pairs, 1 on the axis, one-sided: none
+  - name: symmetric
+    args: [check, tests/scenarios/maps/symmetric.yaml]
+    exit: 0
+    stderr: ""
+    stdout: |
+      map 'symmetric' (tests/scenarios/maps/symmetric.yaml): ok
+      table: 3000 x 2000 mm (4 border obstacles are added by nav-map build)
+      obstacles: 10, 72 vertices, 2 reflex
+        stage: polygon, 8 vertices, 2 reflex, area 100800 mm^2
+        centre_block: polygon, 4 vertices, 0 reflex, area 80000 mm^2
+        depot_a: polygon, 4 vertices, 0 reflex, area 36000 mm^2
+        depot_b: polygon, 4 vertices, 0 reflex, area 36000 mm^2
+        block_a: polygon, 4 vertices, 0 reflex, area 50000 mm^2
+        block_b: polygon, 4 vertices, 0 reflex, area 50000 mm^2
+        crate_a: polygon, 4 vertices, 0 reflex, area 26100 mm^2
+        crate_b: polygon, 4 vertices, 0 reflex, area 26100 mm^2
+        pillar_a: circle r=60 mm at (1000, 1000) as a 18-gon, area 11426 mm^2
+        pillar_b: circle r=60 mm at (2000, 1000) as a 18-gon, area 11426 mm^2
+      robot: wheel base 260 mm, wheel speed <= 800 mm/s, wheel accel <= 1500 mm/s^2, cycle 0.02 s
+        shape default: 4 vertices, circumcircle radius 197.99 mm about the fulcrum
+        shape arm_open: 8 vertices, circumcircle radius 253.18 mm about the fulcrum
+      goals: 7
+        start_a: (400, 1000) 0 deg
+        start_b: (2600, 1000) 180 deg
+        corner_a: (400, 1650) 90 deg
+        corner_b: (2600, 1650) 90 deg
+        depot_a_front: (750, 330) -90 deg
+        depot_b_front: (2250, 330) -90 deg
+        centre_front: (1500, 500) -90 deg
+      symmetry: holds across x = 1500 mm: 4 mirrored pairs, 2 on the axis, one-sided: none

@@ -135,6 +135,94 @@ TEST_F(BundleTest, BordersAndShapesArePresent) {
   EXPECT_GT(b.find_shape("arm_open")->radius_mm, b.find_shape("default")->radius_mm);
 }
 
+// ---- the map's symmetry (optional in map.json)
+
+namespace {
+// Replaces map.json and fixes its size and digest in the manifest (a hand-edited bundle).
+void rewrite_map_json(const fs::path& dir, const nlohmann::json& map_json) {
+  const std::string bytes = map_json.dump();
+  test::write_file(dir / "map.json", bytes);
+  auto m = nlohmann::json::parse(test::read_file(dir / "manifest.json"));
+  for (auto& f : m["files"]) {
+    if (f["path"] == "map.json") {
+      f["bytes"] = bytes.size();
+      f["sha256"] = map::sha256_hex(bytes);
+    }
+  }
+  test::write_file(dir / "manifest.json", m.dump(2));
+}
+}  // namespace
+
+TEST_F(BundleTest, SymmetryRoundTrip) {
+  const map::Bundle original = build(map_path_);
+  ASSERT_TRUE(original.map.symmetry.has_value()) << "maps/eurobot.yaml declares one";
+  const fs::path dir = root_ / "b";
+  map::write_bundle(original, dir.string());
+  const map::Bundle loaded = map::read_bundle(dir.string());
+  ASSERT_TRUE(loaded.map.symmetry.has_value());
+  EXPECT_EQ(loaded.map.symmetry->axis, map::SymmetryAxis::x);
+  EXPECT_TRUE(same_bits(loaded.map.symmetry->at_mm, 1500.0));
+  EXPECT_EQ(loaded.map.symmetry->one_sided, original.map.symmetry->one_sided);
+  EXPECT_EQ(
+      nlohmann::json::parse(test::read_file(dir / "map.json"))["symmetry"],
+      (nlohmann::json{{"axis", "x"},
+                      {"at_mm", 1500.0},
+                      {"one_sided", {"crate_a", "crate_b", "dock_corner", "ledge", "buoy"}}}));
+
+  // An axis-y symmetry with no one-sided obstacle comes back as well.
+  map::Bundle y = original;
+  y.map.symmetry = map::Symmetry{map::SymmetryAxis::y, 987.625, {}};
+  map::write_bundle(y, (root_ / "y").string());
+  const map::Bundle y_loaded = map::read_bundle((root_ / "y").string());
+  ASSERT_TRUE(y_loaded.map.symmetry.has_value());
+  EXPECT_EQ(y_loaded.map.symmetry->axis, map::SymmetryAxis::y);
+  EXPECT_TRUE(same_bits(y_loaded.map.symmetry->at_mm, 987.625));
+  EXPECT_TRUE(y_loaded.map.symmetry->one_sided.empty());
+}
+
+TEST_F(BundleTest, WithoutSymmetry) {
+  // A map without the key gives a map.json without it: bundles built before symmetry existed
+  // are the same bytes, and they load with no symmetry.
+  map::Bundle plain = build(map_path_);
+  plain.map.symmetry.reset();
+  const fs::path dir = root_ / "plain";
+  map::write_bundle(plain, dir.string());
+  const std::string map_json = test::read_file(dir / "map.json");
+  EXPECT_EQ(map_json.find("symmetry"), std::string::npos);
+  EXPECT_FALSE(map::read_bundle(dir.string()).map.symmetry.has_value());
+  // And the symmetric bundle's map.json differs from it by exactly that key.
+  const fs::path sym = write_fresh("sym");
+  auto j = nlohmann::json::parse(test::read_file(sym / "map.json"));
+  j.erase("symmetry");
+  EXPECT_EQ(j, nlohmann::json::parse(map_json));
+}
+
+TEST_F(BundleTest, MalformedSymmetry) {
+  const fs::path dir = write_fresh("b");
+  const auto original = nlohmann::json::parse(test::read_file(dir / "map.json"));
+  const auto error_with = [&](const char* key, const nlohmann::json& value) {
+    auto j = original;
+    j["symmetry"][key] = value;
+    rewrite_map_json(dir, j);
+    return error_of(dir);
+  };
+  const std::string prefix = (dir / "map.json").string() + ": error: malformed (";
+  for (const auto& [key, value] :
+       std::vector<std::pair<const char*, nlohmann::json>>{{"axis", "z"},
+                                                           {"axis", 1},
+                                                           {"at_mm", 3000.0},
+                                                           {"at_mm", -1.0},
+                                                           {"at_mm", "1500"},
+                                                           {"one_sided", {"nowhere"}},
+                                                           {"one_sided", 3}}) {
+    const std::string e = error_with(key, value);
+    EXPECT_EQ(e.rfind(prefix, 0), 0u) << key << " = " << value.dump() << ": " << e;
+  }
+  // Put back as written, it loads again.
+  rewrite_map_json(dir, original);
+  EXPECT_EQ(error_of(dir), "");
+}
+
 // ---- corrupted bundles: each with the exact message it must give.
 
 TEST_F(BundleTest, MissingManifest) {

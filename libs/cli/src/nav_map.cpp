@@ -13,6 +13,7 @@
 #include "nav/geometry/decompose.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
+#include "nav/map/symmetry.hpp"
 #include "nav/yamlio/reader.hpp"
 #include "nav_map_planning.hpp"
 #include "tool.hpp"
@@ -68,6 +69,20 @@ void print_summary(const map::Map& m, const std::string& path, std::ostream& out
   for (const map::Goal& g : m.goals) {
     out << "  " << g.name << ": (" << num(g.pose.x_mm) << ", " << num(g.pose.y_mm) << ") "
         << num(g.pose.theta_rad * 180.0 / std::numbers::pi) << " deg\n";
+  }
+  if (m.symmetry) {
+    // The loader refuses a map whose symmetry does not hold; this counts what it matched.
+    const map::SymmetryCheck check = map::check_symmetry(m);
+    const map::Symmetry& s = *m.symmetry;
+    out << "symmetry: holds across " << map::to_string(s.axis) << " = " << num(s.at_mm)
+        << " mm: " << check.pairs.size()
+        << (check.pairs.size() == 1 ? " mirrored pair, " : " mirrored pairs, ")
+        << check.on_axis.size() << " on the axis, one-sided: ";
+    if (s.one_sided.empty()) out << "none";
+    for (std::size_t i = 0; i < s.one_sided.size(); ++i) {
+      out << (i == 0 ? "" : ", ") << s.one_sided[i];
+    }
+    out << "\n";
   }
 }
 

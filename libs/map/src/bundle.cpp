@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "nav/core/error.hpp"
@@ -83,16 +85,50 @@ json encode_map(const Map& m) {
   for (const Goal& g : m.goals) {
     goals.push_back({{"name", g.name}, {"pose", {g.pose.x_mm, g.pose.y_mm, g.pose.theta_rad}}});
   }
-  return {{"name", m.name},
-          {"table", {{"width_mm", m.table.width_mm}, {"height_mm", m.table.height_mm}}},
-          {"robot",
-           {{"wheel_base_mm", m.robot.wheel_base_mm},
-            {"max_wheel_speed_mm_s", m.robot.max_wheel_speed_mm_s},
-            {"max_wheel_accel_mm_s2", m.robot.max_wheel_accel_mm_s2},
-            {"cycle_s", m.robot.cycle_s},
-            {"shapes", shapes}}},
-          {"obstacles", obstacles},
-          {"goals", goals}};
+  json out = {{"name", m.name},
+              {"table", {{"width_mm", m.table.width_mm}, {"height_mm", m.table.height_mm}}},
+              {"robot",
+               {{"wheel_base_mm", m.robot.wheel_base_mm},
+                {"max_wheel_speed_mm_s", m.robot.max_wheel_speed_mm_s},
+                {"max_wheel_accel_mm_s2", m.robot.max_wheel_accel_mm_s2},
+                {"cycle_s", m.robot.cycle_s},
+                {"shapes", shapes}}},
+              {"obstacles", obstacles},
+              {"goals", goals}};
+  // Only when the map declares one, so a map without it gives the same bytes as before.
+  if (m.symmetry) {
+    out["symmetry"] = {{"axis", to_string(m.symmetry->axis)},
+                       {"at_mm", m.symmetry->at_mm},
+                       {"one_sided", m.symmetry->one_sided}};
+  }
+  return out;
+}
+
+// Optional: bundles built before symmetry existed have no "symmetry" and load as before.
+std::optional<Symmetry> decode_symmetry(const json& j, const Map& m) {
+  if (!j.contains("symmetry")) return std::nullopt;
+  const json& s = j.at("symmetry");
+  Symmetry out;
+  const std::string axis = s.at("axis").get<std::string>();
+  if (axis != "x" && axis != "y") {
+    throw json::other_error::create(501, "symmetry axis must be x or y", &s);
+  }
+  out.axis = axis == "x" ? SymmetryAxis::x : SymmetryAxis::y;
+  out.at_mm = s.at("at_mm").get<double>();
+  const double extent = out.axis == SymmetryAxis::x ? m.table.width_mm : m.table.height_mm;
+  if (!(out.at_mm > 0.0 && out.at_mm < extent)) {
+    throw json::out_of_range::create(401, "symmetry at_mm is not inside the table", &s);
+  }
+  for (const json& name : s.at("one_sided")) {
+    out.one_sided.push_back(name.get<std::string>());
+    const bool known = std::any_of(m.obstacles.begin(), m.obstacles.end(), [&](const Obstacle& o) {
+      return o.name == out.one_sided.back();
+    });
+    if (!known) {
+      throw json::out_of_range::create(401, "symmetry one_sided names a missing obstacle", &name);
+    }
+  }
+  return out;
 }
 
 Map decode_map(const json& j, const std::string& source_file) {
@@ -125,6 +161,7 @@ Map decode_map(const json& j, const std::string& source_file) {
     m.goals.push_back({g.at("name").get<std::string>(),
                        {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()}});
   }
+  m.symmetry = decode_symmetry(j, m);
   return m;
 }
 

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,7 @@
 
 #include "nav/geometry/exact.hpp"
 #include "nav/geometry/polygon.hpp"
+#include "nav/map/symmetry.hpp"
 #include "nav/yamlio/reader.hpp"
 
 namespace nav::map {
@@ -215,6 +217,46 @@ std::vector<Goal> read_goals(Reader& r, const Reader::Entry& e, const Map& m) {
   return goals;
 }
 
+Symmetry read_symmetry(Reader& r, const Reader::Entry& e, const Map& m) {
+  const auto entries = r.mapping(e.value, "symmetry", {"axis", "at_mm", "one_sided"}, &e.key);
+  Symmetry s;
+  const Reader::Entry& axis =
+      r.require(entries, "axis", "symmetry", e.key,
+                "x (the halves mirror across a line x = at_mm) or y (across y = at_mm)");
+  s.axis =
+      r.word(axis.value, "symmetry.axis", {"x", "y"}) == "x" ? SymmetryAxis::x : SymmetryAxis::y;
+  const Reader::Entry& at =
+      r.require(entries, "at_mm", "symmetry", e.key, "the mirror line's position in mm");
+  s.at_mm = r.number(at.value, "symmetry.at_mm", &at.key);
+  const double extent = s.axis == SymmetryAxis::x ? m.table.width_mm : m.table.height_mm;
+  if (!(s.at_mm > 0.0 && s.at_mm < extent)) {
+    r.fail(at.value, "symmetry.at_mm is " + fmt_number(s.at_mm) + ": the mirror line must cross " +
+                         "the table, strictly between 0 and " + fmt_number(extent) + " along " +
+                         to_string(s.axis));
+  }
+  if (const Reader::Entry* one_sided = Reader::find(entries, "one_sided")) {
+    const YAML::Node& list = one_sided->value;
+    if (!list.IsSequence() && !list.IsNull()) {
+      r.fail(r.at(list, &one_sided->key),
+             "symmetry.one_sided must be a list of obstacle names [name, ...]");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string name = r.string(list[i], "symmetry.one_sided entry", &list);
+      const bool known = std::any_of(m.obstacles.begin(), m.obstacles.end(),
+                                     [&](const Obstacle& o) { return o.name == name; });
+      if (!known) {
+        r.fail(list[i], "symmetry.one_sided names '" + name +
+                            "', which is not an obstacle of the map: expected obstacle names");
+      }
+      if (s.is_one_sided(name)) {
+        r.fail(list[i], "symmetry.one_sided lists '" + name + "' twice");
+      }
+      s.one_sided.push_back(name);
+    }
+  }
+  return s;
+}
+
 Map read_map(Reader& r, const YAML::Node& root) {
   if (root.IsNull()) {
     r.fail(SourceLocation{r.at(root).file, 1, 1},
@@ -225,8 +267,9 @@ Map read_map(Reader& r, const YAML::Node& root) {
     r.fail(root, std::string("a map file must be a YAML mapping that starts with 'format: ") +
                      kMapFormat + "'");
   }
-  const auto entries = r.mapping(
-      root, "the map", {"format", "name", "table", "robot", "obstacles", "goals"}, nullptr);
+  const auto entries =
+      r.mapping(root, "the map",
+                {"format", "name", "table", "robot", "obstacles", "goals", "symmetry"}, nullptr);
   // The format is checked first: a file of another version should say so, not fail on keys.
   const Reader::Entry& format =
       r.require(entries, "format", "the map", root, std::string("'format: ") + kMapFormat + "'");
@@ -257,6 +300,13 @@ Map read_map(Reader& r, const YAML::Node& root) {
   }
   if (const Reader::Entry* goals = Reader::find(entries, "goals")) {
     m.goals = read_goals(r, *goals, m);
+  }
+  if (const Reader::Entry* symmetry = Reader::find(entries, "symmetry")) {
+    m.symmetry = read_symmetry(r, *symmetry, m);
+    const SymmetryCheck check = check_symmetry(m);
+    if (!check.holds()) {
+      r.fail(m.obstacles[static_cast<std::size_t>(*check.unmatched)].where, check.problem);
+    }
   }
   return m;
 }

@@ -52,12 +52,36 @@ struct Goal {
   geometry::Pose pose;
 };
 
+enum class SymmetryAxis { x, y };
+
+/// "x" or "y", as written in maps and bundles.
+const char* to_string(SymmetryAxis axis);
+
+/// The mirror symmetry between the two team colours' halves of the table (Eurobot teams play
+/// from opposite ends): axis x mirrors across the vertical line x = at_mm, axis y across the
+/// horizontal line y = at_mm. The mirror functions are pure and allocate nothing; mirroring
+/// twice gives the input back (up to rounding).
+struct Symmetry {
+  SymmetryAxis axis = SymmetryAxis::x;
+  double at_mm = 0.0;                  ///< strictly inside the table along the axis
+  std::vector<std::string> one_sided;  ///< obstacles without a mirror image, in file order
+
+  /// axis x: (2 at - x, y); axis y: (x, 2 at - y).
+  geometry::Vec2 mirror(geometry::Vec2 p) const;
+  /// axis x: pi - theta; axis y: -theta; normalised to (-pi, pi].
+  double mirror_heading(double theta_rad) const;
+  /// The position and the heading mirrored.
+  geometry::Pose mirror(const geometry::Pose& pose) const;
+  bool is_one_sided(const std::string& obstacle_name) const;
+};
+
 struct Map {
   std::string name;
   Table table;
   Robot robot;
   std::vector<Obstacle> obstacles;
   std::vector<Goal> goals;
+  std::optional<Symmetry> symmetry;  ///< when the map declares one (checked on loading)
   const Goal* find_goal(const std::string& name) const;
 };
 
