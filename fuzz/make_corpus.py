@@ -71,6 +71,20 @@ put("run_inputs", "opponent-crossing", b"\x02" + read("tests/scenarios/opponent-
 for i, g in enumerate(["target", "100,200", "1500,1000,90"]):
     put("run_inputs", "goal-%d" % i, b"\x03" + g.encode())
 
+def with_symmetry(container):
+    """The "=== NAME" container with {"axis": "x", "at_mm": 500} added to its map.json."""
+    import json
+    out = []
+    for part in container.split(b"=== ")[1:]:
+        name, _, body = part.partition(b"\n")
+        if name == b"map.json":
+            m = json.loads(body)
+            m["symmetry"] = {"axis": "x", "at_mm": 500.0, "one_sided": []}
+            body = json.dumps(m, sort_keys=True, separators=(",", ":")).encode() + b"\n"
+        out.append(b"=== " + name + b"\n" + body)
+    return b"".join(out)
+
+
 # A bundle of the tiny map, as the bundle harness's "=== NAME" container, and its grids.
 tmp = tempfile.mkdtemp()
 try:
@@ -89,6 +103,9 @@ try:
     # The same without the planning artefacts (a bundle of build_bundle alone).
     put("bundle", "tiny-no-planning", b"".join(p for p in parts if not p.startswith(b"=== nf")
                                                 and not p.startswith(b"=== graph")))
+    # And with a symmetry in its map.json (the tiny block mirrors across x = 500); the harness
+    # fixes the manifest's digests.
+    put("bundle", "tiny-symmetry", with_symmetry(b"".join(parts)))
     # A trajectory log of a short run on it.
     log = os.path.join(tmp, "run.csv")
     subprocess.run([nav_run, b, "--start", "150,150,0", "--goal", "target", "--log", log],

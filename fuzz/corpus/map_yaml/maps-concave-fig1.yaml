@@ -17,3 +17,5 @@ goals:
   start: [400, 1000, 0]
   target: [2600, 1000, 0]
   notch: [1500, 1700, -90]
+# The crown and the start and target mirror across x = 1500.
+symmetry: {axis: x, at_mm: 1500}

@@ -36,3 +36,5 @@ goals:
   stage_front: [1500, 1250, 90]
   far_left: [450, 1775, 0]
   far_right: [2550, 1750, 0]
+# The two colours' halves mirror across x = 1500 (nav-run --side); these stand on one side only.
+symmetry: {axis: x, at_mm: 1500, one_sided: [crate_a, crate_b, dock_corner, ledge, buoy]}

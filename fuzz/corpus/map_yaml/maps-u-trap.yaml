@@ -18,3 +18,5 @@ goals:
   start: [500, 1000, 0]
   target: [2600, 1000, 0]
   pocket: [1500, 1000, 0]
+# The trap mirrors across y = 1000 (its mouth faces the start).
+symmetry: {axis: y, at_mm: 1000}
