@@ -159,6 +159,17 @@ nav_test(test_sim SOURCES unit/test_sim.cpp DEPS nav::sim)
 # The navigation service: codec, link, the loop in service mode under a scripted strategy.
 nav_test(test_service SOURCES unit/test_service.cpp DEPS nav::service nav::run nav::map_offline
          nav::planning nav::trajectory)
+# ... and end to end: nav-run --serve as a process, a strategy over a Unix socket, a 100 s match
+# at 5x real time on both sides, the independent contact check on the log.
+nav_test(test_service_e2e SOURCES unit/test_service_e2e.cpp DEPS nav::service nav::trajectory
+         nav::map_offline nav::geometry_exact nlohmann_json::nlohmann_json)
+target_compile_definitions(test_service_e2e PRIVATE NAV_RUN_BIN="$<TARGET_FILE:nav-run>"
+  NAV_MAP_BIN="$<TARGET_FILE:nav-map>")
+add_dependencies(test_service_e2e nav-run nav-map)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+  ${CMAKE_CURRENT_BINARY_DIR}/test_service_e2e_properties.cmake)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_service_e2e_properties.cmake
+  "foreach(t \${test_service_e2e_TESTS})\n  set_tests_properties(\${t} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)\nendforeach()\n")
 # python-can (Debian's python3-can) as the other end of nav-sim and nav-run (tests/interop,
 # docs/can.md): its slcan bus as the host and as the drives, its log reader and writer, a
 # CANopen exchange. Skipped (exit 77) only where python3-can is missing; real time, so alone.

@@ -91,7 +91,7 @@ cases:
     stdout: |
       map 'symmetric' (tests/scenarios/maps/symmetric.yaml): ok
       table: 3000 x 2000 mm (4 border obstacles are added by nav-map build)
-      obstacles: 10, 72 vertices, 2 reflex
+      obstacles: 14, 88 vertices, 2 reflex
         stage: polygon, 8 vertices, 2 reflex, area 100800 mm^2
         centre_block: polygon, 4 vertices, 0 reflex, area 80000 mm^2
         depot_a: polygon, 4 vertices, 0 reflex, area 36000 mm^2
@@ -100,17 +100,23 @@ cases:
         block_b: polygon, 4 vertices, 0 reflex, area 50000 mm^2
         crate_a: polygon, 4 vertices, 0 reflex, area 26100 mm^2
         crate_b: polygon, 4 vertices, 0 reflex, area 26100 mm^2
-        pillar_a: circle r=60 mm at (1000, 1000) as a 18-gon, area 11426 mm^2
-        pillar_b: circle r=60 mm at (2000, 1000) as a 18-gon, area 11426 mm^2
+        pillar_a: circle r=60 mm at (1000, 1250) as a 18-gon, area 11426 mm^2
+        pillar_b: circle r=60 mm at (2000, 1250) as a 18-gon, area 11426 mm^2
+        vault_a_side: polygon, 4 vertices, 0 reflex, area 14400 mm^2
+        vault_a_top: polygon, 4 vertices, 0 reflex, area 13500 mm^2
+        vault_b_side: polygon, 4 vertices, 0 reflex, area 14400 mm^2
+        vault_b_top: polygon, 4 vertices, 0 reflex, area 13500 mm^2
       robot: wheel base 260 mm, wheel speed <= 800 mm/s, wheel accel <= 1500 mm/s^2, cycle 0.02 s
         shape default: 4 vertices, circumcircle radius 197.99 mm about the fulcrum
         shape arm_open: 8 vertices, circumcircle radius 253.18 mm about the fulcrum
-      goals: 7
+      goals: 9
         start_a: (400, 1000) 0 deg
         start_b: (2600, 1000) 180 deg
         corner_a: (400, 1650) 90 deg
         corner_b: (2600, 1650) 90 deg
-        depot_a_front: (750, 330) -90 deg
-        depot_b_front: (2250, 330) -90 deg
+        block_a_face: (1005, 600) 180 deg
+        block_b_face: (1995, 600) 0 deg
         centre_front: (1500, 500) -90 deg
-      symmetry: holds across x = 1500 mm: 4 mirrored pairs, 2 on the axis, one-sided: none
+        vault_a: (225, 225) 0 deg
+        vault_b: (2775, 225) 180 deg
+      symmetry: holds across x = 1500 mm: 6 mirrored pairs, 2 on the axis, one-sided: none

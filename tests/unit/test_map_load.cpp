@@ -423,10 +423,10 @@ TEST(MapSymmetry, BundledMapsDeclareWhatHolds) {
   const map::Map sym = map::load_map_file(test::source_path("tests/scenarios/maps/symmetric.yaml"));
   ASSERT_TRUE(sym.symmetry.has_value());
   EXPECT_TRUE(sym.symmetry->one_sided.empty());
-  EXPECT_EQ(map::check_symmetry(sym).pairs.size(), 4u);
+  EXPECT_EQ(map::check_symmetry(sym).pairs.size(), 6u);  // 4 and the vaults
   // Its goals come in mirrored pairs too (the end-to-end mirror test relies on it).
   for (const auto& [a, b] : {std::pair{"start_a", "start_b"}, std::pair{"corner_a", "corner_b"},
-                             std::pair{"depot_a_front", "depot_b_front"}}) {
+                             std::pair{"block_a_face", "block_b_face"}}) {
     const geometry::Pose m = sym.symmetry->mirror(sym.find_goal(a)->pose);
     const geometry::Pose g = sym.find_goal(b)->pose;
     EXPECT_NEAR(m.x_mm, g.x_mm, 1e-9) << a;

@@ -140,21 +140,6 @@ TEST(ServiceEndpoint, ParsesAndRefuses) {
   }
 }
 
-TEST(ServiceMirror, MirrorsPosesAndIsItsOwnInverse) {
-  const service::Mirror mx{'x', 1500.0};
-  const Pose p = mx.apply(Pose{400, 500, 0.3});
-  EXPECT_DOUBLE_EQ(p.x_mm, 2600);
-  EXPECT_DOUBLE_EQ(p.y_mm, 500);
-  EXPECT_NEAR(p.theta_rad, std::numbers::pi - 0.3, 1e-12);
-  const Pose back = mx.apply(p);
-  EXPECT_NEAR(back.x_mm, 400, 1e-9);
-  EXPECT_NEAR(back.theta_rad, 0.3, 1e-12);
-  const service::Mirror my{'y', 1000.0};
-  const Pose q = my.apply(Pose{400, 500, 0.3});
-  EXPECT_DOUBLE_EQ(q.y_mm, 1500);
-  EXPECT_NEAR(q.theta_rad, -0.3, 1e-12);
-}
-
 TEST(ServiceLink, RingsAndLegOwnership) {
   run::SpscRing<int, 4> ring;
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(ring.push(i));

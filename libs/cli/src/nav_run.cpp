@@ -18,6 +18,7 @@
 #include "nav/core/error.hpp"
 #include "nav/geometry/parse.hpp"
 #include "nav/map/bundle.hpp"
+#include "nav/map/symmetry.hpp"
 #include "nav/run/feasibility.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/opponents.hpp"
@@ -55,12 +56,6 @@ struct Robot {
   std::unique_ptr<run::ServiceLink> link;
   std::unique_ptr<service::NavService> service;
 };
-
-// The map's symmetry as the service and --side B use it (none: side B is refused).
-std::optional<service::Mirror> mirror_of(const map::Bundle& bundle) {
-  (void)bundle;
-  return std::nullopt;
-}
 
 // One line on what the sensors gave: measurements used and refused, tracks, bad input.
 std::string describe_sensing(const run::RunReport& r, const Robot& robot) {
@@ -155,14 +150,14 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
   if (o.time_limit_s > 0) params.time_limit_s = o.time_limit_s;
 
   // Side B: the strategy's poses (start, goals, missions) are mirrored onto the table.
-  const std::optional<service::Mirror> mirror = mirror_of(bundle);
-  if (o.side == "B" && !mirror) {
+  const std::optional<map::Symmetry>& symmetry = bundle.map.symmetry;
+  if (o.side == "B" && !symmetry) {
     throw Error(
         "--side B needs a map that declares its symmetry (symmetry: in the map, "
         "docs/map-format.md)");
   }
   const auto to_table = [&](const geometry::Pose& p) {
-    return o.side == "B" ? mirror->apply(p) : p;
+    return o.side == "B" ? symmetry->mirror(p) : p;
   };
   start = to_table(start);
 
@@ -195,14 +190,12 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
         throw Error("the bundle has no robot shape '" + leg.shape + "'");
       }
       if (o.side == "B") {
-        leg.goal = to_table(leg.goal);
         // The mirrored goal keeps a name only where the map has a goal there (its NF).
-        const std::string name = leg.goal_name;
-        leg.goal_name.clear();
-        for (const map::Goal& g : bundle.map.goals) {
-          if (!name.empty() && geometry::distance(g.pose.position(), leg.goal.position()) < 1.0)
-            leg.goal_name = g.name;
-        }
+        const map::Goal* named = bundle.map.find_goal(leg.goal_name);
+        const map::Goal* image =
+            named != nullptr ? map::find_mirror_goal(bundle.map, *named) : nullptr;
+        leg.goal = to_table(leg.goal);
+        leg.goal_name = image != nullptr ? image->name : "";
       }
     }
     // A start or goal the outline cannot occupy is refused here, before the bus, the drives or
@@ -285,7 +278,6 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
     so.strategy_timeout_s = o.strategy_timeout_s;
     so.stop_on_loss = o.on_strategy_loss == "stop";
     so.side = o.side[0];
-    so.mirror = mirror;
     so.match_s = o.match_s;
     robot.service = std::make_unique<service::NavService>(
         bundle, *robot.shapes, setup.params, *robot.link, service::parse_endpoint(o.serve), so);

@@ -228,7 +228,9 @@ std::string format_command(const Command& c) {
 
 bool same_command(const Command& a, const Command& b) {
   if (a.kind != b.kind || a.id != b.id) return false;
-  const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-9 * (1.0 + std::abs(x)); };
+  const auto near = [](double x, double y) {
+    return std::abs(x - y) <= 1e-9 * (1.0 + std::abs(x));
+  };
   switch (a.kind) {
     case CommandKind::go:
       return a.goal.name == b.goal.name && near(a.goal.position.x, b.goal.position.x) &&

@@ -22,6 +22,7 @@
 
 #include "nav/collision/free_distance.hpp"
 #include "nav/core/error.hpp"
+#include "nav/map/symmetry.hpp"
 #include "nav/run/feasibility.hpp"
 #include "nav/run/shapes.hpp"
 #include "nav/service/protocol.hpp"
@@ -60,18 +61,6 @@ Endpoint parse_endpoint(const std::string& text) {
   return e;
 }
 
-geometry::Vec2 Mirror::apply(geometry::Vec2 p) const {
-  return axis == 'x' ? geometry::Vec2{2.0 * at_mm - p.x, p.y}
-                     : geometry::Vec2{p.x, 2.0 * at_mm - p.y};
-}
-
-geometry::Pose Mirror::apply(const geometry::Pose& p) const {
-  const geometry::Vec2 q = apply(p.position());
-  double theta = axis == 'x' ? std::numbers::pi - p.theta_rad : -p.theta_rad;
-  theta = std::remainder(theta, 2.0 * std::numbers::pi);
-  return {q.x, q.y, theta};
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -81,6 +70,8 @@ double seconds_since(Clock::time_point t) {
 }
 
 double round1(double v) { return std::round(v * 10.0) / 10.0; }
+// Times to the millisecond: a cycle is 10-50 ms.
+double round_ms(double t_s) { return std::round(t_s * 1000.0) / 1000.0; }
 double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 
 json pose_json(const geometry::Pose& p) {
@@ -142,6 +133,8 @@ struct NavService::Impl {
   bool loss_reported = false;
   char side;
   double last_progress_t_s = -1e9;  ///< loop time of the last progress event
+  /// The status's cycle when the first client connected (older statuses are stale).
+  std::uint64_t stale_cycle = 0;
   mutable std::mutex stats_mutex;
   ServiceStats stats;
 
@@ -239,9 +232,9 @@ struct NavService::Impl {
   }
 
   // --- frames: the strategy's (side B mirrored) and the table's ---
-  bool mirrored() const { return side == 'B' && options.mirror.has_value(); }
+  bool mirrored() const { return side == 'B' && bundle.map.symmetry.has_value(); }
   geometry::Pose to_table(const geometry::Pose& p) const {
-    return mirrored() ? options.mirror->apply(p) : p;
+    return mirrored() ? bundle.map.symmetry->mirror(p) : p;
   }
   geometry::Pose to_strategy(const geometry::Pose& p) const { return to_table(p); }
 
@@ -256,13 +249,13 @@ struct NavService::Impl {
             {"shapes", shapes_json},
             {"goals", goals_json},
             {"side", std::string(1, side)},
-            {"symmetry", options.mirror.has_value()},
+            {"symmetry", bundle.map.symmetry.has_value()},
             {"match_s", options.match_s}};
   }
 
   json status_json(const run::LoopStatus& s) const {
     json j = {{"event", "status"},
-              {"t_s", round1(s.t_s)},
+              {"t_s", round_ms(s.t_s)},
               {"pose", pose_json(to_strategy(s.pose))},
               {"sigma_mm", round1(s.sigma_mm)},
               {"sigma_deg", round1(degrees(s.sigma_theta_rad))},
@@ -300,7 +293,7 @@ struct NavService::Impl {
       return;
     }
     const Command& cmd = *r.command;
-    const run::LoopStatus s = link.status();
+    const run::LoopStatus s = fresh_status();
     switch (cmd.kind) {
       case CommandKind::hello: {
         json h = hello();
@@ -323,7 +316,7 @@ struct NavService::Impl {
       case CommandKind::side:
         if (s.match == run::MatchState::running || s.match == run::MatchState::over) {
           reject(c, cmd.id, "refused", "the side is chosen before the match starts");
-        } else if (cmd.side == 'B' && !options.mirror) {
+        } else if (cmd.side == 'B' && !bundle.map.symmetry) {
           reject(c, cmd.id, "refused", "the map declares no symmetry: side B is not defined");
         } else if (s.goal_id >= 0 || s.moving) {
           reject(c, cmd.id, "refused", "the side is chosen at rest, with no goal");
@@ -367,6 +360,17 @@ struct NavService::Impl {
         post_simple(c, cmd, run::ServiceCommandKind::estop, {});
         return;
     }
+  }
+
+  // The loop publishes its status only while a client is connected: right after the first
+  // client connects, wait (a few cycles at most) for one published since.
+  run::LoopStatus fresh_status() {
+    run::LoopStatus s = link.status();
+    for (int i = 0; i < 100 && s.cycle <= stale_cycle; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      s = link.status();
+    }
+    return s;
   }
 
   void post_simple(Client& c, const Command& cmd, run::ServiceCommandKind kind,
@@ -413,11 +417,8 @@ struct NavService::Impl {
       leg.goal_name = g->name;
       if (mirrored()) {
         // The mirrored goal is the map's goal there, if it has one (its precomputed NF).
-        leg.goal_name.clear();
-        for (const map::Goal& other : bundle.map.goals) {
-          if (geometry::distance(other.pose.position(), leg.goal.position()) < 1.0)
-            leg.goal_name = other.name;
-        }
+        const map::Goal* image = map::find_mirror_goal(bundle.map, *g);
+        leg.goal_name = image != nullptr ? image->name : "";
       }
     } else {
       has_heading = cmd.goal.heading_rad.has_value();
@@ -446,15 +447,14 @@ struct NavService::Impl {
         leg.final_heading = true;
       }
       planning::PathPlanner& planner = *planners.at(leg.shape);
-      const run::ShapeRuntime& rt = shapes.at(leg.shape);
-      (void)rt;
-      if (!planner.plan(from, leg.goal.position())) {
+      *prepared = run::prepare_leg(bundle, shapes, leg, from, p, planner, "goal");
+      // A docked goal's plan found its pre-dock pose reachable; any other needs a path to it.
+      if (!prepared->dock.needed() && !planner.plan(from, leg.goal.position())) {
         return reject(c, cmd.id, "no_path",
                       "no path leads from " + run::describe_point(from) + " to " +
                           run::describe_point(leg.goal.position()) + " for shape '" + leg.shape +
                           "'");
       }
-      *prepared = run::prepare_leg(bundle, shapes, leg, from, p, planner, "goal");
     } catch (const Error& e) {
       return reject(c, cmd.id, "infeasible", e.what());
     }
@@ -531,7 +531,7 @@ struct NavService::Impl {
   }
 
   json goal_event(const char* kind, const GoalInfo& info, const run::LoopEvent& e) {
-    return {{"event", kind}, {"id", info.client_id}, {"t_s", round1(e.t_s)}};
+    return {{"event", kind}, {"id", info.client_id}, {"t_s", round_ms(e.t_s)}};
   }
 
   void on_event(const run::LoopEvent& e) {
@@ -560,7 +560,7 @@ struct NavService::Impl {
         if (g == goals.end()) return;
         const bool reached = e.kind == run::LoopEventKind::reached;
         json j = goal_event(reached ? "reached" : "failed", g->second, e);
-        j["time_s"] = round1(e.t_s - g->second.started_t_s);
+        j["time_s"] = round_ms(e.t_s - g->second.started_t_s);
         if (reached) {
           j["pose"] = pose_json(to_strategy(e.pose));
           j["error_mm"] = round1(e.value);
@@ -580,7 +580,7 @@ struct NavService::Impl {
         if (e.kind == run::LoopEventKind::match_started) {
           broadcast({{"event", "match"},
                      {"state", "running"},
-                     {"t_s", round1(e.t_s)},
+                     {"t_s", round_ms(e.t_s)},
                      {"match_s", options.match_s}});
         }
         if (p == pending.end()) return;
@@ -602,11 +602,11 @@ struct NavService::Impl {
       case run::LoopEventKind::match_over:
         broadcast({{"event", "match"},
                    {"state", "over"},
-                   {"t_s", round1(e.t_s)},
+                   {"t_s", round_ms(e.t_s)},
                    {"message", e.message}});
         return;
       case run::LoopEventKind::drives_stopped:
-        broadcast({{"event", "drives_stopped"}, {"t_s", round1(e.t_s)}, {"message", e.message}});
+        broadcast({{"event", "drives_stopped"}, {"t_s", round_ms(e.t_s)}, {"message", e.message}});
         return;
     }
   }
@@ -621,7 +621,7 @@ struct NavService::Impl {
     if (g == goals.end() || s.goal_id != current_goal) return;
     broadcast({{"event", "progress"},
                {"id", g->second.client_id},
-               {"t_s", round1(s.t_s)},
+               {"t_s", round_ms(s.t_s)},
                {"pose", pose_json(to_strategy(s.pose))},
                {"sigma_mm", round1(s.sigma_mm)},
                {"sigma_deg", round1(degrees(s.sigma_theta_rad))},
@@ -668,6 +668,7 @@ struct NavService::Impl {
         ::close(fd);
         continue;
       }
+      if (clients.empty()) stale_cycle = link.status().cycle;
       Client& c = clients.emplace_back();
       c.fd = fd;
       c.serial = next_serial++;

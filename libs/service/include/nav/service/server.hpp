@@ -36,23 +36,15 @@ struct Endpoint {
 /// nav::Error.
 Endpoint parse_endpoint(const std::string& text);
 
-/// The colour the robot plays: side B mirrors every pose between the strategy and the table
-/// across the map's symmetry (side A: as given).
-struct Mirror {
-  char axis = 'x';  ///< 'x': x -> 2 at - x, heading -> pi - heading; 'y': y -> 2 at - y
-  double at_mm = 0.0;
-  geometry::Vec2 apply(geometry::Vec2 p) const;
-  geometry::Pose apply(const geometry::Pose& p) const;
-};
-
 struct ServiceOptions {
   /// > 0: a strategy (the client whose goal is running) silent this long counts as lost.
   double strategy_timeout_s = 0.0;
   /// What a lost strategy means for its goal: stop (true) or let it finish.
   bool stop_on_loss = true;
+  /// The colour: 'B' mirrors every pose between the strategy and the table across the map's
+  /// symmetry (a map without one refuses side B).
   char side = 'A';
-  std::optional<Mirror> mirror;  ///< the map's symmetry; none: side B is refused
-  double match_s = 0.0;          ///< for the hello and status replies
+  double match_s = 0.0;  ///< for the hello and status replies
   double progress_hz = 10.0;
   std::size_t max_clients = 4;
   std::size_t max_output_bytes = 1 << 20;  ///< a client that reads nothing is dropped past this
