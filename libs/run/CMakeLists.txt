@@ -6,7 +6,7 @@
 nav_library(run
   SOURCES src/inputs.cpp src/runner.cpp src/realtime_clock.cpp src/simulated.cpp
           src/leg_follower.cpp src/shapes.cpp src/latency.cpp src/opponents.cpp src/clearance.cpp
-          src/sensor_feed.cpp src/feasibility.cpp
+          src/sensor_feed.cpp src/feasibility.cpp src/match_signals.cpp
   DEPS nav::dwa nav::planning nav::drive nav::can nav::sim nav::map nav::trajectory nav::estimate
        nav::sensing
   PRIVATE_DEPS nav::yamlio)

@@ -13,9 +13,11 @@
 #include <sstream>
 #include <vector>
 
+#include "nav/can/loopback.hpp"
 #include "nav/map/build.hpp"
 #include "nav/map/load.hpp"
 #include "nav/planning/artefacts.hpp"
+#include "nav/run/match_signals.hpp"
 #include "nav/run/runner.hpp"
 #include "nav/run/shapes.hpp"
 #include "nav/run/simulated.hpp"
@@ -163,6 +165,57 @@ TEST(ServiceLink, RingsAndLegOwnership) {
   link.hold(0);
   EXPECT_FALSE(link.in_use(2));
   EXPECT_TRUE(link.in_use(4));
+}
+
+// --- the match's CAN inputs ---
+
+TEST(MatchSignals, ParsesFrameMatches) {
+  run::FrameMatch m = run::parse_frame_match("0F0#01", "--start-frame");
+  EXPECT_EQ(m.id, 0x0F0u);
+  EXPECT_FALSE(m.extended);
+  EXPECT_EQ(m.data_size, 1u);
+  m = run::parse_frame_match("18FF0010#", "--estop-frame");
+  EXPECT_TRUE(m.extended);
+  EXPECT_EQ(m.id, 0x18FF0010u);
+  EXPECT_EQ(m.data_size, 0u);
+  for (const char* bad : {"", "0F0", "F0#01", "0F0#1", "0F0#0102030405060708AA", "800#",
+                          "2FFFFFFF#", "0G0#", "0F0#zz"}) {
+    EXPECT_THROW(run::parse_frame_match(bad, "--start-frame"), Error) << bad;
+  }
+}
+
+TEST(MatchSignals, TakesItsFramesOffTheBusAndPassesTheRest) {
+  auto [host, far] = can::make_loopback_pair();
+  run::MatchSignalBus bus(*host, run::parse_frame_match("0F0#01", "start"),
+                          run::parse_frame_match("0F1#", "estop"));
+  const auto frame = [](std::uint32_t id, std::initializer_list<std::uint8_t> data) {
+    can::CanFrame f;
+    f.id = id;
+    f.dlc = static_cast<std::uint8_t>(data.size());
+    std::size_t i = 0;
+    for (std::uint8_t b : data) f.data[i++] = b;
+    return f;
+  };
+  far->try_send(frame(0x0F0, {0x00}));  // the start's id with other data: not the start
+  far->try_send(frame(0x123, {1, 2}));
+  can::RxBatch batch;
+  bus.poll(can::Duration{0}, batch);
+  EXPECT_EQ(batch.frame_count, 2u);
+  EXPECT_FALSE(bus.take_start());
+  EXPECT_FALSE(bus.estop());
+  far->try_send(frame(0x0F0, {0x01, 0x77}));
+  far->try_send(frame(0x124, {}));
+  bus.poll(can::Duration{0}, batch);
+  ASSERT_EQ(batch.frame_count, 1u);
+  EXPECT_EQ(batch.frames[0].id, 0x124u);
+  EXPECT_TRUE(bus.take_start());
+  EXPECT_FALSE(bus.take_start());  // taken
+  far->try_send(frame(0x0F1, {}));
+  bus.poll(can::Duration{0}, batch);
+  EXPECT_EQ(batch.frame_count, 0u);
+  EXPECT_TRUE(bus.estop());
+  bus.poll(can::Duration{0}, batch);
+  EXPECT_TRUE(bus.estop());  // latched
 }
 
 // --- the loop in service mode, scripted cycle by cycle ---
@@ -510,6 +563,89 @@ TEST(ServiceLoop, EstopAndShapeThatDoesNotFitAreRefused) {
     if (row.t_s > estop_t + h.b.map.robot.cycle_s + 1e-9) {
       EXPECT_EQ(row.cmd_left_mm_s.value_or(1.0), 0.0) << row.t_s;
       EXPECT_EQ(row.cmd_right_mm_s.value_or(1.0), 0.0) << row.t_s;
+    }
+  }
+}
+
+// The start and emergency-stop inputs (MatchSignals) act within the cycle they are read in.
+class FakeSignals final : public run::MatchSignals {
+ public:
+  bool take_start() noexcept override {
+    const bool s = start;
+    start = false;
+    return s;
+  }
+  bool estop() const noexcept override { return stop; }
+  bool start = false, stop = false;
+};
+
+TEST(ServiceLoop, StartAndEmergencyStopInputs) {
+  Harness h;
+  sim::RobotModel model(run::simulated_robot_params(h.b, h.params), h.start);
+  sim::ModelDrives drives(model);
+  volatile std::sig_atomic_t interrupt = 0;
+  FakeSignals signals;
+  std::int64_t goal = -1;
+  int step = 0;
+  double start_t = -1, estop_t = -1;
+  const std::string log_path = testing::TempDir() + "service_inputs.csv";
+  std::ofstream log(log_path);
+  ScriptClock clock(model, [&](int cycle, double t) {
+    h.drain();
+    if (t > 60.0) interrupt = 1;
+    switch (step) {
+      case 0:
+        if (cycle < 10) break;
+        signals.start = true;  // the pull-cord
+        start_t = t;
+        ++step;
+        break;
+      case 1:
+        if (h.find(run::LoopEventKind::match_started, -1) == nullptr) break;
+        goal = h.go({2600, 500, std::numbers::pi}, model.true_pose().position());
+        ++step;
+        break;
+      case 2:
+        if (std::abs(drives.feedback().wheels[0].velocity_mm_s) < 500) break;
+        signals.stop = true;
+        estop_t = t;
+        ++step;
+        break;
+      case 3:
+        if (t > estop_t + 1.0) interrupt = 1;
+        break;
+    }
+  });
+  run::RunSetup setup;
+  setup.bundle = &h.b;
+  setup.start = h.start;
+  setup.params = h.params;
+  setup.service = &h.link;
+  setup.shapes = h.shapes.get();
+  setup.match_s = 100.0;
+  setup.signals = &signals;
+  setup.drives = &drives;
+  setup.clock = &clock;
+  setup.truth = &model;
+  setup.log = &log;
+  setup.interrupt = &interrupt;
+  setup.supervisor.odometry_stale_s = 3 * h.b.map.robot.cycle_s;
+  setup.supervisor.heartbeat_stale_s = 10 * h.b.map.robot.cycle_s;
+  run::run_mission(setup);
+  h.drain();
+  EXPECT_EQ(step, 3) << "the script got stuck";
+  const run::LoopEvent* started = h.find(run::LoopEventKind::match_started, -1);
+  ASSERT_NE(started, nullptr);
+  // Read in the cycle after the script raised it (the script runs between cycles).
+  EXPECT_NEAR(started->t_s, start_t + h.b.map.robot.cycle_s, 1e-9);
+  ASSERT_NE(h.find(run::LoopEventKind::estop_input, -1), nullptr);
+  const run::LoopEvent* failed = h.find(run::LoopEventKind::failed, goal);
+  ASSERT_NE(failed, nullptr);
+  EXPECT_EQ(failed->reason, run::FailReason::estop);
+  log.close();
+  for (const trajectory::Row& row : trajectory::read_csv(log_path).rows) {
+    if (row.t_s > estop_t + h.b.map.robot.cycle_s + 1e-9) {
+      EXPECT_EQ(row.cmd_left_mm_s.value_or(1.0), 0.0) << row.t_s;
     }
   }
 }

@@ -431,4 +431,115 @@ TEST_F(ServiceEndToEnd, AMatchOnBothSidesWithoutContactAndMirrored) {
   }
 }
 
+// Bad input on the socket: every bad line gets its rejection, floods are answered line for line
+// (or `busy`), a client past the limit is turned away, one that reads nothing is dropped, and
+// nothing moves that was not commanded; a strategy silent past --strategy-timeout-s loses its
+// goal.
+TEST_F(ServiceEndToEnd, BadInputFloodsAndSilenceAreContained) {
+  const fs::path dir = dir_ / "bad";
+  fs::create_directories(dir);
+  const std::string socket = (dir / "nav.sock").string();
+  const std::string log_path = (dir / "log.csv").string();
+  const pid_t pid = spawn({NAV_RUN_BIN, bundle_, "--start", "400,1000,0", "--serve", socket,
+                           "--sim-speed", "5", "--strategy-timeout-s", "0.5", "--log", log_path},
+                          (dir / "out").string());
+  ASSERT_GT(pid, 0);
+  {
+    Strategy s(socket);
+    // Each bad line: one rejection, with the id when it could be read.
+    const std::vector<std::string> bad = {
+        "not json",
+        "{}",
+        R"({"cmd":"goto","id":1})",
+        R"({"cmd":"goto","id":2,"goal":[1,2,3,4]})",
+        R"({"cmd":"goto","id":3,"goal":"corner_a","speed":9})",
+        R"({"cmd":"fly","id":4})",
+        R"({"cmd":"set_pose","id":5,"pose":"here"})",
+        R"({"cmd":"goto","id":6,"goal":"nowhere"})",
+        R"({"cmd":"set_shape","id":7,"shape":"wings"})",
+        R"({"cmd":"goto","id":8,"goal":[400,1000],"shape":"wings"})",
+        R"({"cmd":"goto","id":9,"goal":[-5000,1000]})",
+        R"({"cmd":"cancel","id":10})",
+        R"({"cmd":"start","id":11})",
+        std::string(10000, 'x'),
+        "[" + std::string(3000, '[') + "]",
+    };
+    for (const std::string& line : bad) s.send_raw(line);
+    int rejected = 0;
+    for (std::size_t i = 0; i < bad.size(); ++i) {
+      const json e = s.next_event(5.0);
+      if (!e.is_null() && e["event"] == "rejected") ++rejected;
+    }
+    EXPECT_EQ(rejected, static_cast<int>(bad.size()));
+    // A flood of 2000 status requests in one write: 2000 replies.
+    std::string flood;
+    for (int i = 0; i < 2000; ++i)
+      flood += R"({"cmd":"status","id":)" + std::to_string(100 + i) + "}\n";
+    flood.pop_back();
+    s.send_raw(flood);
+    int replies = 0;
+    bool moving = false;
+    for (int i = 0; i < 2000; ++i) {
+      const json e = s.next_event(5.0);
+      if (e.is_null()) break;
+      if (e["event"] == "status") {
+        ++replies;
+        moving = moving || e["moving"].get<bool>();
+      }
+    }
+    EXPECT_EQ(replies, 2000);
+    EXPECT_FALSE(moving);
+    // A burst of 200 stops: each one accepted or busy, none lost.
+    std::string stops;
+    for (int i = 0; i < 200; ++i)
+      stops += R"({"cmd":"stop","id":)" + std::to_string(5000 + i) + "}\n";
+    stops.pop_back();
+    s.send_raw(stops);
+    int answered = 0, busy = 0;
+    for (int i = 0; i < 200; ++i) {
+      const json e = s.next_event(5.0);
+      if (e.is_null()) break;
+      ++answered;
+      if (e["event"] == "rejected" && e["reason"] == "busy") ++busy;
+    }
+    EXPECT_EQ(answered, 200);
+    std::printf("200 stops at once: %d busy\n", busy);
+    // Four clients at most: the fifth is told so and closed.
+    std::vector<std::unique_ptr<Strategy>> more;
+    for (int i = 0; i < 3; ++i) more.push_back(std::make_unique<Strategy>(socket));
+    nav::service::Client fifth(nav::service::parse_endpoint(socket));
+    const std::optional<std::string> refusal = fifth.read_line(5.0);
+    ASSERT_TRUE(refusal.has_value());
+    EXPECT_NE(refusal->find("busy"), std::string::npos) << *refusal;
+    more.clear();
+    // A client that reads nothing is dropped once 1 MiB waits for it; the others go on.
+    {
+      nav::service::Client deaf(nav::service::parse_endpoint(socket));
+      std::string many;
+      for (int i = 0; i < 20000; ++i)
+        many += R"({"cmd":"status","id":1})"
+                "\n";
+      many.pop_back();
+      try {
+        for (int k = 0; k < 5; ++k) deaf.send_line(many);
+      } catch (const nav::Error&) {
+        // dropped while sending: what we wanted
+      }
+    }
+    EXPECT_FALSE(s.status().is_null());
+    // Silence: a goal, then nothing for longer than the 0.5 s timeout.
+    const std::int64_t goal = s.send({{"cmd", "goto"}, {"goal", "corner_b"}});
+    const json e = s.wait(goal, {"reached", "failed"});
+    ASSERT_FALSE(e.is_null());
+    EXPECT_EQ(e["event"], "failed");
+    EXPECT_EQ(e["reason"], "strategy_lost") << e.dump();
+  }
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid, 20s), 0) << slurp((dir / "out").string());
+  // Nothing moved but the one goal: no setpoint before it.
+  const nav::map::Map map = nav::map::load_map_file(kMap);
+  std::ifstream log(log_path);
+  EXPECT_EQ(nav::test::check_log_contacts(map, log).contacts, 0);
+}
+
 }  // namespace

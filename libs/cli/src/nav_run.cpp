@@ -20,6 +20,7 @@
 #include "nav/map/bundle.hpp"
 #include "nav/map/symmetry.hpp"
 #include "nav/run/feasibility.hpp"
+#include "nav/run/match_signals.hpp"
 #include "nav/run/mission.hpp"
 #include "nav/run/opponents.hpp"
 #include "nav/run/params.hpp"
@@ -47,6 +48,7 @@ struct Robot {
   std::unique_ptr<sensing::SensorTapBus> sensor_tap;
   std::unique_ptr<sensing::UdpReceiver> sensor_udp;
   std::unique_ptr<run::LiveSensorFeed> sensor_feed;
+  std::unique_ptr<run::MatchSignalBus> signals;  ///< the start and emergency-stop frames
   std::unique_ptr<can::BusWheelDrives> drives;
   std::unique_ptr<run::RealtimeClock> real_clock;
   std::unique_ptr<run::ReplayClock> replay_clock;
@@ -119,6 +121,14 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
     throw Error("--on-strategy-loss '" + o.on_strategy_loss + "': expected stop or finish");
   }
   if (!simulated && o.sim_speed >= 0) throw Error("--sim-speed is for --bus sim");
+  if ((!o.start_frame.empty() || !o.estop_frame.empty()) && (!serving || simulated)) {
+    throw Error(
+        "--start-frame and --estop-frame are the service's inputs on a CAN bus "
+        "(--serve with --bus socketcan:|slcan:|udp:)");
+  }
+  std::optional<run::FrameMatch> start_frame, estop_frame;
+  if (!o.start_frame.empty()) start_frame = run::parse_frame_match(o.start_frame, "--start-frame");
+  if (!o.estop_frame.empty()) estop_frame = run::parse_frame_match(o.estop_frame, "--estop-frame");
   const auto ranking = o.ranking.empty() ? std::nullopt : dwa::parse_ranking(o.ranking);
   if (!o.ranking.empty() && !ranking) {
     throw Error("--ranking '" + o.ranking + "': expected dwa or gdwa-rhc");
@@ -246,6 +256,11 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
       setup.sensors = robot.sensor_feed.get();
       setup.opponents_from_sensors = true;
       setup.margin_follows_sigma = true;
+    }
+    if (start_frame || estop_frame) {
+      robot.signals = std::make_unique<run::MatchSignalBus>(*drive_bus, start_frame, estop_frame);
+      drive_bus = robot.signals.get();
+      setup.signals = robot.signals.get();
     }
     robot.drives = can::make_wheel_drives(*drive_bus, drive_config);
     setup.drives = robot.drives.get();
@@ -424,6 +439,12 @@ int nav_run_main(int argc, const char* const* argv, std::ostream& out, std::ostr
                  "coordinates across the map's symmetry (one strategy for both colours)")
       ->check(CLI::IsMember({"A", "B"}))
       ->capture_default_str();
+  app.add_option("--start-frame", o.start_frame,
+                 "service on a CAN bus: the frame that starts the match clock (the pull-cord), "
+                 "ID#DATA as for cansend (DATA: the prefix the data must start with)");
+  app.add_option("--estop-frame", o.estop_frame,
+                 "service on a CAN bus: the emergency-stop frame, ID#DATA; seen once, the robot "
+                 "stops for good");
   app.add_option("--sim-speed", o.sim_speed,
                  "--bus sim: run at this many times real time (0: as fast as possible; "
                  "default 0, with --serve 1)")

@@ -15,6 +15,7 @@
 #include "nav/run/clearance.hpp"
 #include "nav/run/latency.hpp"
 #include "nav/run/leg_follower.hpp"
+#include "nav/run/match_signals.hpp"
 #include "nav/run/odometry.hpp"
 #include "nav/run/opponents.hpp"
 #include "nav/run/shapes.hpp"
@@ -211,6 +212,19 @@ class MissionLoop {
   }
   /// Service: the commands that arrived since the last cycle (before the leg follower's step).
   void serve(double t_s, const estimate::PoseEstimate& estimate, bool at_rest);
+  /// Service: the start and emergency-stop inputs on the bus.
+  void read_signals(double t_s) {
+    if (setup_.signals->estop() && !estop_) {
+      if (current_ != nullptr) fail_goal(t_s, FailReason::estop, "emergency stop (input)");
+      estop_ = true;
+      emit(LoopEventKind::estop_input, -1, t_s, "emergency stop input: stopped for good");
+    }
+    if (setup_.signals->take_start() && match_ == MatchState::waiting) {
+      match_ = MatchState::running;
+      match_start_s_ = t_s;
+      emit(LoopEventKind::match_started, -1, t_s, "the match clock started (start input)");
+    }
+  }
   /// Service: the current goal ended (not reached); the robot holds still from now on.
   void fail_goal(double t_s, FailReason reason, const char* message);
   void emit(LoopEventKind kind, std::int64_t id, double t_s, const char* message = "") {
@@ -370,6 +384,7 @@ bool MissionLoop::cycle(drive::MonoTime now, double t) {
   if (service_ != nullptr) {
     const bool at_rest =
         std::max(std::abs(measured.left_mm_s), std::abs(measured.right_mm_s)) < kAtRest_mm_s;
+    if (setup_.signals != nullptr) read_signals(t);
     if (service_->has_command()) serve(t, estimate, at_rest);
     // The match time is over: zero from this very cycle on, whatever arrives.
     if (match_ == MatchState::running && t - match_start_s_ >= setup_.match_s - 1e-9) {

@@ -605,6 +605,9 @@ struct NavService::Impl {
                    {"t_s", round_ms(e.t_s)},
                    {"message", e.message}});
         return;
+      case run::LoopEventKind::estop_input:
+        broadcast({{"event", "estop"}, {"t_s", round_ms(e.t_s)}, {"message", e.message}});
+        return;
       case run::LoopEventKind::drives_stopped:
         broadcast({{"event", "drives_stopped"}, {"t_s", round_ms(e.t_s)}, {"message", e.message}});
         return;
@@ -679,10 +682,11 @@ struct NavService::Impl {
     }
   }
 
-  // Reads what arrived; at most a few lines per turn and client (a flood waits its turn).
+  // Reads what arrived, up to a few lines' worth ahead of what is handled (a flood waits in
+  // the socket: the sender is slowed, nothing is lost).
   void read_client(Client& c) {
     char buf[4096];
-    for (;;) {
+    while (c.in.size() <= 8 * kMaxLineBytes) {
       const ssize_t n = ::read(c.fd, buf, sizeof buf);
       if (n == 0) {
         c.closing = true;
@@ -693,11 +697,15 @@ struct NavService::Impl {
         break;
       }
       c.in.append(buf, static_cast<std::size_t>(n));
-      if (c.in.size() > 8 * kMaxLineBytes) break;
     }
+  }
+
+  // Handles at most 32 lines per turn and client, so that one client's flood does not hold up
+  // the others or the loop's events.
+  void handle_lines(Client& c) {
     std::size_t begin = 0;
     int handled = 0;
-    while (handled < 32) {
+    while (handled < 32 && !c.closing) {
       const std::size_t nl = c.in.find('\n', begin);
       if (nl == std::string::npos) break;
       if (c.discarding) {
@@ -720,6 +728,7 @@ struct NavService::Impl {
       c.in.clear();
     }
   }
+  static bool has_line(const Client& c) { return c.in.find('\n') != std::string::npos; }
 
   void write_client(Client& c) {
     while (!c.out.empty()) {
@@ -741,12 +750,15 @@ struct NavService::Impl {
       for (const Client& c : clients) {
         fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
       }
-      ::poll(fds.data(), fds.size(), 10);
+      bool pending_lines = false;
+      for (const Client& c : clients) pending_lines = pending_lines || has_line(c);
+      ::poll(fds.data(), fds.size(), pending_lines ? 0 : 10);
       if (fds[0].revents & POLLIN) accept_clients();
       std::size_t i = 2;
       for (Client& c : clients) {
         if (i < fds.size() && fds[i].fd == c.fd && (fds[i].revents & (POLLIN | POLLHUP | POLLERR)))
           read_client(c);
+        handle_lines(c);
         ++i;
       }
       drain_events();

@@ -34,6 +34,7 @@ struct NavRunOptions {
   double strategy_timeout_s = 0.0;   ///< service: > 0, a silent strategy counts as lost
   std::string on_strategy_loss = "stop";  ///< service: stop | finish
   std::string side = "A";                 ///< A, or B: mirrored across the map's symmetry
+  std::string start_frame, estop_frame;  ///< service: CAN inputs, ID#DATA (cansend syntax)
   double sim_speed = -1.0;  ///< --bus sim: times real time; 0: as fast as possible; < 0: default
 };
 

@@ -27,6 +27,7 @@
 namespace nav::run {
 
 class ShapeSet;
+class MatchSignals;
 
 /// Moves the simulated robot when the service sets the pose before a match (set_pose).
 class RobotPlacer {
@@ -98,6 +99,8 @@ struct RunSetup {
   /// Service: > 0, the match lasts this long from the start signal (docs/service.md).
   double match_s = 0.0;
   RobotPlacer* placer = nullptr;  ///< simulation: set_pose moves the simulated robot too
+  /// Service: the start and emergency-stop inputs on the bus (null: none), read each cycle.
+  MatchSignals* signals = nullptr;
 };
 
 /// Runs the mission. Throws nav::Error only during set-up (unknown shape, bad bundle); the loop

@@ -101,6 +101,7 @@ enum class LoopEventKind : std::uint8_t {
   match_started,   ///< the match clock started
   match_over,      ///< the match time is over: stopped for good
   drives_stopped,  ///< the supervisor stopped the drives (message: why); for good
+  estop_input,     ///< the emergency-stop input (a CAN frame) was seen: stopped for good
 };
 
 struct LoopEvent {
