@@ -58,7 +58,7 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME tablenav-runtime)
 set(CPACK_DEBIAN_TOOLS_PACKAGE_NAME tablenav-tools)
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
-    "tablenav on the robot: nav-run (DWA / GDWA-RHC navigation over CAN), nav-sim, a systemd unit")
+    "tablenav on the robot: nav-run (DWA / GDWA-RHC navigation over CAN, the navigation service), nav-cmd, nav-sim, a systemd unit")
 set(CPACK_COMPONENT_TOOLS_DESCRIPTION
     "tablenav on the laptop: nav-map (bundles), nav-render (pictures), nav-bench (timings)")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONTROL_EXTRA ${PROJECT_SOURCE_DIR}/packaging/conffiles)

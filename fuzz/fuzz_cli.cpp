@@ -158,7 +158,9 @@ bool safe_argument(const std::string& a) {
   std::string lower(a);
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return lower.find("udp") == std::string::npos && lower.find("socketcan") == std::string::npos;
+  // Nor the service (it listens until a signal) or a paced simulation (it sleeps).
+  return lower.find("udp") == std::string::npos && lower.find("socketcan") == std::string::npos &&
+         lower.find("serve") == std::string::npos && lower.find("speed") == std::string::npos;
 }
 
 }  // namespace

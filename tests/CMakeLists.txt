@@ -170,6 +170,13 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
   ${CMAKE_CURRENT_BINARY_DIR}/test_service_e2e_properties.cmake)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_service_e2e_properties.cmake
   "foreach(t \${test_service_e2e_TESTS})\n  set_tests_properties(\${t} PROPERTIES RUN_SERIAL TRUE TIMEOUT 240)\nendforeach()\n")
+# docs/service.md's Python strategy against nav-run --serve --bus sim, every line against
+# docs/service.schema.json (python3-jsonschema), and the docs' copy of the example.
+add_test(NAME service_strategy_example
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/service/strategy_example.sh $<TARGET_FILE:nav-map>
+          $<TARGET_FILE:nav-run> $<TARGET_FILE:nav-cmd> ${NAV_PYTHON3} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/service-strategy-example)
+set_tests_properties(service_strategy_example PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)
 # python-can (Debian's python3-can) as the other end of nav-sim and nav-run (tests/interop,
 # docs/can.md): its slcan bus as the host and as the drives, its log reader and writer, a
 # CANopen exchange. Skipped (exit 77) only where python3-can is missing; real time, so alone.

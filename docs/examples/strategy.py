@@ -20,8 +20,8 @@ def wait(cmd_id, *events):  # the first of `events` about cmd_id (progress is sk
     sys.exit("the service closed the connection")
 
 wait(send("start"), "accepted", "rejected")  # the match clock (with --match-s)
-plan = [("target", {}), ([1500, 1250, 90], {}), ([2200, 1300], {"shape": "arm_open"}),
-        ("start", {"shape": "default"})]
+plan = [("target", {}), ([1800, 700], {"shape": "arm_open"}),
+        ([1500, 1250, 90], {"shape": "default"}), ("start", {})]
 for goal, options in plan:
     end = wait(send("goto", goal=goal, **options), "rejected", "reached", "failed")
     print(goal, end["event"], end.get("reason", ""), end.get("message", ""))

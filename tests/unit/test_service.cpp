@@ -261,7 +261,9 @@ struct Harness {
   run::RunParams params;
   std::unique_ptr<run::ShapeSet> shapes;
   run::ServiceLink link;
-  std::vector<std::unique_ptr<run::PreparedLeg>> legs;
+  /// The prepared legs with their sequence numbers, freed like the service frees them (once the
+  /// loop is done with one), so that a loop holding on to a freed leg shows under ASan.
+  std::vector<std::pair<std::uint64_t, std::unique_ptr<run::PreparedLeg>>> legs;
   std::vector<run::LoopEvent> events;
   std::uint64_t seq = 0;
   std::int64_t next_id = 100;
@@ -272,22 +274,23 @@ struct Harness {
         std::make_unique<run::ShapeSet>(b, std::vector<std::string>{"default", "arm_open"}, params);
   }
 
-  run::PreparedLeg* prepare(Pose goal, const std::string& shape, geometry::Vec2 from) {
+  run::PreparedLeg* prepare(Pose goal, const std::string& shape, geometry::Vec2 from,
+                            std::uint64_t leg_seq) {
     run::Leg leg;
     leg.goal = goal;
     leg.shape = shape;
     run::ShapeRuntime& rt = shapes->at(shape);
     planning::PathPlanner planner(rt.graph, rt.radius_mm);
-    legs.push_back(std::make_unique<run::PreparedLeg>(
-        run::prepare_leg(b, *shapes, leg, from, params, planner, "goal")));
-    return legs.back().get();
+    legs.emplace_back(leg_seq, std::make_unique<run::PreparedLeg>(run::prepare_leg(
+                                   b, *shapes, leg, from, params, planner, "goal")));
+    return legs.back().second.get();
   }
   std::int64_t go(Pose goal, geometry::Vec2 from, const std::string& shape = "default") {
     run::ServiceCommand c;
     c.kind = run::ServiceCommandKind::go;
     c.id = c.goal_id = next_id++;
     c.seq = ++seq;
-    c.leg = prepare(goal, shape, from);
+    c.leg = prepare(goal, shape, from, c.seq);
     EXPECT_TRUE(link.post(c));
     return c.id;
   }
@@ -302,6 +305,7 @@ struct Harness {
   void drain() {
     run::LoopEvent e;
     while (link.take_event(e)) events.push_back(e);
+    std::erase_if(legs, [&](const auto& l) { return !link.in_use(l.first); });
   }
   const run::LoopEvent* find(run::LoopEventKind kind, std::int64_t id) const {
     for (const run::LoopEvent& e : events) {
@@ -362,7 +366,7 @@ TEST(ServiceLoop, PlaysAScriptedMatch) {
           c.id = reshape = h.next_id++;
           c.goal_id = second;
           c.seq = ++h.seq;
-          c.leg = h.prepare({2600, 500, std::numbers::pi}, "arm_open", here);
+          c.leg = h.prepare({2600, 500, std::numbers::pi}, "arm_open", here, c.seq);
           EXPECT_TRUE(h.link.post(c));
         }
         ++step;

@@ -205,10 +205,18 @@ class MissionLoop {
   void start_leg(const PreparedLeg& leg, double t_s) {
     current_ = &leg;
     shape_ = leg.shape;
-    shape_name_ = &leg.leg.shape;
+    // The name outlives the leg: a service's leg is freed once done, the shape stays.
+    shape_name_ = service_ != nullptr ? stable_name(leg.leg.shape) : &leg.leg.shape;
     follower_.start(leg.leg, *leg.shape, leg.grid(), t_s, &leg.dock);
     goal_started_s_ = t_s;
     goal_travel_mm_ = 0.0;
+  }
+  /// The ShapeSet's copy of a shape name (no allocation).
+  const std::string* stable_name(const std::string& name) const {
+    for (const std::string& n : shape_names_) {
+      if (n == name) return &n;
+    }
+    return &setup_.initial_shape;
   }
   /// Service: the commands that arrived since the last cycle (before the leg follower's step).
   void serve(double t_s, const estimate::PoseEstimate& estimate, bool at_rest);
@@ -570,11 +578,7 @@ void MissionLoop::serve(double t, const estimate::PoseEstimate& estimate, bool a
           emit(LoopEventKind::rejected, c.id, t, text);
         } else {
           shape_ = c.shape;
-          shape_name_ = nullptr;
-          for (const std::string& name : shape_names_) {
-            if (name == c.shape_name) shape_name_ = &name;
-          }
-          if (shape_name_ == nullptr) shape_name_ = &setup_.initial_shape;
+          shape_name_ = stable_name(c.shape_name);
           emit(LoopEventKind::shape_set, c.id, t, c.shape_name);
         }
         break;

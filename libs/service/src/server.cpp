@@ -4,6 +4,8 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -742,6 +744,12 @@ struct NavService::Impl {
   }
 
   void run() {
+    // Under the robot's real-time scheduling (the systemd unit runs nav-run at SCHED_FIFO) this
+    // thread gives it up: preparing a goal can take tens of milliseconds, and at the control
+    // loop's own priority it would hold the loop's core that long.
+    sched_param normal{};
+    normal.sched_priority = 0;
+    ::pthread_setschedparam(::pthread_self(), SCHED_OTHER, &normal);
     std::vector<pollfd> fds;
     while (running.load()) {
       fds.clear();
