@@ -166,19 +166,27 @@ struct MatchRun {
   double last_goal_t_s = NAN;         ///< the goal the match's end stops started then
   std::vector<std::string> failures;  ///< the strategy's own checks that did not hold
   std::vector<json> reached;          ///< the reached events, in order
+  std::vector<std::string> ended;     ///< how each goal of the plan ended
 };
 
 // The match, side A or B, the same strategy (its coordinates are side A's).
-MatchRun play_match(const std::string& bundle, const std::string& dir, char side) {
+// `extra`: more nav-run arguments (a harsher robot, an opponent). strict: every goal of the plan
+// must be reached (else goals that fail are recorded in `ended` and the match goes on).
+MatchRun play_match(const std::string& bundle, const std::string& dir, char side,
+                    const std::vector<std::string>& extra = {}, bool strict = true) {
   MatchRun run;
   const std::string socket = dir + "/nav.sock";
   run.log_path = dir + "/log.csv";
   const std::string output = dir + "/nav-run.out";
-  const pid_t pid =
-      spawn({NAV_RUN_BIN, bundle, "--start", "400,1000,0", "--serve", socket, "--match-s",
-             std::to_string(kMatchS), "--sim-speed", std::to_string(kSimSpeed), "--log",
-             run.log_path, "--side", std::string(1, side)},
-            output);
+  std::vector<std::string> args{NAV_RUN_BIN,   bundle,
+                                "--start",     "400,1000,0",
+                                "--serve",     socket,
+                                "--match-s",   std::to_string(kMatchS),
+                                "--sim-speed", std::to_string(kSimSpeed),
+                                "--log",       run.log_path,
+                                "--side",      std::string(1, side)};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const pid_t pid = spawn(args, output);
   if (pid < 0) {
     run.failures.push_back("cannot start nav-run");
     return run;
@@ -213,10 +221,15 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
     const auto reach = [&](std::int64_t id, const std::string& what,
                            const std::function<void(const json&)>& on_progress = {}) {
       const json a = s.wait(id, {"accepted", "rejected"});
-      expect(event_is(a, "accepted"), what + ": " + a.dump());
+      if (strict) expect(event_is(a, "accepted"), what + ": " + a.dump());
+      if (!event_is(a, "accepted")) {
+        run.ended.push_back(what + ": " + a.dump());
+        return a;
+      }
       const json r = s.wait(id, {"reached", "failed"}, on_progress);
-      expect(event_is(r, "reached"), what + ": " + r.dump());
+      if (strict) expect(event_is(r, "reached"), what + ": " + r.dump());
       if (event_is(r, "reached")) run.reached.push_back(r);
+      run.ended.push_back(what + ": " + (r.is_null() ? std::string("no end") : r.dump()));
       return r;
     };
     // 1: a named goal.
@@ -225,14 +238,14 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
     // an invalid command meanwhile changes nothing.
     bool switched = false, invalid_sent = false;
     reach(go({1100, 1650}), "goal 2 with a shape change", [&](const json& p) {
-      if (!invalid_sent && p["remaining_mm"].get<double>() < 600) {
+      if (!invalid_sent && p["remaining_mm"].get<double>() < 900) {
         invalid_sent = true;
         const json bad = s.wait(s.send({{"cmd", "goto"}, {"goal", "corner_b"}, {"speed", 9}}),
                                 {"rejected", "accepted"});
         expect(event_is(bad, "rejected") && bad["reason"] == "bad_command",
                "unknown key: " + bad.dump());
       }
-      if (!switched && p["remaining_mm"].get<double>() < 450) {
+      if (!switched && p["remaining_mm"].get<double>() < 650) {
         switched = true;
         const json a =
             s.wait(s.send({{"cmd", "set_shape"}, {"shape", "arm_open"}}), {"accepted", "rejected"});
@@ -240,9 +253,9 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
                "set_shape while moving: " + a.dump());
       }
     });
-    expect(switched && invalid_sent, "goal 2 ended before the shape change");
+    if (strict) expect(switched && invalid_sent, "goal 2 ended before the shape change");
     e = s.status();
-    expect(e.value("shape", "") == "arm_open", "shape after the switch: " + e.dump());
+    if (strict) expect(e.value("shape", "") == "arm_open", "shape after the switch: " + e.dump());
     e = s.wait(s.send({{"cmd", "set_shape"}, {"shape", "default"}}), {"accepted", "rejected"});
     expect(event_is(e, "accepted"), "set_shape at rest: " + e.dump());
     // 3: a docked goal in front of the depot.
@@ -259,9 +272,9 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
         s.send({{"cmd", "cancel"}, {"goal_id", cancelled}});
       }
     });
-    expect(event_is(e, "failed") && e["reason"] == "cancelled", "cancel: " + e.dump());
+    if (strict) expect(event_is(e, "failed") && e["reason"] == "cancelled", "cancel: " + e.dump());
     // 4, 5: by coordinates with a heading; a docked goal on the axis.
-    reach(go({1000, 700, 0}), "goal 4");
+    reach(go({1000, 650, 0}), "goal 4");
     reach(go("centre_front"), "goal 5 centre_front (docked)");
     // The strategy disconnects while driving: the robot stops.
     const std::int64_t lost = go({1100, 1500, 90});
@@ -274,7 +287,7 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
       }
       if (e["event"] == "reached" || e["event"] == "failed" || e["event"] == "rejected") break;
     }
-    expect(!std::isnan(run.disconnect_t_s), "the goal ended before the disconnect");
+    if (strict) expect(!std::isnan(run.disconnect_t_s), "the goal ended before the disconnect");
     s.disconnect();
     std::this_thread::sleep_for(std::chrono::duration<double>(2.0 / kSimSpeed));
     s.connect(socket);
@@ -289,10 +302,19 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
       std::this_thread::sleep_for(std::chrono::duration<double>(0.5 / kSimSpeed));
     }
     const std::int64_t last = go("corner_b");
-    e = s.wait(last, {"started"});
-    if (!e.is_null()) run.last_goal_t_s = e["t_s"];
-    e = s.wait(last, {"reached", "failed"});
-    expect(event_is(e, "failed") && e["reason"] == "match_over", "match end: " + e.dump());
+    e = s.wait(last, {"started", "rejected"});
+    if (event_is(e, "started")) {
+      run.last_goal_t_s = e["t_s"];
+      e = s.wait(last, {"reached", "failed"});
+      expect(event_is(e, "failed") && e["reason"] == "match_over", "match end: " + e.dump());
+    } else {
+      // Only when the plan's goals took the whole match (a harsh robot, an opponent).
+      if (strict) expect(false, "the last goal: " + e.dump());
+      for (int i = 0; i < 100 && s.status().value("match", "") != "over"; ++i) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(0.5 / kSimSpeed));
+      }
+    }
+    run.ended.push_back("last goal: " + e.dump());
     e = s.wait(go("corner_a"), {"accepted", "rejected"});
     expect(event_is(e, "rejected") && e.value("message", "") == "the match time is over",
            "goto after the match: " + e.dump());
@@ -428,6 +450,41 @@ TEST_F(ServiceEndToEnd, AMatchOnBothSidesWithoutContactAndMirrored) {
     const json& pb = runs[1].reached[i]["pose"];
     EXPECT_NEAR(pa[0].get<double>(), pb[0].get<double>(), 5.0) << "goal " << i + 1;
     EXPECT_NEAR(pa[1].get<double>(), pb[1].get<double>(), 5.0) << "goal " << i + 1;
+  }
+}
+
+// Test like the table: the same match with a harsher robot than noisy.yaml (60 ms latency,
+// 8 ticks/mm, 1 % slip, localisation and the detector on: tests/scenarios/params/harsh.yaml) and
+// an opponent that never gives way crossing the robot's routes all match long. Goals may fail
+// (blocked, timed out); the robot must never touch anything or the opponent's true disc, and the
+// match's end must stop it.
+// Not in ctest: the strategy acts on the wall clock, so the opponent's phase when each goal starts
+// differs from run to run, and so does the outcome (docs/testing.md has what it gave). Run it
+// with build/dev/tests/test_service_e2e --gtest_also_run_disabled_tests --gtest_filter='*Harsh*'.
+TEST_F(ServiceEndToEnd, DISABLED_AHarshRobotAndAnOpponentThatNeverGivesWay) {
+  const nav::map::Map map = nav::map::load_map_file(kMap);
+  const fs::path dir = dir_ / "harsh";
+  fs::create_directories(dir);
+  const MatchRun run =
+      play_match(bundle_, dir.string(), 'A',
+                 {"--params", NAV_SOURCE_DIR "/tests/scenarios/params/harsh.yaml", "--opponent",
+                  NAV_SOURCE_DIR "/tests/service/opponent-never-yields.yaml"},
+                 /*strict=*/false);
+  for (const std::string& f : run.failures) ADD_FAILURE() << f;
+  for (const std::string& e : run.ended) std::printf("harsh: %s\n", e.c_str());
+  std::printf("harsh: %zu of 6 goals reached\n", run.reached.size());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream log(run.log_path);
+  const nav::test::ContactSummary contacts = nav::test::check_log_contacts(map, log);
+  EXPECT_GT(contacts.poses, 3000);
+  EXPECT_EQ(contacts.contacts, 0) << "first at " << contacts.first_t_s
+                                  << " s: " << contacts.first_what;
+  EXPECT_GE(run.reached.size(), 4u);
+  const double end_t = run.match_start_t_s + kMatchS;
+  for (const nav::trajectory::Row& r : nav::trajectory::read_csv(run.log_path).rows) {
+    if (r.t_s >= end_t - 1e-9) {
+      EXPECT_EQ(r.cmd_left_mm_s.value_or(1), 0.0) << "moving after the match end at " << r.t_s;
+    }
   }
 }
 

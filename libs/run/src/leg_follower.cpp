@@ -301,6 +301,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
       why = before_dock() ? "the turn at the pre-dock pose is blocked; "
                           : "goal position reached but the turn to its heading is blocked; ";
     }
+    out.blocked = why[0] != '\0';
     std::snprintf(out.message, sizeof out.message, "%sgoal not reached within %d s", why,
                   static_cast<int>(time_limit_s));
     return out;  // zero, status from the supervisor

@@ -459,7 +459,7 @@ dwa::WheelSpeeds MissionLoop::follow(double t, const Pose& est, dwa::WheelSpeeds
         break;
       }
       case LegEvent::timed_out:
-        fail_goal(t, FailReason::timed_out, step.message);
+        fail_goal(t, step.blocked ? FailReason::blocked : FailReason::timed_out, step.message);
         break;
       case LegEvent::no_path:
         fail_goal(t, FailReason::no_path, step.message);

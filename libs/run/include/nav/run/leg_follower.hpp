@@ -56,6 +56,9 @@ struct LegStep {
   /// > 0 on the cycle the leg's first path was planned: its length (the run's shortest).
   double first_path_mm = 0.0;
   char message[200] = {};  ///< timed_out / no_path: one line for the run report
+  /// timed_out: the way was blocked at the end (the docking approach, or the turn at the goal
+  /// or the pre-dock pose), not just slow.
+  bool blocked = false;
 };
 
 class LegFollower {
