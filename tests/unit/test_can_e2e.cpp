@@ -37,12 +37,11 @@
 #include "nav/geometry/vec2.hpp"
 #include "nav/map/load.hpp"
 #include "nav/trajectory/log.hpp"
+#include "process.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-extern char** environ;
 
 namespace {
 
@@ -58,40 +57,18 @@ struct Process {
 };
 
 Process spawn(const std::vector<std::string>& args, const std::string& output) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
   Process p;
   p.output = output;
-  const int rc = posix_spawn(&p.pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) p.pid = -1;
+  p.pid = nav::test::spawn_process(args, output);
   return p;
 }
 
 // Exit code, or -1 after `timeout` (the process is then killed).
 int wait_exit(Process& p, std::chrono::duration<double> timeout) {
-  const auto end = Clock::now() + timeout;
-  while (p.pid > 0) {
-    int status = 0;
-    const pid_t r = ::waitpid(p.pid, &status, WNOHANG);
-    if (r == p.pid) {
-      p.pid = -1;
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    if (Clock::now() >= end) {
-      ::kill(p.pid, SIGKILL);
-      ::waitpid(p.pid, &status, 0);
-      p.pid = -1;
-      return -1;
-    }
-    std::this_thread::sleep_for(2ms);
-  }
-  return -1;
+  if (p.pid <= 0) return -1;
+  const int rc = nav::test::wait_process(p.pid, timeout);
+  p.pid = -1;
+  return rc;
 }
 
 std::string slurp(const std::string& path) {

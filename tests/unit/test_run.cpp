@@ -36,6 +36,7 @@
 #include "nav/sim/robot_model.hpp"
 
 #include "alloc_counter.hpp"
+#include "planned_bundle.hpp"
 
 namespace {
 
@@ -43,17 +44,7 @@ using namespace nav;
 using geometry::Pose;
 using geometry::Vec2;
 
-const map::Bundle& eurobot() {
-  static const map::Bundle b = [] {
-    const std::string path = std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml";
-    std::ifstream in(path, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    map::Bundle bundle = map::build_bundle(map::load_map_file(path), path, bytes);
-    planning::add_planning_artefacts(bundle);
-    return bundle;
-  }();
-  return b;
-}
+const map::Bundle& eurobot() { return test::planned_eurobot(); }
 
 dwa::RobotLimits limits_of(const map::Robot& r) {
   return {r.wheel_base_mm, {r.max_wheel_speed_mm_s, r.max_wheel_accel_mm_s2}, r.cycle_s};

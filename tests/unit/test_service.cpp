@@ -28,6 +28,7 @@
 #include "nav/trajectory/log.hpp"
 
 #include "alloc_counter.hpp"
+#include "planned_bundle.hpp"
 
 namespace {
 
@@ -220,17 +221,7 @@ TEST(MatchSignals, TakesItsFramesOffTheBusAndPassesTheRest) {
 
 // --- the loop in service mode, scripted cycle by cycle ---
 
-const map::Bundle& eurobot() {
-  static const map::Bundle b = [] {
-    const std::string path = std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml";
-    std::ifstream in(path, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    map::Bundle bundle = map::build_bundle(map::load_map_file(path), path, bytes);
-    planning::add_planning_artefacts(bundle);
-    return bundle;
-  }();
-  return b;
-}
+const map::Bundle& eurobot() { return test::planned_eurobot(); }
 
 // Simulated time whose next_cycle() plays the strategy: at each cycle the script may post
 // commands and reads the loop's events. Counts each cycle's allocations apart from the script's.
@@ -301,6 +292,25 @@ struct Harness {
     c.pose = pose;
     EXPECT_TRUE(link.post(c));
     return c.id;
+  }
+  /// The loop's set-up in service mode against the simulated robot (model, drives) on `clock`.
+  run::RunSetup setup(const Pose& from, sim::RobotModel& model, sim::ModelDrives& drives,
+                      run::CycleClock& clock, std::ostream& log,
+                      volatile std::sig_atomic_t& interrupt) {
+    run::RunSetup s;
+    s.bundle = &b;
+    s.start = from;
+    s.params = params;
+    s.service = &link;
+    s.shapes = shapes.get();
+    s.drives = &drives;
+    s.clock = &clock;
+    s.truth = &model;
+    s.log = &log;
+    s.interrupt = &interrupt;
+    s.supervisor.odometry_stale_s = 3 * b.map.robot.cycle_s;
+    s.supervisor.heartbeat_stale_s = 10 * b.map.robot.cycle_s;
+    return s;
   }
   void drain() {
     run::LoopEvent e;
@@ -404,20 +414,8 @@ TEST(ServiceLoop, PlaysAScriptedMatch) {
         break;
     }
   });
-  run::RunSetup setup;
-  setup.bundle = &h.b;
-  setup.start = h.start;
-  setup.params = h.params;
-  setup.service = &h.link;
-  setup.shapes = h.shapes.get();
+  run::RunSetup setup = h.setup(h.start, model, drives, clock, log, interrupt);
   setup.match_s = match_s;
-  setup.drives = &drives;
-  setup.clock = &clock;
-  setup.truth = &model;
-  setup.log = &log;
-  setup.interrupt = &interrupt;
-  setup.supervisor.odometry_stale_s = 3 * h.b.map.robot.cycle_s;
-  setup.supervisor.heartbeat_stale_s = 10 * h.b.map.robot.cycle_s;
   h.link.set_client_connected(true);  // the status is published each cycle too
   clock.per_cycle.reserve(100000);
   g_counting = true;
@@ -531,19 +529,7 @@ TEST(ServiceLoop, EstopAndShapeThatDoesNotFitAreRefused) {
         break;
     }
   });
-  run::RunSetup setup;
-  setup.bundle = &h.b;
-  setup.start = start;
-  setup.params = h.params;
-  setup.service = &h.link;
-  setup.shapes = h.shapes.get();
-  setup.drives = &drives;
-  setup.clock = &clock;
-  setup.truth = &model;
-  setup.log = &log;
-  setup.interrupt = &interrupt;
-  setup.supervisor.odometry_stale_s = 3 * h.b.map.robot.cycle_s;
-  setup.supervisor.heartbeat_stale_s = 10 * h.b.map.robot.cycle_s;
+  run::RunSetup setup = h.setup(start, model, drives, clock, log, interrupt);
   const run::RunReport r = run::run_mission(setup);
   h.drain();
   EXPECT_EQ(step, 4) << "the script got stuck";
@@ -620,21 +606,9 @@ TEST(ServiceLoop, StartAndEmergencyStopInputs) {
         break;
     }
   });
-  run::RunSetup setup;
-  setup.bundle = &h.b;
-  setup.start = h.start;
-  setup.params = h.params;
-  setup.service = &h.link;
-  setup.shapes = h.shapes.get();
+  run::RunSetup setup = h.setup(h.start, model, drives, clock, log, interrupt);
   setup.match_s = 100.0;
   setup.signals = &signals;
-  setup.drives = &drives;
-  setup.clock = &clock;
-  setup.truth = &model;
-  setup.log = &log;
-  setup.interrupt = &interrupt;
-  setup.supervisor.odometry_stale_s = 3 * h.b.map.robot.cycle_s;
-  setup.supervisor.heartbeat_stale_s = 10 * h.b.map.robot.cycle_s;
   run::run_mission(setup);
   h.drain();
   EXPECT_EQ(step, 3) << "the script got stuck";

@@ -6,10 +6,6 @@
 // — then the independent contact check (exact predicates) on the trajectory log. The same
 // strategy on side B gives the mirrored trajectory.
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -32,14 +28,13 @@
 #include "nav/map/load.hpp"
 #include "nav/service/client.hpp"
 #include "nav/trajectory/log.hpp"
+#include "process.hpp"
 #include "true_contact.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 using nlohmann::json;
-
-extern char** environ;
 
 namespace {
 
@@ -48,33 +43,10 @@ constexpr double kSimSpeed = 5.0;  // 100 s of match in about 20 s
 const char* kMap = NAV_SOURCE_DIR "/tests/scenarios/maps/symmetric.yaml";
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& output) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) pid = -1;
-  posix_spawn_file_actions_destroy(&fa);
-  return pid;
+  return nav::test::spawn_process(args, output);
 }
-
 int wait_exit(pid_t pid, std::chrono::duration<double> timeout) {
-  const auto end = Clock::now() + timeout;
-  for (;;) {
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) {
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    if (Clock::now() >= end) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(5ms);
-  }
+  return nav::test::wait_process(pid, timeout);
 }
 
 std::string slurp(const std::string& path) {
