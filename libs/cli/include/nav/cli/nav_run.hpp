@@ -28,13 +28,13 @@ struct NavRunOptions {
   std::string shape = "default";       ///< robot shape for a single goal
   long long seed = -1;                 ///< < 0: the parameters' seed
   bool no_reverse = false, no_global = false;
-  double time_limit_s = 0.0;  ///< per goal; 0: the parameters' own
-  std::string serve;          ///< the service's endpoint (docs/service.md); empty: no service
-  double match_s = 0.0;       ///< service: > 0, the match rules with this match length
-  double strategy_timeout_s = 0.0;   ///< service: > 0, a silent strategy counts as lost
+  double time_limit_s = 0.0;        ///< per goal; 0: the parameters' own
+  std::string serve;                ///< the service's endpoint (docs/service.md); empty: no service
+  double match_s = 0.0;             ///< service: > 0, the match rules with this match length
+  double strategy_timeout_s = 0.0;  ///< service: > 0, a silent strategy counts as lost
   std::string on_strategy_loss = "stop";  ///< service: stop | finish
   std::string side = "A";                 ///< A, or B: mirrored across the map's symmetry
-  std::string start_frame, estop_frame;  ///< service: CAN inputs, ID#DATA (cansend syntax)
+  std::string start_frame, estop_frame;   ///< service: CAN inputs, ID#DATA (cansend syntax)
   double sim_speed = -1.0;  ///< --bus sim: times real time; 0: as fast as possible; < 0: default
 };
 
