@@ -42,13 +42,6 @@ constexpr double kMatchS = 100.0;
 constexpr double kSimSpeed = 5.0;  // 100 s of match in about 20 s
 const char* kMap = NAV_SOURCE_DIR "/tests/scenarios/maps/symmetric.yaml";
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& output) {
-  return nav::test::spawn_process(args, output);
-}
-int wait_exit(pid_t pid, std::chrono::duration<double> timeout) {
-  return nav::test::wait_process(pid, timeout);
-}
-
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
@@ -158,7 +151,7 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
                                 "--log",       run.log_path,
                                 "--side",      std::string(1, side)};
   args.insert(args.end(), extra.begin(), extra.end());
-  const pid_t pid = spawn(args, output);
+  const pid_t pid = nav::test::spawn_process(args, output);
   if (pid < 0) {
     run.failures.push_back("cannot start nav-run");
     return run;
@@ -295,7 +288,7 @@ MatchRun play_match(const std::string& bundle, const std::string& dir, char side
     run.failures.push_back(std::string("strategy: ") + ex.what());
   }
   ::kill(pid, SIGTERM);
-  run.exit_code = wait_exit(pid, 20s);
+  run.exit_code = nav::test::wait_process(pid, 20s);
   run.output = slurp(output);
   return run;
 }
@@ -469,9 +462,10 @@ TEST_F(ServiceEndToEnd, BadInputFloodsAndSilenceAreContained) {
   fs::create_directories(dir);
   const std::string socket = (dir / "nav.sock").string();
   const std::string log_path = (dir / "log.csv").string();
-  const pid_t pid = spawn({NAV_RUN_BIN, bundle_, "--start", "400,1000,0", "--serve", socket,
-                           "--sim-speed", "5", "--strategy-timeout-s", "0.5", "--log", log_path},
-                          (dir / "out").string());
+  const pid_t pid = nav::test::spawn_process(
+      {NAV_RUN_BIN, bundle_, "--start", "400,1000,0", "--serve", socket, "--sim-speed", "5",
+       "--strategy-timeout-s", "0.5", "--log", log_path},
+      (dir / "out").string());
   ASSERT_GT(pid, 0);
   {
     Strategy s(socket);
@@ -564,7 +558,7 @@ TEST_F(ServiceEndToEnd, BadInputFloodsAndSilenceAreContained) {
     EXPECT_EQ(e["reason"], "strategy_lost") << e.dump();
   }
   ::kill(pid, SIGTERM);
-  EXPECT_EQ(wait_exit(pid, 20s), 0) << slurp((dir / "out").string());
+  EXPECT_EQ(nav::test::wait_process(pid, 20s), 0) << slurp((dir / "out").string());
   // Nothing moved but the one goal: no setpoint before it.
   const nav::map::Map map = nav::map::load_map_file(kMap);
   std::ifstream log(log_path);

@@ -31,6 +31,7 @@
 #include "nav/run/shapes.hpp"
 #include "nav/run/simulated.hpp"
 #include "nav/sensing/sensors_config.hpp"
+#include "nav/service/protocol.hpp"
 #include "nav/service/server.hpp"
 #include "tool.hpp"
 
@@ -228,6 +229,32 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
   setup.opponents = opponents;
   setup.params = params;
 
+  if (serving) {
+    // Every shape of the bundle (a goal may ask for any), the link and the service thread; the
+    // endpoint is bound here, before the bus or the drives exist (a bad or busy one: exit 2).
+    // Its thread starts just before the loop.
+    std::vector<std::string> names;
+    for (const map::ShapeGeometry& shape : bundle.shapes) names.push_back(shape.shape);
+    robot.shapes = std::make_unique<run::ShapeSet>(bundle, names, params);
+    robot.link = std::make_unique<run::ServiceLink>();
+    service::ServiceOptions so;
+    so.strategy_timeout_s = o.strategy_timeout_s;
+    so.stop_on_loss = o.on_strategy_loss == "stop";
+    so.side = o.side[0];
+    so.match_s = o.match_s;
+    const service::Endpoint endpoint = service::parse_endpoint(o.serve);
+    robot.service = std::make_unique<service::NavService>(bundle, *robot.shapes, setup.params,
+                                                          *robot.link, endpoint, so);
+    setup.service = robot.link.get();
+    setup.shapes = robot.shapes.get();
+    out << "nav-run: serving " << endpoint.describe()
+        << (robot.service->port() != endpoint.port
+                ? " (port " + std::to_string(robot.service->port()) + ")"
+                : std::string())
+        << ", protocol " << service::kProtocol << "\n"
+        << std::flush;
+  }
+
   // The robot: the built-in simulation in simulated time, or drives on a CAN bus in real time
   // (then the log's pose is the estimate: there is no truth to show).
   std::unique_ptr<can::Bus>& bus = robot.bus;
@@ -282,32 +309,7 @@ int run(const NavRunOptions& o, Robot& robot, std::ostream& out, std::ostream& e
     log.emplace(o.log);
     setup.log = &log->stream();
   }
-  if (serving) {
-    // Every shape of the bundle (a goal may ask for any), the link and the service thread; the
-    // endpoint is bound here, before the robot moves.
-    std::vector<std::string> names;
-    for (const map::ShapeGeometry& shape : bundle.shapes) names.push_back(shape.shape);
-    robot.shapes = std::make_unique<run::ShapeSet>(bundle, names, params);
-    robot.link = std::make_unique<run::ServiceLink>();
-    service::ServiceOptions so;
-    so.strategy_timeout_s = o.strategy_timeout_s;
-    so.stop_on_loss = o.on_strategy_loss == "stop";
-    so.side = o.side[0];
-    so.match_s = o.match_s;
-    robot.service = std::make_unique<service::NavService>(
-        bundle, *robot.shapes, setup.params, *robot.link, service::parse_endpoint(o.serve), so);
-    setup.service = robot.link.get();
-    setup.shapes = robot.shapes.get();
-    robot.service->start();
-    out << "nav-run: serving " << service::parse_endpoint(o.serve).describe()
-        << (robot.service->port() != service::parse_endpoint(o.serve).port
-                ? " (port " + std::to_string(robot.service->port()) + ")"
-                : std::string())
-        << ", protocol "
-        << "tablenav-service/1"
-        << "\n"
-        << std::flush;
-  }
+  if (robot.service) robot.service->start();
   const double sim_speed = o.sim_speed >= 0 ? o.sim_speed : serving ? 1.0 : 0.0;
   const run::RunReport r =
       simulated ? run::run_simulated(setup, sim_speed) : run::run_mission(setup);

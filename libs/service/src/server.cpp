@@ -80,7 +80,8 @@ json pose_json(const geometry::Pose& p) {
   return json::array({round1(p.x_mm), round1(p.y_mm), round1(degrees(p.theta_rad))});
 }
 
-struct Client {
+// One client's connection (nav::service::Client is the other end).
+struct Connection {
   int fd = -1;
   std::uint64_t serial = 0;
   std::string in, out;
@@ -123,7 +124,7 @@ struct NavService::Impl {
   int listen_fd = -1, wake_fd = -1;
   std::thread thread;
   std::atomic<bool> running{false};
-  std::list<Client> clients;
+  std::list<Connection> clients;
   std::uint64_t next_serial = 1;
   std::int64_t next_internal_id = 1;
   std::uint64_t next_seq = 1;
@@ -152,7 +153,7 @@ struct NavService::Impl {
     if (wake_fd < 0) throw Error(std::string("eventfd: ") + std::strerror(errno));
   }
   ~Impl() {
-    for (Client& c : clients) ::close(c.fd);
+    for (Connection& c : clients) ::close(c.fd);
     if (listen_fd >= 0) ::close(listen_fd);
     if (wake_fd >= 0) ::close(wake_fd);
     if (endpoint.kind == Endpoint::Kind::unix_socket) ::unlink(endpoint.path.c_str());
@@ -197,7 +198,7 @@ struct NavService::Impl {
   }
 
   // --- output ---
-  void send(Client& c, const json& j) {
+  void send(Connection& c, const json& j) {
     if (c.closing) return;
     c.out += j.dump();
     c.out += '\n';
@@ -207,19 +208,19 @@ struct NavService::Impl {
       ++stats.dropped_clients;
     }
   }
-  Client* find_client(std::uint64_t serial) {
-    for (Client& c : clients) {
+  Connection* find_client(std::uint64_t serial) {
+    for (Connection& c : clients) {
       if (c.serial == serial) return &c;
     }
     return nullptr;
   }
   void send_to(std::uint64_t serial, const json& j) {
-    if (Client* c = find_client(serial)) send(*c, j);
+    if (Connection* c = find_client(serial)) send(*c, j);
   }
   void broadcast(const json& j) {
-    for (Client& c : clients) send(c, j);
+    for (Connection& c : clients) send(c, j);
   }
-  void reject(Client& c, std::optional<std::int64_t> id, const std::string& reason,
+  void reject(Connection& c, std::optional<std::int64_t> id, const std::string& reason,
               const std::string& message) {
     json j = {{"event", "rejected"}, {"reason", reason}, {"message", message}};
     j["id"] = id ? json(*id) : json(nullptr);
@@ -282,7 +283,7 @@ struct NavService::Impl {
   }
 
   // --- commands ---
-  void handle_line(Client& c, std::string_view line) {
+  void handle_line(Connection& c, std::string_view line) {
     {
       std::lock_guard<std::mutex> lock(stats_mutex);
       ++stats.lines;
@@ -375,7 +376,7 @@ struct NavService::Impl {
     return s;
   }
 
-  void post_simple(Client& c, const Command& cmd, run::ServiceCommandKind kind,
+  void post_simple(Connection& c, const Command& cmd, run::ServiceCommandKind kind,
                    const geometry::Pose& pose) {
     run::ServiceCommand sc;
     sc.kind = kind;
@@ -384,7 +385,7 @@ struct NavService::Impl {
   }
 
   // Posts to the loop; its verdict comes back as an event with the internal id.
-  bool post(Client& c, const Command& cmd, run::ServiceCommand sc) {
+  bool post(Connection& c, const Command& cmd, run::ServiceCommand sc) {
     sc.id = next_internal_id++;
     if (!link.post(sc)) {
       reject(c, cmd.id, "busy", "too many commands in flight: try again");
@@ -403,7 +404,7 @@ struct NavService::Impl {
     return nullptr;
   }
 
-  void go(Client& c, const Command& cmd, const run::LoopStatus& s) {
+  void go(Connection& c, const Command& cmd, const run::LoopStatus& s) {
     if (const char* why = hard_refusal(s)) return reject(c, cmd.id, "refused", why);
     if (s.match == run::MatchState::waiting) {
       return reject(c, cmd.id, "refused", "the match has not started");
@@ -473,7 +474,7 @@ struct NavService::Impl {
     ++stats.goals;
   }
 
-  void set_shape(Client& c, const Command& cmd, const run::LoopStatus& s) {
+  void set_shape(Connection& c, const Command& cmd, const run::LoopStatus& s) {
     const std::string& name = *cmd.shape;
     run::ShapeRuntime* rt = shapes.find(name);
     if (rt == nullptr) {
@@ -587,7 +588,7 @@ struct NavService::Impl {
         }
         if (p == pending.end()) return;
         if (e.kind == run::LoopEventKind::rejected) {
-          if (Client* c = find_client(p->second.client)) {
+          if (Connection* c = find_client(p->second.client)) {
             reject(*c, p->second.client_id, "refused", e.message);
           }
           goals.erase(e.id);  // a goal the loop refused never started
@@ -642,7 +643,7 @@ struct NavService::Impl {
     if (current_goal < 0 || loss_reported) return;
     const auto g = goals.find(current_goal);
     if (g == goals.end()) return;
-    const Client* owner = find_client(g->second.client);
+    const Connection* owner = find_client(g->second.client);
     const bool lost = owner == nullptr || owner->closing ||
                       (options.strategy_timeout_s > 0 &&
                        seconds_since(owner->last_heard) > options.strategy_timeout_s);
@@ -674,7 +675,7 @@ struct NavService::Impl {
         continue;
       }
       if (clients.empty()) stale_cycle = link.status().cycle;
-      Client& c = clients.emplace_back();
+      Connection& c = clients.emplace_back();
       c.fd = fd;
       c.serial = next_serial++;
       send(c, hello());
@@ -686,7 +687,7 @@ struct NavService::Impl {
 
   // Reads what arrived, up to a few lines' worth ahead of what is handled (a flood waits in
   // the socket: the sender is slowed, nothing is lost).
-  void read_client(Client& c) {
+  void read_client(Connection& c) {
     char buf[4096];
     while (c.in.size() <= 8 * kMaxLineBytes) {
       const ssize_t n = ::read(c.fd, buf, sizeof buf);
@@ -704,7 +705,7 @@ struct NavService::Impl {
 
   // Handles at most 32 lines per turn and client, so that one client's flood does not hold up
   // the others or the loop's events.
-  void handle_lines(Client& c) {
+  void handle_lines(Connection& c) {
     std::size_t begin = 0;
     int handled = 0;
     while (handled < 32 && !c.closing) {
@@ -730,9 +731,9 @@ struct NavService::Impl {
       c.in.clear();
     }
   }
-  static bool has_line(const Client& c) { return c.in.find('\n') != std::string::npos; }
+  static bool has_line(const Connection& c) { return c.in.find('\n') != std::string::npos; }
 
-  void write_client(Client& c) {
+  void write_client(Connection& c) {
     while (!c.out.empty()) {
       const ssize_t n = ::send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL);
       if (n <= 0) {
@@ -755,15 +756,15 @@ struct NavService::Impl {
       fds.clear();
       fds.push_back({listen_fd, POLLIN, 0});
       fds.push_back({wake_fd, POLLIN, 0});
-      for (const Client& c : clients) {
+      for (const Connection& c : clients) {
         fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
       }
       bool pending_lines = false;
-      for (const Client& c : clients) pending_lines = pending_lines || has_line(c);
+      for (const Connection& c : clients) pending_lines = pending_lines || has_line(c);
       ::poll(fds.data(), fds.size(), pending_lines ? 0 : 10);
       if (fds[0].revents & POLLIN) accept_clients();
       std::size_t i = 2;
-      for (Client& c : clients) {
+      for (Connection& c : clients) {
         if (i < fds.size() && fds[i].fd == c.fd && (fds[i].revents & (POLLIN | POLLHUP | POLLERR)))
           read_client(c);
         handle_lines(c);
@@ -772,7 +773,7 @@ struct NavService::Impl {
       drain_events();
       progress();
       watch_strategy();
-      for (Client& c : clients) write_client(c);
+      for (Connection& c : clients) write_client(c);
       for (auto it = clients.begin(); it != clients.end();) {
         if (it->closing) {
           ::close(it->fd);
@@ -785,7 +786,7 @@ struct NavService::Impl {
     }
     // The loop's last events (the goal that ended with the run) still reach the clients.
     drain_events();
-    for (Client& c : clients) write_client(c);
+    for (Connection& c : clients) write_client(c);
   }
 };
 
