@@ -143,8 +143,13 @@ beats = [m for _, m in received[n:] if m.arbitration_id == 0x700 + NODE]
 t.check(17 <= len(beats) <= 23, f"{len(beats)} heartbeats in 1 s (50 ms)")
 t.check(all(bytes(m.data) == b"\x7f" for m in beats), "pre-operational")
 send(0x000, [0x01, NODE])
-hb = recv_until(lambda m: m.arbitration_id == 0x700 + NODE, 0.5)
-t.check(hb is not None and bytes(hb.data) == b"\x05", "NMT start → operational")
+# A heartbeat already on the link when the NMT command went out still says pre-operational:
+# allow up to two (100 ms of a loaded machine), then the next must say operational.
+n = len(received)
+hb = recv_until(lambda m: m.arbitration_id == 0x700 + NODE and bytes(m.data) != b"\x7f", 0.5)
+stale = [m for _, m in received[n:] if m.arbitration_id == 0x700 + NODE and bytes(m.data) == b"\x7f"]
+t.check(hb is not None and bytes(hb.data) == b"\x05" and len(stale) <= 2,
+        f"NMT start → operational ({len(stale)} pre-operational heartbeats in flight before it)")
 
 
 def enable():
