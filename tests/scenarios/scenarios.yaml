@@ -88,6 +88,10 @@ scenarios:
   - {name: dock-pocket, map: tests/scenarios/maps/docking, arrive: [1500, 1550, 5], args: [--start, "500,1000,0", --goal, pocket]}
   - {name: dock-rack-reversing, map: tests/scenarios/maps/docking, arrive: [2590, 500, 5], args: [--start, "500,1000,0", --goal, rack]}
   - {name: dock-wall, map: tests/scenarios/maps/docking, arrive: [600, 155, 5], args: [--start, "500,1000,0", --goal, wall]}
+  # No single stretch leads in (the totem ahead, crate_b behind): along an arc to a junction, a
+  # turn on the spot there, then straight in.
+  - {name: dock-turn-on-the-way-in, map: eurobot, arrive: [1845, 826, 5], args: [--start, "2142,1319,-69", --goal, "1845,826,16"]}
+  - {name: dock-turn-on-the-way-in-noisy, map: eurobot, noisy: true, arrive: [1845, 826, 20], args: [--start, "2142,1319,-69", --goal, "1845,826,16"]}
   - {name: dock-pocket-noisy, map: tests/scenarios/maps/docking, noisy: true, arrive: [1500, 1550, 20], args: [--start, "500,1000,0", --goal, pocket, --ranking, gdwa-rhc]}
   - {name: dock-rack-reversing-noisy, map: tests/scenarios/maps/docking, noisy: true, arrive: [2590, 500, 20], args: [--start, "500,1000,0", --goal, rack, --ranking, gdwa-rhc]}
   - {name: dock-wall-noisy, map: tests/scenarios/maps/docking, noisy: true, arrive: [600, 155, 20], args: [--start, "500,1000,0", --goal, wall]}

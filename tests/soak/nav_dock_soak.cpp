@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
   const auto wall_start = std::chrono::steady_clock::now();
 
   int done = 0, reached = 0, refused = 0, timed_out = 0, imprecise = 0, contact_runs = 0;
-  int unexplained = 0, docked = 0, no_path = 0;
+  int unexplained = 0, docked = 0, via = 0, no_path = 0;
   std::vector<double> errors_mm, errors_deg;
   for (int i = 0; i < o.runs; ++i) {
     if (o.only >= 0 && i != o.only) continue;
@@ -265,14 +265,24 @@ int main(int argc, char** argv) {
     if (!o.log_dir.empty()) {
       fs::create_directories(o.log_dir);
       std::ofstream(fs::path(o.log_dir) / ("run-" + std::to_string(i) + ".csv")) << log.str();
+      std::ofstream(fs::path(o.log_dir) / ("run-" + std::to_string(i) + ".map.yaml"))
+          << r.world->yaml;
     }
     log.seekg(0);
     const nav::test::ContactSummary contacts =
         nav::test::check_log_contacts(r.world->bundle.map, log);
     const nav::trajectory::Trajectory rows = nav::trajectory::parse_csv(log.str(), "run.csv");
+    // Docked with a turn on the way in: docking, a turn on the spot, docking again.
     bool was_docking = false;
-    for (const nav::trajectory::Row& row : rows.rows) was_docking |= row.status == "docking";
+    int dock_stretches = 0;
+    std::string last_status;
+    for (const nav::trajectory::Row& row : rows.rows) {
+      was_docking |= row.status == "docking";
+      dock_stretches += row.status == "docking" && last_status == "final-turn";
+      last_status = row.status;
+    }
     docked += was_docking;
+    via += dock_stretches >= 2;
     const Pose end = rows.rows.back().pose;
     const double err_mm = nav::geometry::distance(end.position(), r.goal.position());
     const double err_deg =
@@ -313,11 +323,12 @@ int main(int argc, char** argv) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::printf(
-      "summary: %d runs with a path (%d without, not counted), %d docked | %d reached within %.0f "
+      "summary: %d runs with a path (%d without, not counted), %d docked (%d with a turn on the "
+      "way in) | %d reached within %.0f "
       "mm and %.1f deg (%.2f %%) | %d refused (no approach) | %d timed out | %d reached less "
       "precisely | contacts in %d runs | unexplained %d | %.0f s wall\n",
-      done, no_path, docked, reached, o.within_mm, o.within_deg, pct, refused, timed_out, imprecise,
-      contact_runs, unexplained, wall_s);
+      done, no_path, docked, via, reached, o.within_mm, o.within_deg, pct, refused, timed_out,
+      imprecise, contact_runs, unexplained, wall_s);
   std::printf(
       "true final error of the reached goals: median %.1f mm / %.2f deg, max %.1f mm / "
       "%.2f deg\n",

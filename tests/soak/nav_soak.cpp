@@ -224,6 +224,8 @@ Outcome execute(const Run& r, const Options& o) {
   if (!o.log_dir.empty()) {
     fs::create_directories(o.log_dir);
     std::ofstream(fs::path(o.log_dir) / ("run-" + std::to_string(r.index) + ".csv")) << log.str();
+    std::ofstream(fs::path(o.log_dir) / ("run-" + std::to_string(r.index) + ".map.yaml"))
+        << r.world->yaml;
   }
   log.seekg(0);
   out.contacts = nav::test::check_log_contacts(r.world->bundle.map, log);

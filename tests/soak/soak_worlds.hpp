@@ -38,6 +38,7 @@ inline std::uint64_t mix(std::uint64_t x) {  // splitmix64: independent streams 
 // computes their NF at start-up within a corridor) and what the sampling needs.
 struct World {
   std::string name;
+  std::string yaml;  ///< the map's text (written beside a run's log)
   nav::map::Bundle bundle;
   std::unique_ptr<nav::planning::TangentGraph> graph;
   double radius_mm = 0.0;  ///< default shape's circumcircle
@@ -47,6 +48,7 @@ inline std::unique_ptr<World> make_world(const std::string& name, nav::map::Map 
                                          const std::string& source, const std::string& bytes) {
   auto w = std::make_unique<World>();
   w->name = name;
+  w->yaml = bytes;
   map.goals.clear();  // no NF grids to build: the soak's goals are coordinates
   w->bundle = nav::map::build_bundle(map, source, bytes);
   nav::planning::add_planning_artefacts(w->bundle);

@@ -580,8 +580,24 @@ void expect_approach_free(const dwa::DockPlan& plan, const Pose& goal) {
     ASSERT_FALSE(collision::footprint_touches(w, at)) << "turn at the goal touches";
   }
   const Pose pre = plan.predock;
+  if (plan.via) {
+    // The turn on the spot at the junction, from the outer stretch's heading to the inner one's,
+    // then the outer stretch out to the pre-dock pose.
+    const Pose j = dwa::approach_pose(plan, plan.approach_mm);
+    ASSERT_NEAR(geometry::distance(j.position(), plan.outer.entry.position()), 0.0, 1e-6);
+    const double jturn = geometry::wrap_angle(j.theta_rad - plan.outer.entry.theta_rad);
+    for (int k = 0; k <= 360; ++k) {
+      const Pose at{j.x_mm, j.y_mm, plan.outer.entry.theta_rad + jturn * k / 360.0};
+      ASSERT_FALSE(collision::footprint_touches(w, at)) << "turn at the junction touches";
+    }
+    for (double s = 0.0; s <= plan.outer.length_mm; s += 1.0) {
+      ASSERT_FALSE(collision::footprint_touches(w, dwa::approach_pose(plan.outer, s)))
+          << "outer stretch touches " << s << " mm out";
+    }
+  }
   EXPECT_NEAR(
-      geometry::distance(dwa::approach_pose(plan, plan.approach_mm).position(), pre.position()),
+      geometry::distance(dwa::approach_pose(plan.first(), plan.first().length_mm).position(),
+                         pre.position()),
       0.0, 1e-6);
   for (int k = 0; k < 720; ++k) {
     ASSERT_FALSE(collision::footprint_touches(w, {pre.x_mm, pre.y_mm, k * std::numbers::pi / 360}))
@@ -615,6 +631,23 @@ TEST(Docking, PlansAStraightOrCurvedApproachWhereTurningOnTheSpotIsBlocked) {
   EXPECT_NE(c.reason.find("'totem'"), std::string::npos) << c.reason;
 }
 
+// Where no single stretch leads in (forward 88 mm free, then the totem; in reverse 26 mm, then
+// crate_b; nowhere to turn on either), a junction on the way in: the approach from the pre-dock
+// pose to it, a turn on the spot there, the short stretch into the goal (docking soak, seed 2).
+TEST(Docking, TurnsOnTheWayInWhereNoSingleStretchLeadsIn) {
+  const auto& w = docking::worlds();
+  const double deg = std::numbers::pi / 180.0;
+  const Pose goal{1845, 826, 16 * deg};
+  const dwa::DockPlan p =
+      dwa::plan_dock(w.controller, w.dock, goal, {2142, 1319}, true, docking::names());
+  ASSERT_TRUE(p.needed()) << p.reason;
+  EXPECT_TRUE(p.via);
+  EXPECT_GT(std::abs(geometry::wrap_angle(p.outer.entry.theta_rad - goal.theta_rad)), 10 * deg);
+  EXPECT_LE(p.approach_mm, dwa::kMaxJunction_mm);
+  docking::expect_approach_free(p, goal);
+  EXPECT_TRUE(dwa::turns_freely(w.controller, p.predock.position()));
+}
+
 // Seeded random goal poses the outline fits at (grown by the docking margin) but cannot turn at:
 // every plan found passes the dense reference; the share found is reported.
 TEST(Docking, RandomPlansPassTheDenseReference) {
@@ -623,7 +656,7 @@ TEST(Docking, RandomPlansPassTheDenseReference) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> x(0, 3000), y(0, 2000),
       th(-std::numbers::pi, std::numbers::pi);
-  int tried = 0, planned = 0;
+  int tried = 0, planned = 0, via = 0;
   while (tried < 150) {
     const Pose g{x(rng), y(rng), th(rng)};
     if (collision::footprint_touches(w.dock, g) || dwa::turns_freely(w.controller, g.position())) {
@@ -637,10 +670,39 @@ TEST(Docking, RandomPlansPassTheDenseReference) {
     }
     ASSERT_TRUE(p.needed());
     ++planned;
+    via += p.via;
     docking::expect_approach_free(p, g);
   }
-  std::printf("docking plans: %d of %d random poses that need one\n", planned, tried);
+  std::printf("docking plans: %d of %d random poses that need one (%d with a turn on the way in)\n",
+              planned, tried, via);
   EXPECT_GT(planned, tried / 2);
+}
+
+// The same for plans with a turn on the way in (rare among random poses: one in a hundred or so
+// of those that need docking): seeded poses until 12 such plans, each against the reference.
+TEST(Docking, RandomTwoStretchPlansPassTheDenseReference) {
+  const auto& w = docking::worlds();
+  const std::span<const map::ObstacleGeometry> names = docking::names();
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> x(0, 3000), y(0, 2000),
+      th(-std::numbers::pi, std::numbers::pi);
+  int tried = 0, via = 0, impossible = 0;
+  while (via < 12 && tried < 5000) {
+    const Pose g{x(rng), y(rng), th(rng)};
+    if (collision::footprint_touches(w.dock, g) || dwa::turns_freely(w.controller, g.position())) {
+      continue;
+    }
+    ++tried;
+    const dwa::DockPlan p = dwa::plan_dock(w.controller, w.dock, g, {1500, 1000}, true, names);
+    impossible += p.kind == dwa::DockPlan::Kind::impossible;
+    if (!p.via) continue;
+    ++via;
+    docking::expect_approach_free(p, g);
+  }
+  std::printf(
+      "%d plans with a turn on the way in among %d poses that need docking (%d impossible)\n", via,
+      tried, impossible);
+  EXPECT_EQ(via, 12);
 }
 
 // The approach controller on the ideal kinematics, from the pre-dock pose (and 8 mm, 2° off it

@@ -94,6 +94,101 @@ Approach search(const collision::CollisionWorld& world, const collision::Collisi
   a.why = b;
   return a;
 }
+
+// Whether a turn on the spot by `angle_rad` from `pose` is free there and a few mm off it
+// either way: the robot ends an approach only within kDockSettled (5 mm) of its end, and a turn
+// planned free at the exact point was blocked 1.5 mm from it (found by the docking soak).
+bool turn_free_nearby(const collision::CollisionWorld& world, const geometry::Pose& pose,
+                      bool counter_clockwise, double angle_rad) {
+  constexpr double kTurnSlack_mm = 3.0;
+  constexpr geometry::Vec2 kOffsets[] = {{0.0, 0.0},
+                                         {kTurnSlack_mm, 0.0},
+                                         {-kTurnSlack_mm, 0.0},
+                                         {0.0, kTurnSlack_mm},
+                                         {0.0, -kTurnSlack_mm}};
+  for (const geometry::Vec2 off : kOffsets) {
+    const geometry::Pose at{pose.x_mm + off.x, pose.y_mm + off.y, pose.theta_rad};
+    const collision::CollisionResult turn = free_distance_along(
+        world, collision::turn_in_place_motion(at, counter_clockwise), angle_rad);
+    if (turn.status != collision::CollisionStatus::free || turn.start_overlap) return false;
+  }
+  return true;
+}
+
+// Two stretches (DockPlan::via): a stretch into the goal at its heading, free for a little,
+// with a junction on it where the robot turns on the spot by part of a turn onto a second
+// stretch that leads out to a pre-dock pose; per direction and curvature of the stretch into the
+// goal, the junction nearest the goal and the smallest turn there that has one, of those the
+// shortest in all.
+bool plan_via(const collision::CollisionWorld& controller_world,
+              const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
+              geometry::Vec2 from, bool allow_reverse, std::span<const map::ObstacleGeometry> names,
+              const std::function<bool(geometry::Vec2)>& reachable, DockPlan& plan,
+              int& unreachable) {
+  constexpr double kAsLong_mm = 50.0;
+  constexpr double kTurnCost_mm_per_rad = 100.0;  // a turn on the spot costs time, as a detour
+  constexpr double kInnerCurvatures_per_mm[] = {0.0, 1.0 / 1000.0, -1.0 / 1000.0, 1.0 / 400.0,
+                                                -1.0 / 400.0};
+  bool found = false;
+  double best_cost = 0.0;
+  for (const bool reverse1 : {false, true}) {
+    if (reverse1 && !allow_reverse) break;
+    for (const double k1 : kInnerCurvatures_per_mm) {
+      const collision::Motion out1 = out_of_goal(goal, reverse1, k1);
+      const double longest = k1 == 0.0
+                                 ? kMaxJunction_mm
+                                 : std::min(kMaxJunction_mm, 0.5 * std::numbers::pi / std::abs(k1));
+      const collision::CollisionResult r = free_distance_along(dock_world, out1, longest);
+      if (r.status == collision::CollisionStatus::already_overlapping || r.start_overlap) continue;
+      const double free_mm = r.status == collision::CollisionStatus::free ? longest : r.progress;
+      bool here = false;  // a second stretch from this junction: no farther ones
+      for (double s = kJunctionStep_mm; s <= free_mm && !here; s += kJunctionStep_mm) {
+        const geometry::Pose j = collision::pose_after(out1, s);
+        for (const double turn_deg : kJunctionTurns_deg) {
+          for (const double sign : {1.0, -1.0}) {
+            const double d_rad = sign * turn_deg * std::numbers::pi / 180.0;
+            const geometry::Pose jh{j.x_mm, j.y_mm, geometry::wrap_angle(j.theta_rad + d_rad)};
+            if (collision::footprint_touches(dock_world, jh)) continue;
+            // At the junction the robot turns from jh back to j's heading: by -d_rad, the short
+            // way (as the controller's turn on the spot does).
+            if (!turn_free_nearby(dock_world, jh, d_rad < 0.0, std::abs(d_rad))) continue;
+            for (const bool reverse2 : {false, true}) {
+              if (reverse2 && !allow_reverse) break;
+              for (const double k : kApproachCurvatures_per_mm) {
+                for (const double k2 : {k, -k}) {
+                  if (k == 0.0 && k2 < 0.0) continue;
+                  const Approach a = search(dock_world, controller_world, jh, reverse2, k2, names);
+                  if (!a.found) continue;
+                  if (reachable && !reachable(a.predock.position())) {
+                    ++unreachable;
+                    continue;
+                  }
+                  here = true;
+                  const double cost =
+                      s + a.approach_mm + kTurnCost_mm_per_rad * std::abs(d_rad) +
+                      kAsLong_mm *
+                          std::min(1.0, geometry::distance(a.predock.position(), from) / 3000.0);
+                  if (found && cost >= best_cost - 1e-9) continue;
+                  found = true;
+                  best_cost = cost;
+                  plan.kind = reverse1 ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
+                  plan.entry = goal;
+                  plan.curvature_per_mm = k1;
+                  plan.approach_mm = s;
+                  plan.via = true;
+                  plan.outer = {jh, reverse2, k2, a.approach_mm};
+                  plan.predock = a.predock;
+                }
+              }
+            }
+          }
+          if (here) break;  // the smallest turn at this junction that leads out
+        }
+      }
+    }
+  }
+  return found;
+}
 }  // namespace
 
 bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at) {
@@ -109,7 +204,9 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    const std::function<bool(geometry::Vec2)>& reachable) {
   constexpr double kAsLong_mm = 50.0;
   DockPlan plan;
-  if (turns_freely(controller_world, goal.position())) return plan;  // none needed
+  // None needed where it turns freely, also a few mm off the goal (where it stops): a goal with
+  // less to spare stopped 0.3 mm beyond and could not turn (the docking soak).
+  if (turn_free_nearby(controller_world, {goal.x_mm, goal.y_mm, 0.0}, true, kTwoPi)) return plan;
   if (collision::footprint_touches(dock_world, goal)) {
     // Which obstacle: the straight motion out of the goal names what it starts in.
     const collision::CollisionResult r =
@@ -134,10 +231,9 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
       if (offset_deg != 0.0) {
         if (collision::footprint_touches(dock_world, entry)) continue;
         // From the entry heading back to the goal's: turning by -offset.
-        const collision::CollisionResult turn = free_distance_along(
-            dock_world, collision::turn_in_place_motion(entry, offset_rad < 0.0),
-            std::abs(offset_rad));
-        if (turn.status != collision::CollisionStatus::free || turn.start_overlap) continue;
+        if (!turn_free_nearby(dock_world, entry, offset_rad < 0.0, std::abs(offset_rad))) {
+          continue;
+        }
       }
       for (const bool reverse : {false, true}) {
         if (reverse && !allow_reverse) break;
@@ -181,10 +277,14 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
     if (found) break;  // the least offset that has an approach
   }
   if (!found) {
+    found = plan_via(controller_world, dock_world, goal, from, allow_reverse, obstacle_names,
+                     reachable, plan, unreachable);
+  }
+  if (!found) {
     plan.kind = DockPlan::Kind::impossible;
     plan.reason =
         "no approach into the goal, straight or along an arc of radius >= 300 mm, at its heading "
-        "or at one it can turn from to it (" +
+        "or at one it can turn from to it, nor with a turn on the spot on the way in (" +
         why_forward +
         (allow_reverse ? "; " + why_reverse : std::string("; reversing not allowed")) +
         (unreachable > 0
@@ -195,19 +295,19 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
   return plan;
 }
 
-geometry::Pose approach_pose(const DockPlan& plan, double s_mm) {
-  return collision::pose_after(out_of_goal(plan.entry, plan.reverse(), plan.curvature_per_mm),
-                               s_mm);
+geometry::Pose approach_pose(const DockSegment& segment, double s_mm) {
+  return collision::pose_after(
+      out_of_goal(segment.entry, segment.reverse, segment.curvature_per_mm), s_mm);
 }
 
-DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
+DockStep dock_command(const collision::CollisionWorld& world, const DockSegment& segment,
                       const geometry::Pose& pose, dwa::WheelSpeeds measured,
                       const DockLimits& limits, std::span<const collision::MovingObstacle> moving,
                       const geometry::Pose* entry) {
   DockStep out;
-  const geometry::Pose& goal = entry != nullptr ? *entry : plan.entry;
-  const double travel_sign = plan.reverse() ? -1.0 : 1.0;  // the fulcrum's, into the goal
-  const double k = plan.curvature_per_mm;
+  const geometry::Pose& goal = entry != nullptr ? *entry : segment.entry;
+  const double travel_sign = segment.reverse ? -1.0 : 1.0;  // the fulcrum's, into the goal
+  const double k = segment.curvature_per_mm;
   // Where on the approach the robot is: the distance left to the goal, the offset (left of the
   // travel direction > 0) and the approach's heading there.
   double ref_heading = goal.theta_rad;

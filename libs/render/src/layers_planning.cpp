@@ -8,6 +8,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "layers.hpp"
 #include "nav/collision/world.hpp"
@@ -242,11 +243,18 @@ int draw_docking(Canvas& canvas, const Scene& scene, const Style& style, const g
     line.line_width_px = 1.6;
     canvas.begin_path();
     canvas.move_to(plan.predock.position());
-    for (double s_mm = plan.approach_mm; s_mm > 0.0; s_mm -= 10.0) {
-      canvas.line_to(dwa::approach_pose(plan, s_mm).position());
+    for (const dwa::DockSegment& segment :
+         plan.via ? std::vector{plan.outer, plan.inner()} : std::vector{plan.inner()}) {
+      for (double s_mm = segment.length_mm; s_mm > 0.0; s_mm -= 10.0) {
+        canvas.line_to(dwa::approach_pose(segment, s_mm).position());
+      }
+      canvas.line_to(segment.entry.position());
     }
-    canvas.line_to(plan.entry.position());
     canvas.paint_path(line);
+    if (plan.via) {  // the outline where it turns at the junction
+      outline(plan.outer.entry, pre);
+      ++n;
+    }
     Style dot = style;
     dot.fill = style.stroke;
     dot.stroke = {1, 1, 1, 1};
@@ -258,7 +266,10 @@ int draw_docking(Canvas& canvas, const Scene& scene, const Style& style, const g
             (plan.curvature_per_mm == 0.0
                  ? std::string("straight")
                  : "arc r " + fixed(1.0 / std::abs(plan.curvature_per_mm), 0) + " mm") +
-            ", " + fixed(plan.approach_mm, 0) + " mm from the pre-dock pose" +
+            ", " + fixed(plan.total_mm(), 0) + " mm from the pre-dock pose" +
+            (plan.via ? ", with a turn on the spot after " + fixed(plan.outer.length_mm, 0) +
+                            " mm (" + (plan.outer.reverse ? "in reverse" : "forward") + " to there)"
+                      : std::string()) +
             (turn_deg > 0.5 ? ", then a " + fixed(turn_deg, 0) + " deg turn" : std::string());
     n += 3;
   }

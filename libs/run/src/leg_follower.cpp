@@ -147,6 +147,7 @@ void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid*
   grid_ = grid;
   dock_ = dock != nullptr && dock->needed() ? dock : nullptr;
   docked_ = false;
+  via_done_ = false;
   settling_turn_ = false;
   dock_blocked_since_s_ = dock_backing_until_s_ = -kInf;
   drive_goal_ = dock_ != nullptr ? dock_->predock : leg.goal;
@@ -298,8 +299,9 @@ LegStep LegFollower::step(const LegInput& in_all) {
     if (phase_ == Phase::dock) {
       why = "the docking approach was blocked; ";
     } else if (phase_ == Phase::final_turn) {
-      why = before_dock() ? "the turn at the pre-dock pose is blocked; "
-                          : "goal position reached but the turn to its heading is blocked; ";
+      why = via_done_ && !docked_ ? "the turn at the docking junction is blocked; "
+            : before_dock()       ? "the turn at the pre-dock pose is blocked; "
+                            : "goal position reached but the turn to its heading is blocked; ";
     }
     out.blocked = why[0] != '\0';
     std::snprintf(out.message, sizeof out.message, "%sgoal not reached within %d s", why,
@@ -318,12 +320,22 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   dl.wheel_base_mm = limits.wheel_base_mm;
   dl.max_wheel_accel_mm_s2 = limits.wheels.max_accel_mm_s2;
   dl.cycle_s = limits.cycle_s;
+  const dwa::DockSegment segment = this->segment();
   const dwa::DockStep s =
-      dwa::dock_command(shape_->dock, *dock_, in.pose, in.measured, dl, in.moving);
+      dwa::dock_command(shape_->dock, segment, in.pose, in.measured, dl, in.moving);
   const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
   const double left_mm = std::abs(s.remaining_mm);
-  if ((left_mm <= kDockDone_mm && speed_mm_s <= kSettledSpeed_mm_s) ||
-      (left_mm <= kDockSettled_mm && speed_mm_s <= kDockSettledSpeed_mm_s)) {
+  const bool at_end = (left_mm <= kDockDone_mm && speed_mm_s <= kSettledSpeed_mm_s) ||
+                      (left_mm <= kDockSettled_mm && speed_mm_s <= kDockSettledSpeed_mm_s);
+  if (at_end && dock_->via && !via_done_) {
+    // At the junction: turn on the spot onto the stretch into the goal, then along it.
+    via_done_ = true;
+    dock_blocked_since_s_ = dock_backing_until_s_ = -kInf;
+    drive_goal_ = dwa::approach_pose(dock_->inner(), dock_->approach_mm);
+    phase_ = Phase::final_turn;
+    return final_turn(in, out);
+  }
+  if (at_end) {
     docked_ = true;
     drive_goal_ = leg_->goal;
     const bool facing = std::abs(geometry::wrap_angle(leg_->goal.theta_rad - in.pose.theta_rad)) <=
@@ -350,9 +362,9 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   const double t = in.t_s;
   if (t < dock_backing_until_s_) {
     // No copy of the plan here (it holds a string): the same approach, ended farther out.
-    const geometry::Pose back_to = dwa::approach_pose(*dock_, dock_back_to_mm_);
+    const geometry::Pose back_to = dwa::approach_pose(segment, dock_back_to_mm_);
     const dwa::DockStep b =
-        dwa::dock_command(shape_->dock, *dock_, in.pose, in.measured, dl, in.moving, &back_to);
+        dwa::dock_command(shape_->dock, segment, in.pose, in.measured, dl, in.moving, &back_to);
     if (std::abs(b.remaining_mm) <= kDockSettled_mm && speed_mm_s <= kSettledSpeed_mm_s) {
       dock_backing_until_s_ = -kInf;  // out again: the approach from here
     }
@@ -367,8 +379,7 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   } else if (t - dock_blocked_since_s_ >= kDockBlockedFor_s) {
     dock_blocked_since_s_ = -kInf;
     dock_backing_until_s_ = t + kDockBackingFor_s;
-    dock_back_to_mm_ =
-        std::min(dock_->approach_mm, std::max(0.0, s.remaining_mm) + kDockBackOff_mm);
+    dock_back_to_mm_ = std::min(segment.length_mm, std::max(0.0, s.remaining_mm) + kDockBackOff_mm);
   }
   out.command = s.command;
   out.status = s.blocked ? "dock-blocked" : "docking";

@@ -9,8 +9,9 @@
 //   leads into the goal at its heading (or, where none does, at a heading the robot can turn
 //   from to the goal's on the spot), forward or in reverse, searched out of the goal with the
 //   exact three-step check on the outline grown by the docking margin; the pre-dock pose is the
-//   nearest point on it where the robot can turn freely, plus a slack. No approach: the reason,
-//   naming what blocks it.
+//   nearest point on it where the robot can turn freely, plus a slack. Where no single stretch
+//   has one: two, with a turn on the spot at a junction on the way in (DockPlan::via). No
+//   approach: the reason, naming what blocks it.
 // - dock_command (every cycle of the approach, no allocation): the wheel speeds that follow the
 //   approach into the goal, slowly, braking to stop at it; checked against the walls by the same
 //   exact check.
@@ -46,6 +47,22 @@ inline constexpr double kArrivalOffsets_deg[] = {0, 10, 20, 30, 45, 60, 90, 120,
 inline constexpr double kApproachCurvatures_per_mm[] = {0.0,         1.0 / 2000.0, 1.0 / 1000.0,
                                                         1.0 / 600.0, 1.0 / 400.0,  1.0 / 300.0};
 
+/// One stretch of an approach: a straight line or an arc that ends at `entry`, driven forward
+/// or in reverse, `length_mm` long.
+struct DockSegment {
+  geometry::Pose entry;
+  bool reverse = false;
+  double curvature_per_mm = 0.0;  ///< > 0: its centre on the robot's left; 0: straight
+  double length_mm = 0.0;
+};
+
+/// Where no single stretch into the goal leaves room to turn, a junction on it, this far from
+/// the goal at most (mm), where the robot turns on the spot by part of a turn (these, either
+/// way, the smallest first) onto a second stretch that leads out to a pre-dock pose.
+inline constexpr double kMaxJunction_mm = 300.0;
+inline constexpr double kJunctionStep_mm = 20.0;
+inline constexpr double kJunctionTurns_deg[] = {15, 30, 45, 60, 75, 90, 105, 120, 135, 150, 165};
+
 struct DockPlan {
   enum class Kind { none, forward, reverse, impossible };
   Kind kind = Kind::none;
@@ -56,10 +73,22 @@ struct DockPlan {
   double approach_mm = 0.0;  ///< from the pre-dock pose to the goal, along the approach
   /// The approach's curvature (1/mm; > 0: its centre on the robot's left; 0: straight).
   double curvature_per_mm = 0.0;
+  /// Two stretches: the pre-dock pose leads along `outer` to a junction on the approach into
+  /// the goal (outer.entry: there, at the heading it arrives with), where the robot turns on the
+  /// spot to the approach's heading; then the approach (entry, curvature_per_mm, kind) of
+  /// approach_mm into the goal. The pre-dock pose is then outer's start.
+  bool via = false;
+  DockSegment outer;
   /// impossible: why, naming what blocks each way. Empty otherwise.
   std::string reason;
   bool needed() const { return kind == Kind::forward || kind == Kind::reverse; }
   bool reverse() const { return kind == Kind::reverse; }
+  /// The stretch into the goal.
+  DockSegment inner() const { return {entry, reverse(), curvature_per_mm, approach_mm}; }
+  /// The stretch the robot starts on at the pre-dock pose.
+  DockSegment first() const { return via ? outer : inner(); }
+  /// Along the whole approach, from the pre-dock pose (mm).
+  double total_mm() const { return approach_mm + (via ? outer.length_mm : 0.0); }
 };
 
 /// The docking plan for `goal` (its heading): needed when the robot cannot turn a full turn
@@ -80,8 +109,12 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
 /// Whether the robot can turn a whole revolution on the spot at `at` without touching.
 bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at);
 
-/// The pose `s_mm` before the entry pose along `plan`'s approach (where the robot is then).
-geometry::Pose approach_pose(const DockPlan& plan, double s_mm);
+/// The pose `s_mm` before the entry pose along a stretch (where the robot is then).
+geometry::Pose approach_pose(const DockSegment& segment, double s_mm);
+/// The same on the stretch into the goal.
+inline geometry::Pose approach_pose(const DockPlan& plan, double s_mm) {
+  return approach_pose(plan.inner(), s_mm);
+}
 
 struct DockLimits {
   double speed_mm_s = 150.0;   ///< along the approach
@@ -98,16 +131,24 @@ struct DockStep {
   bool blocked = false;       ///< the walls leave less room than it needs to stop: braking
 };
 
-/// One cycle of `plan`'s approach into its entry pose from `pose` at `measured` wheel speeds: a
-/// speed along the approach that brakes to stop there (and backs up when past it), a heading
-/// that follows the approach and steers back onto it, both within the wheels' acceleration; the
-/// motion is checked for its stopping distance plus a cycle against `world` (and `moving`).
-/// `entry` (may be null: plan.entry) ends the approach elsewhere on its line or arc (backing out
-/// along it).
-DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
+/// One cycle of a stretch of an approach into its entry pose from `pose` at `measured` wheel
+/// speeds: a speed along the approach that brakes to stop there (and backs up when past it), a
+/// heading that follows the approach and steers back onto it, both within the wheels' acceleration;
+/// the motion is checked for its stopping distance plus a cycle against `world` (and `moving`).
+/// `entry` (may be null: segment.entry) ends the approach elsewhere on its line or arc (backing
+/// out along it).
+DockStep dock_command(const collision::CollisionWorld& world, const DockSegment& segment,
                       const geometry::Pose& pose, dwa::WheelSpeeds measured,
                       const DockLimits& limits,
                       std::span<const collision::MovingObstacle> moving = {},
                       const geometry::Pose* entry = nullptr);
+/// The same on the stretch into the goal.
+inline DockStep dock_command(const collision::CollisionWorld& world, const DockPlan& plan,
+                             const geometry::Pose& pose, dwa::WheelSpeeds measured,
+                             const DockLimits& limits,
+                             std::span<const collision::MovingObstacle> moving = {},
+                             const geometry::Pose* entry = nullptr) {
+  return dock_command(world, plan.inner(), pose, measured, limits, moving, entry);
+}
 
 }  // namespace nav::dwa

@@ -84,6 +84,8 @@ class LegFollower {
  private:
   // A docking leg: drive to the pre-dock pose, turn to the goal's heading there, dock along
   // the approach line, and turn the rest of the way at the goal when the heading is still off.
+  // A two-stretch approach docks along the outer stretch to the junction, turns there
+  // (final_turn, drive_goal_ the junction) and docks along the stretch into the goal.
   enum class Phase { drive, final_turn, dock, done };
   LegStep final_turn(const LegInput& in, LegStep out);
   LegStep dock(const LegInput& in, LegStep out);
@@ -116,7 +118,14 @@ class LegFollower {
   ShapeRuntime* shape_ = nullptr;
   const dwa::DockPlan* dock_ = nullptr;  ///< null: the leg needs no docking
   bool docked_ = false;                  ///< the approach is done (or under way: see Phase::dock)
-  bool settling_turn_ = false;           ///< braking a final turn to a stand (see step())
+  /// A two-stretch approach (DockPlan::via): the outer stretch is done, the robot turns at the
+  /// junction or is on the stretch into the goal.
+  bool via_done_ = false;
+  /// The stretch of the approach the robot is on.
+  dwa::DockSegment segment() const {
+    return dock_->via && !via_done_ ? dock_->outer : dock_->inner();
+  }
+  bool settling_turn_ = false;  ///< braking a final turn to a stand (see step())
   double dock_blocked_since_s_ = -1.0, dock_backing_until_s_ = -1.0;  ///< see dock()
   double dock_back_to_mm_ = 0.0;  ///< backing out to this far before the goal
   /// Where the drive phase leads and the final turn turns to: the pre-dock pose before docking,
