@@ -22,6 +22,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -133,30 +134,33 @@ std::optional<nav::run::OpponentScript> random_opponent(Rng& rng, const World& w
   return o;
 }
 
-// Whether the opponent's route crosses every way from start to goal: no path avoids the whole
-// strip its disc sweeps (one capsule per leg of the loop, vertices on the disc's radius, so the
-// strip is if anything slightly thin). Independent of the controller: a run counts as blocked by
-// the opponent only when this holds, not merely because the robot waited.
-bool route_cuts_every_path(const World& w, const nav::run::OpponentScript& o, Vec2 start,
-                           Vec2 goal) {
+// Whether the opponents' routes cross every way from start to goal: no path avoids the whole
+// strips their discs sweep (one capsule per leg of each loop, vertices on the disc's radius, so
+// the strip is if anything slightly thin; two opponents together may close what neither does
+// alone). Independent of the controller: a run counts as blocked by the opponents only when
+// this holds, not merely because the robot waited.
+bool route_cuts_every_path(const World& w, std::span<const nav::run::OpponentScript> opponents,
+                           Vec2 start, Vec2 goal) {
   constexpr int kArcSteps = 12;  // per half circle
   std::vector<Polygon> capsules;
-  const std::size_t n = o.waypoints.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 a = o.waypoints[i], b = o.waypoints[(i + 1) % n];
-    if (!o.loop && i + 1 == n) break;  // not back to the first
-    if (a == b) continue;              // the neighbouring legs' capsules cover the point
-    const double heading = std::atan2(b.y - a.y, b.x - a.x);
-    Polygon c;
-    for (int k = 0; k <= kArcSteps; ++k) {  // round b, then round a: counter-clockwise
-      const double t = heading - kPi / 2 + kPi * k / kArcSteps;
-      c.push_back(b + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
+  for (const nav::run::OpponentScript& o : opponents) {
+    const std::size_t n = o.waypoints.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 a = o.waypoints[i], b = o.waypoints[(i + 1) % n];
+      if (!o.loop && i + 1 == n) break;  // not back to the first
+      if (a == b) continue;              // the neighbouring legs' capsules cover the point
+      const double heading = std::atan2(b.y - a.y, b.x - a.x);
+      Polygon c;
+      for (int k = 0; k <= kArcSteps; ++k) {  // round b, then round a: counter-clockwise
+        const double t = heading - kPi / 2 + kPi * k / kArcSteps;
+        c.push_back(b + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
+      }
+      for (int k = 0; k <= kArcSteps; ++k) {
+        const double t = heading + kPi / 2 + kPi * k / kArcSteps;
+        c.push_back(a + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
+      }
+      capsules.push_back(std::move(c));
     }
-    for (int k = 0; k <= kArcSteps; ++k) {
-      const double t = heading + kPi / 2 + kPi * k / kArcSteps;
-      c.push_back(a + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
-    }
-    capsules.push_back(std::move(c));
   }
   if (capsules.empty()) return false;
   std::vector<nav::planning::MovingObstacle> obstacles;
@@ -260,7 +264,7 @@ Outcome execute(const Run& r, const Options& o) {
       // route crosses every way: it patrols across the only passage. No path existed most of
       // the time.
       out.blocked_by_opponent = true;
-      std::snprintf(b, sizeof b, "time limit: the opponent blocked every path %.0f %% of the time",
+      std::snprintf(b, sizeof b, "time limit: the opponents blocked every path %.0f %% of the time",
                     100.0 * out.waiting_share);
     } else {
       std::snprintf(b, sizeof b, "time limit%s (waited for a path %.0f %% of the time)",
@@ -427,12 +431,9 @@ int main(int argc, char** argv) {
 
     Outcome out;
     try {
-      for (const nav::run::OpponentScript& opp : r.opponents) {
-        r.route_cuts_every_path =
-            r.route_cuts_every_path ||
-            (r.path_exists &&
-             route_cuts_every_path(*r.world, opp, r.start.position(), r.goal.position()));
-      }
+      r.route_cuts_every_path =
+          r.path_exists && !r.opponents.empty() &&
+          route_cuts_every_path(*r.world, r.opponents, r.start.position(), r.goal.position());
       out = execute(r, o);
     } catch (const nav::Error& e) {
       out.explanation = std::string("UNEXPLAINED set-up error: ") + e.what();
