@@ -178,6 +178,13 @@ TEST(TrueClearance, MeasuresToObstaclesAndOpponents) {
   run::OpponentDiscs on_top;
   on_top.add(near_wall.position(), 100, 0);
   EXPECT_EQ(run::true_clearance_mm(exact, near_wall, on_top), 0.0);
+  // Measured to the disc itself, not to the 16-gon round it: 1 mm behind the robot's back edge,
+  // where a vertex of the 16-gon points at the robot (it reaches 2 mm farther).
+  double rearmost = 0.0;
+  for (const Vec2 v : exact.robot) rearmost = std::min(rearmost, v.x);
+  run::OpponentDiscs behind;
+  behind.add({near_wall.x_mm + rearmost - 101.0, near_wall.y_mm}, 100, 0);
+  EXPECT_NEAR(run::true_clearance_mm(exact, near_wall, behind), 1.0, 1e-6);
 }
 
 TEST(MissionGeometry, MarginWorldsAndCoordinateGoalNf) {

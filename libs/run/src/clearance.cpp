@@ -5,6 +5,7 @@
 
 #include "nav/geometry/box.hpp"
 #include "nav/geometry/distance.hpp"
+#include "nav/geometry/polygon.hpp"
 
 namespace nav::run {
 
@@ -25,8 +26,15 @@ double true_clearance_mm(const collision::CollisionWorld& w, const geometry::Pos
     if (!near.intersects(geometry::bounding_box(piece))) continue;
     best = std::min(best, geometry::polygon_distance(outline, piece));
   }
+  // The opponents as the discs they are (their 16-gons circumscribe them: up to 3 mm larger,
+  // which ended soak runs as collisions the exact check did not find).
   for (std::size_t i = 0; i < opponents.size(); ++i) {
-    best = std::min(best, geometry::polygon_distance(outline, opponents.outline(i)));
+    const geometry::Vec2 c = opponents.center(i);
+    const double gap_mm =
+        geometry::locate(outline, c) == geometry::Side::outside
+            ? std::max(0.0, geometry::distance_to_boundary(outline, c) - opponents.radius(i))
+            : 0.0;
+    best = std::min(best, gap_mm);
   }
   return best;
 }

@@ -43,6 +43,7 @@ class OpponentDiscs {
   /// The i-th robot's real outline (the circumscribed polygon of its disc).
   std::span<const geometry::Vec2> outline(std::size_t i) const { return true_[i]; }
   geometry::Vec2 center(std::size_t i) const { return planner_[i].center; }
+  double radius(std::size_t i) const { return planner_[i].radius_mm; }  ///< not grown
 
  private:
   using DiscPolygon = std::array<geometry::Vec2, kSides>;
