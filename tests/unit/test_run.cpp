@@ -572,6 +572,19 @@ const Worlds& worlds() {
   return w;
 }
 std::span<const map::ObstacleGeometry> names() { return eurobot().obstacles; }
+// A seeded random goal pose on the table that the outline fits at (grown by the docking margin)
+// but cannot turn at with the safety margin.
+Pose random_goal_needing_docking(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> x(0, 3000), y(0, 2000),
+      th(-std::numbers::pi, std::numbers::pi);
+  for (;;) {
+    const Pose g{x(rng), y(rng), th(rng)};
+    if (!collision::footprint_touches(worlds().dock, g) &&
+        !dwa::turns_freely(worlds().controller, g.position())) {
+      return g;
+    }
+  }
+}
 // The reference: every pose of the approach, every heading at the pre-dock pose.
 void expect_approach_free(const dwa::DockPlan& plan, const Pose& goal) {
   const collision::CollisionWorld& w = worlds().dock;
@@ -661,14 +674,9 @@ TEST(Docking, RandomPlansPassTheDenseReference) {
   const auto& w = docking::worlds();
   const std::span<const map::ObstacleGeometry> names = docking::names();
   std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> x(0, 3000), y(0, 2000),
-      th(-std::numbers::pi, std::numbers::pi);
   int tried = 0, planned = 0, via = 0;
   while (tried < 150) {
-    const Pose g{x(rng), y(rng), th(rng)};
-    if (collision::footprint_touches(w.dock, g) || dwa::turns_freely(w.controller, g.position())) {
-      continue;
-    }
+    const Pose g = docking::random_goal_needing_docking(rng);
     ++tried;
     const dwa::DockPlan p = dwa::plan_dock(w.controller, w.dock, g, {1500, 1000}, true, names);
     if (p.kind == dwa::DockPlan::Kind::impossible) {
@@ -691,14 +699,9 @@ TEST(Docking, RandomTwoStretchPlansPassTheDenseReference) {
   const auto& w = docking::worlds();
   const std::span<const map::ObstacleGeometry> names = docking::names();
   std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> x(0, 3000), y(0, 2000),
-      th(-std::numbers::pi, std::numbers::pi);
   int tried = 0, via = 0, impossible = 0;
   while (via < 12 && tried < 5000) {
-    const Pose g{x(rng), y(rng), th(rng)};
-    if (collision::footprint_touches(w.dock, g) || dwa::turns_freely(w.controller, g.position())) {
-      continue;
-    }
+    const Pose g = docking::random_goal_needing_docking(rng);
     ++tried;
     const dwa::DockPlan p = dwa::plan_dock(w.controller, w.dock, g, {1500, 1000}, true, names);
     impossible += p.kind == dwa::DockPlan::Kind::impossible;
