@@ -144,7 +144,11 @@ add_test(NAME dock_soak_short COMMAND nav-dock-soak --runs ${NAV_DOCK_SOAK_SHORT
   --tables 2 --min-reached-pct 90 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME dock_soak_short_sensing COMMAND nav-dock-soak --runs ${NAV_DOCK_SOAK_SHORT_RUNS}
   --seed 2 --tables 2 --sensing --min-reached-pct 90 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(dock_soak_short dock_soak_short_sensing PROPERTIES TIMEOUT 300)
+# With an opponent that gives way on every other run (--opponents).
+add_test(NAME dock_soak_short_opponents COMMAND nav-dock-soak --runs ${NAV_DOCK_SOAK_SHORT_RUNS}
+  --seed 3 --tables 2 --opponents --min-reached-pct 90 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(dock_soak_short dock_soak_short_sensing dock_soak_short_opponents
+  PROPERTIES TIMEOUT 300)
 # Fault injection on the bus (FaultyBus), nav-run's loop against simulated ODrive axes in
 # simulated time (docs/testing.md).
 nav_test(test_can_faults SOURCES unit/test_can_faults.cpp

@@ -5,8 +5,11 @@
 // counted). A run counts as reached when nav-run reports it reached and the true final pose is
 // within --within-mm and --within-deg of the goal: with the ideal robot 5 mm and 1°, nav-run's
 // goal tolerance set to those; with --noisy (tests/scenarios/params/noisy.yaml) nav-run's
-// default tolerance, 20 mm and 3°. Every logged true pose is
-// checked for contact. Exit 0 when at least --min-reached-pct are reached, no run touches and
+// default tolerance, 20 mm and 3°. --opponents puts an opponent that gives way (nav-soak's,
+// never near the start or the goal) on every other run, seen through the detector with
+// --sensing; a run it blocks as in nav-soak (its route cuts every way and the robot waited for
+// a path most of the time) is not counted. Every logged true pose is checked for contact (the
+// opponent's true disc too). Exit 0 when at least --min-reached-pct are reached, no run touches and
 // every miss is explained; 1 otherwise; 2 on bad arguments.
 
 #include <algorithm>
@@ -53,6 +56,9 @@ struct Options {
   bool noisy = false;
   bool sensing =
       false;  ///< --sensing: noisy, with localisation (tests/scenarios/params/sensing.yaml)
+  /// --opponents: one opponent on every other run, patrolling as in nav-soak and giving way;
+  /// --rude-opponents: the same ones never give way.
+  bool opponents = false, rude_opponents = false;
   double time_limit_s = 40.0;
   double min_clearance_mm = 5.0, max_clearance_mm = 80.0;
   double within_mm = NAN, within_deg = NAN;  ///< NaN: 5 mm / 1° ideal, the goal tolerance noisy
@@ -93,12 +99,12 @@ struct Run {
 };
 
 int usage(const char* why) {
-  std::fprintf(
-      stderr,
-      "nav-dock-soak: %s\nusage: nav-dock-soak [--runs N] [--seed S] [--only I] "
-      "[--log-dir DIR] [--maps DIR]\n  [--tables K] [--noisy] [--sensing] [--time-limit-s T] "
-      "[--within-mm D] [--within-deg A] [--min-reached-pct P]\n",
-      why);
+  std::fprintf(stderr,
+               "nav-dock-soak: %s\nusage: nav-dock-soak [--runs N] [--seed S] [--only I] "
+               "[--log-dir DIR] [--maps DIR]\n  [--tables K] [--noisy] [--sensing] [--opponents] "
+               "[--rude-opponents] [--time-limit-s T] "
+               "[--within-mm D] [--within-deg A] [--min-reached-pct P]\n",
+               why);
   return 2;
 }
 
@@ -128,6 +134,10 @@ int main(int argc, char** argv) {
       o.noisy = true;
     } else if (a == "--sensing") {
       o.noisy = o.sensing = true;
+    } else if (a == "--opponents") {
+      o.opponents = true;
+    } else if (a == "--rude-opponents") {
+      o.opponents = o.rude_opponents = true;
     } else if (a == "--time-limit-s") {
       o.time_limit_s = std::atof(value());
     } else if (a == "--within-mm") {
@@ -171,7 +181,8 @@ int main(int argc, char** argv) {
   const auto wall_start = std::chrono::steady_clock::now();
 
   int done = 0, reached = 0, refused = 0, timed_out = 0, imprecise = 0, contact_runs = 0;
-  int unexplained = 0, docked = 0, via = 0, no_path = 0;
+  int unexplained = 0, docked = 0, via = 0, no_path = 0, timed_out_with_opponent = 0;
+  int opponent_runs = 0, blocked = 0;
   std::vector<double> errors_mm, errors_deg;
   for (int i = 0; i < o.runs; ++i) {
     if (o.only >= 0 && i != o.only) continue;
@@ -211,6 +222,14 @@ int main(int argc, char** argv) {
       continue;
     }
     r.start = {s->x, s->y, nav::test::uniform(rng, -kPi, kPi)};
+    // The opponent from a stream of its own: the same starts and goals with and without.
+    std::optional<nav::run::OpponentScript> opponent;
+    if (o.opponents && (i / 2) % 2 == 0) {
+      Rng orng(nav::soak::mix(r.seed ^ 0x6f70706f6e656e74ULL));
+      opponent =
+          nav::soak::random_opponent(orng, *r.world, r.start.position(), r.goal.position(), 0.0);
+      if (opponent && o.rude_opponents) opponent->give_way_mm = 0.0;
+    }
     // Goals no path leads to (a region of a random table walled off from the start) do not
     // count, as in nav-soak.
     {
@@ -221,6 +240,7 @@ int main(int argc, char** argv) {
       }
     }
     ++done;
+    opponent_runs += opponent.has_value();
 
     nav::run::RunSetup setup;
     setup.bundle = &r.world->bundle;
@@ -244,13 +264,21 @@ int main(int argc, char** argv) {
     if (o.sensing) {  // the match's localisation: 10 Hz, σ 5 mm, 50 ms late
       setup.params.sim_sensors.localisation_enabled = true;
       setup.params.sim_sensors.localisation = nav::sensing::LocalisationSimParams{};
+      if (opponent) {  // and the detector: 10 Hz, 15 mm, 80 ms late, 10 % missed
+        setup.params.sim_sensors.detector_enabled = true;
+        setup.params.sim_sensors.detector = nav::sensing::DetectorSimParams{};
+      }
     }
+    std::vector<nav::run::OpponentScript> opponents;
+    if (opponent) opponents.push_back(*opponent);
+    setup.opponents = opponents;
     std::stringstream log;
     setup.log = &log;
     char head[200];
     std::snprintf(head, sizeof head,
-                  "run %d (%s, %s): start %.0f,%.0f,%.0f goal %.0f,%.0f,%.0f (%.0f mm clear)", i,
-                  r.world->name.c_str(), nav::dwa::to_string(r.ranking), r.start.x_mm, r.start.y_mm,
+                  "run %d (%s, %s%s): start %.0f,%.0f,%.0f goal %.0f,%.0f,%.0f (%.0f mm clear)", i,
+                  r.world->name.c_str(), nav::dwa::to_string(r.ranking),
+                  opponent ? ", opponent" : "", r.start.x_mm, r.start.y_mm,
                   r.start.theta_rad * 180 / kPi, r.goal.x_mm, r.goal.y_mm,
                   r.goal.theta_rad * 180 / kPi, r.clearance_mm);
     nav::run::RunReport report;
@@ -276,7 +304,9 @@ int main(int argc, char** argv) {
     bool was_docking = false;
     int dock_stretches = 0;
     std::string last_status;
+    int waiting = 0;
     for (const nav::trajectory::Row& row : rows.rows) {
+      waiting += row.status == "waiting-for-path";
       was_docking |= row.status == "docking";
       dock_stretches += row.status == "docking" && last_status == "final-turn";
       last_status = row.status;
@@ -304,8 +334,20 @@ int main(int argc, char** argv) {
         std::printf("%s: reached, but %.1f mm and %.2f deg off (true pose)%s\n", head, err_mm,
                     err_deg, was_docking ? ", docked" : "");
       }
+    } else if (report.outcome == nav::run::RunOutcome::timed_out && opponent &&
+               2 * waiting >= static_cast<int>(rows.rows.size()) &&
+               nav::soak::route_cuts_every_path(*r.world, opponents, r.start.position(),
+                                                r.goal.position())) {
+      // As in nav-soak: the opponent patrols across every way to the goal and the robot waited
+      // for a path most of the time. No path most of the time: not counted.
+      ++blocked;
+      --done;
+      --opponent_runs;
+      std::printf("%s: time limit: the opponent blocked every path %.0f %% of the time\n", head,
+                  100.0 * waiting / static_cast<double>(rows.rows.size()));
     } else if (report.outcome == nav::run::RunOutcome::timed_out) {
       ++timed_out;
+      timed_out_with_opponent += opponent.has_value();
       std::printf("%s: timed out (%s) | %.0f mm from the goal%s\n", head, report.message.c_str(),
                   err_mm, was_docking ? ", docking" : "");
     } else {
@@ -323,11 +365,14 @@ int main(int argc, char** argv) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   std::printf(
-      "summary: %d runs with a path (%d without, not counted), %d docked (%d with a turn on the "
-      "way in) | %d reached within %.0f "
-      "mm and %.1f deg (%.2f %%) | %d refused (no approach) | %d timed out | %d reached less "
-      "precisely | contacts in %d runs | unexplained %d | %.0f s wall\n",
-      done, no_path, docked, via, reached, o.within_mm, o.within_deg, pct, refused, timed_out,
+      "summary: %d runs with a path (%d without and %d blocked by the opponent, not counted; %d "
+      "with an opponent%s), %d docked "
+      "(%d with a turn on the way in) | %d reached within %.0f "
+      "mm and %.1f deg (%.2f %%) | %d refused (no approach) | %d timed out (%d with an "
+      "opponent) | %d reached less precisely | contacts in %d runs | unexplained %d | %.0f s "
+      "wall\n",
+      done, no_path, blocked, opponent_runs, o.rude_opponents ? ", never giving way" : "", docked,
+      via, reached, o.within_mm, o.within_deg, pct, refused, timed_out, timed_out_with_opponent,
       imprecise, contact_runs, unexplained, wall_s);
   std::printf(
       "true final error of the reached goals: median %.1f mm / %.2f deg, max %.1f mm / "

@@ -93,88 +93,6 @@ struct Run {
   bool route_cuts_every_path = false;  ///< the opponent's route crosses every way (below)
 };
 
-// An opponent patrolling the table at its own pace through 2-3 waypoints and back (a disc of
-// 150 mm), never closer to the robot's start or goal than it takes to pass the robot there, and
-// never through an obstacle; it waits at its first waypoint until start_s. It gives way (stands
-// while its next step would come closer than 100 mm beyond touching the robot's circumcircle),
-// unless the run makes it one that never does: then the robot has to keep out of its predicted
-// way (docs/testing.md has the numbers).
-std::optional<nav::run::OpponentScript> random_opponent(Rng& rng, const World& w, const Run& r,
-                                                        double accel_mm_s2) {
-  nav::run::OpponentScript o;
-  o.radius_mm = 150.0;
-  o.speed_mm_s = nav::test::uniform(rng, 150, 350);
-  o.start_s = nav::test::uniform(rng, 0.0, 2.0);
-  o.loop = true;
-  o.accel_mm_s2 = accel_mm_s2;
-  o.give_way_mm = o.radius_mm + w.radius_mm + 100.0;
-  const double keep_off = o.radius_mm + w.radius_mm + 150.0;
-  const auto ok = [&](Vec2 p) {
-    return clearance_mm(w.bundle.map, p) >= o.radius_mm + 10.0 &&
-           nav::geometry::distance(p, r.start.position()) >= keep_off &&
-           nav::geometry::distance(p, r.goal.position()) >= keep_off;
-  };
-  const int legs = nav::test::uniform_int(rng, 2, 3);
-  for (int attempt = 0; attempt < 200 && static_cast<int>(o.waypoints.size()) <= legs; ++attempt) {
-    const Vec2 p{nav::test::uniform(rng, 0, 3000), nav::test::uniform(rng, 0, 2000)};
-    if (!ok(p)) continue;
-    const auto clear = [&](Vec2 a, Vec2 b) {
-      const int steps = static_cast<int>(nav::geometry::distance(a, b) / 20.0) + 1;
-      for (int k = 1; k <= steps; ++k) {
-        if (!ok(a + (b - a) * (double(k) / steps))) return false;
-      }
-      return true;
-    };
-    if (!o.waypoints.empty() && !clear(o.waypoints.back(), p)) continue;
-    const bool last = static_cast<int>(o.waypoints.size()) == legs;
-    if (last && !clear(p, o.waypoints.front())) continue;  // and back to the first
-    o.waypoints.push_back(p);
-  }
-  if (o.waypoints.size() < 2) return std::nullopt;
-  return o;
-}
-
-// Whether the opponents' routes cross every way from start to goal: no path avoids the whole
-// strips their discs sweep (one capsule per leg of each loop, vertices on the disc's radius, so
-// the strip is if anything slightly thin; two opponents together may close what neither does
-// alone). Independent of the controller: a run counts as blocked by the opponents only when
-// this holds, not merely because the robot waited.
-bool route_cuts_every_path(const World& w, std::span<const nav::run::OpponentScript> opponents,
-                           Vec2 start, Vec2 goal) {
-  constexpr int kArcSteps = 12;  // per half circle
-  std::vector<Polygon> capsules;
-  for (const nav::run::OpponentScript& o : opponents) {
-    const std::size_t n = o.waypoints.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec2 a = o.waypoints[i], b = o.waypoints[(i + 1) % n];
-      if (!o.loop && i + 1 == n) break;  // not back to the first
-      if (a == b) continue;              // the neighbouring legs' capsules cover the point
-      const double heading = std::atan2(b.y - a.y, b.x - a.x);
-      Polygon c;
-      for (int k = 0; k <= kArcSteps; ++k) {  // round b, then round a: counter-clockwise
-        const double t = heading - kPi / 2 + kPi * k / kArcSteps;
-        c.push_back(b + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
-      }
-      for (int k = 0; k <= kArcSteps; ++k) {
-        const double t = heading + kPi / 2 + kPi * k / kArcSteps;
-        c.push_back(a + Vec2{std::cos(t), std::sin(t)} * o.radius_mm);
-      }
-      capsules.push_back(std::move(c));
-    }
-  }
-  if (capsules.empty()) return false;
-  std::vector<nav::planning::MovingObstacle> obstacles;
-  for (const Polygon& c : capsules) obstacles.push_back({c.front(), 0.0, c});
-  nav::planning::PlannerOptions options;
-  options.max_moving_obstacles = static_cast<int>(obstacles.size());
-  options.max_moving_vertices = 4 * (kArcSteps + 1);
-  nav::planning::PathPlanner planner(*w.graph, w.radius_mm, options);
-  if (!planner.set_moving_obstacles(obstacles)) {
-    throw nav::Error("nav-soak: the opponent's route does not fit the planner");
-  }
-  return !planner.plan(start, goal);
-}
-
 struct Outcome {
   nav::run::RunReport report;
   nav::test::ContactSummary contacts;
@@ -414,8 +332,8 @@ int main(int argc, char** argv) {
       // predicts their motion and must keep out of their way).
       const int count = o.sensing ? nav::test::uniform_int(rng, 1, 2) : 1;
       for (int k = 0; k < count; ++k) {
-        std::optional<nav::run::OpponentScript> opp =
-            random_opponent(rng, *r.world, r, o.opponent_accel_mm_s2);
+        std::optional<nav::run::OpponentScript> opp = nav::soak::random_opponent(
+            rng, *r.world, r.start.position(), r.goal.position(), o.opponent_accel_mm_s2);
         if (!opp) continue;
         const bool rude = o.rude_opponents || (o.sensing && nav::test::uniform_int(rng, 0, 2) == 0);
         if (rude) opp->give_way_mm = 0.0;
@@ -431,9 +349,9 @@ int main(int argc, char** argv) {
 
     Outcome out;
     try {
-      r.route_cuts_every_path =
-          r.path_exists && !r.opponents.empty() &&
-          route_cuts_every_path(*r.world, r.opponents, r.start.position(), r.goal.position());
+      r.route_cuts_every_path = r.path_exists && !r.opponents.empty() &&
+                                nav::soak::route_cuts_every_path(
+                                    *r.world, r.opponents, r.start.position(), r.goal.position());
       out = execute(r, o);
     } catch (const nav::Error& e) {
       out.explanation = std::string("UNEXPLAINED set-up error: ") + e.what();
