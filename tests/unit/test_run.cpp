@@ -407,6 +407,51 @@ TEST(LegFollower, StandingRobotGetsOutOfTheWayOfAnOpponentThatNeverGivesWay) {
   EXPECT_GT(least_gap_mm, 0.0);
 }
 
+// tests/scenarios/maps/pocket.yaml: two obstacles beside the table's left edge closer together
+// than the circumcircle, which the rectangular robot can still drive between. A robot that got
+// into the pocket (an evasion carried it there in the docking soak) used to end its leg no-path
+// at once; it now backs out the way it came to where the tangent graph finds a path, and goes on.
+// One that started the leg there has no way it came: no path, at once, as before.
+TEST(LegFollower, BacksOutOfAPocketTheTangentGraphHasNoWayOutOf) {
+  static const map::Bundle b = test::build_planned_bundle("tests/scenarios/maps/pocket.yaml");
+  const run::RunParams params;
+  run::Mission m;
+  m.legs.resize(1);
+  m.legs[0].goal = b.map.find_goal("beyond")->pose;
+  const Pose outside = b.map.find_goal("outside")->pose, inside = b.map.find_goal("inside")->pose;
+  const dwa::RobotLimits limits = limits_of(b.map.robot);
+  for (const bool came_from_outside : {false, true}) {
+    run::MissionGeometry geometry(b, m, inside, params);
+    run::ShapeRuntime& shape = geometry.shape("default");
+    ASSERT_FALSE(shape.planner->plan(inside.position(), m.legs[0].goal.position()));
+    ASSERT_TRUE(shape.planner->plan(outside.position(), m.legs[0].goal.position()));
+    dwa::Controller controller(shape.world, limits, params.controller);
+    run::LegFollower follower(controller, params, inside.position());
+    follower.start(m.legs[0], shape, nullptr, 0.0);
+    double t = 0.0;
+    if (came_from_outside) {  // a cycle there (a path), then in the pocket
+      ASSERT_EQ(follower.step(run::LegInput{t, outside, {0.0, 0.0}}).event, run::LegEvent::driving);
+      t += params.replan_period_s;
+    }
+    sim::RobotModel model(run::simulated_robot_params(b, params), inside);
+    run::LegEvent last = run::LegEvent::driving;
+    bool backed_out = false;
+    for (int i = 0; i < 1000 && last == run::LegEvent::driving; ++i) {  // 20 s
+      const run::LegStep s =
+          follower.step(run::LegInput{t + model.time_s(),
+                                      model.true_pose(),
+                                      {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}});
+      last = s.event;
+      backed_out |= s.status != nullptr && std::string(s.status) == "backing-out";
+      model.command(s.command.left_mm_s, s.command.right_mm_s);
+      model.advance(limits.cycle_s);
+      ASSERT_FALSE(collision::footprint_touches(shape.exact, model.true_pose()));
+    }
+    EXPECT_EQ(last, came_from_outside ? run::LegEvent::reached : run::LegEvent::no_path);
+    EXPECT_EQ(backed_out, came_from_outside);
+  }
+}
+
 // A standing tracked robot whose disc the robot's circumcircle already overlaps (an opponent
 // that waits for the robot to leave): the circle test refuses every motion, moving away too,
 // so the follower hands such a disc to the exact check as a polygon, and the robot leaves.

@@ -48,6 +48,11 @@ constexpr double kEscapeEnoughGap_mm = 120.0, kEscapeRechoose_s = 0.2;
 // Never below kNearMinCap_mm_s (the robot must still be able to leave).
 constexpr double kNearSpeedFloor_mm_s = 100.0, kNearReaction_s = 0.15, kNearMinCap_mm_s = 150.0;
 constexpr double kSettledSpeed_mm_s = 10.0;  // standing, as far as arriving goes
+// The way the robot came (LegFollower::crumbs_): a pose every kCrumbEvery_mm of travel. Where the
+// tangent graph finds no way out of where the robot is but found one earlier in the leg, the
+// robot drives back along it, a crumb at a time (within kCrumbReached_mm of each), planning
+// again as it goes.
+constexpr double kCrumbEvery_mm = 30.0, kCrumbReached_mm = 5.0;
 constexpr double kArriveSigmas = 3.0;
 // A standing tracked robot (slower than kThreatSpeed_mm_s) whose disc the robot's circumcircle
 // already overlaps goes to the controller as a polygon (exact check) instead of a disc (circle
@@ -154,6 +159,8 @@ void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid*
   phase_ = Phase::drive;
   need_plan_ = true;
   first_path_recorded_ = false;
+  path_found_ = retracing_ = false;
+  crumb_count_ = crumb_next_ = retrace_left_ = 0;
   leg_start_s_ = t_s;
 }
 
@@ -220,7 +227,49 @@ LegInput LegFollower::split_discs(const LegInput& in) {
   return out;
 }
 
+LegStep LegFollower::retrace(const LegInput& in, LegStep out) {
+  // The newest crumb not yet reached: backwards along the line through it at its heading (in
+  // reverse where the robot came forward), checked against the walls as a docking approach.
+  while (retrace_left_ > 0) {
+    const geometry::Pose& c = crumbs_[(crumb_next_ + crumbs_.size() - 1) % crumbs_.size()];
+    if (geometry::distance(in.pose.position(), c.position()) > kCrumbReached_mm) break;
+    crumb_next_ = (crumb_next_ + crumbs_.size() - 1) % crumbs_.size();
+    --crumb_count_;
+    --retrace_left_;
+  }
+  if (retrace_left_ == 0 || crumb_count_ == 0) {
+    retracing_ = false;  // back where it started the leg: plan again (no path: no-path)
+    path_found_ = false;
+    need_plan_ = true;
+    out.command = brake(in.measured);
+    out.status = "waiting-for-path";
+    return out;
+  }
+  const geometry::Pose& c = crumbs_[(crumb_next_ + crumbs_.size() - 1) % crumbs_.size()];
+  const geometry::Vec2 heading{std::cos(c.theta_rad), std::sin(c.theta_rad)};
+  const bool came_forward = geometry::dot(in.pose.position() - c.position(), heading) >= 0.0;
+  const dwa::DockSegment back{c, came_forward, 0.0,
+                              geometry::distance(in.pose.position(), c.position())};
+  out.command =
+      dwa::dock_command(shape_->dock, back, in.pose, in.measured, dock_limits(), in.moving).command;
+  out.status = "backing-out";
+  return out;
+}
+
+void LegFollower::drop_crumb(const geometry::Pose& pose) {
+  if (crumb_count_ > 0 &&
+      geometry::distance(pose.position(),
+                         crumbs_[(crumb_next_ + crumbs_.size() - 1) % crumbs_.size()].position()) <
+          kCrumbEvery_mm) {
+    return;
+  }
+  crumbs_[crumb_next_] = pose;
+  crumb_next_ = (crumb_next_ + 1) % crumbs_.size();
+  crumb_count_ = std::min(crumb_count_ + 1, crumbs_.size());
+}
+
 LegStep LegFollower::step(const LegInput& in_all) {
+  if (!retracing_) drop_crumb(in_all.pose);
   const LegInput in = split_discs(in_all);
   LegStep out;
   const dwa::RobotLimits& limits = controller_.limits();
@@ -312,7 +361,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
   return phase_ == Phase::final_turn ? final_turn(in, out) : drive(in, to_goal, out);
 }
 
-LegStep LegFollower::dock(const LegInput& in, LegStep out) {
+dwa::DockLimits LegFollower::dock_limits() const {
   const dwa::RobotLimits& limits = controller_.limits();
   dwa::DockLimits dl;
   dl.speed_mm_s = params_.dock_speed_mm_s;
@@ -320,6 +369,11 @@ LegStep LegFollower::dock(const LegInput& in, LegStep out) {
   dl.wheel_base_mm = limits.wheel_base_mm;
   dl.max_wheel_accel_mm_s2 = limits.wheels.max_accel_mm_s2;
   dl.cycle_s = limits.cycle_s;
+  return dl;
+}
+
+LegStep LegFollower::dock(const LegInput& in, LegStep out) {
+  const dwa::DockLimits dl = dock_limits();
   const dwa::DockSegment segment = this->segment();
   const dwa::DockStep s =
       dwa::dock_command(shape_->dock, segment, in.pose, in.measured, dl, in.moving);
@@ -422,6 +476,15 @@ void LegFollower::plan(const LegInput& in, LegStep& out) {
       planner.clear_moving_obstacles();
       blocked_for_good = !planner.plan(in.pose.position(), goal);
     }
+    // The polygonal robot went where the circumcircle model has no way out (an evasion carried
+    // it between two obstacles closer together than its circumcircle: the docking soak): back
+    // the way it came, to where a path existed.
+    if (blocked_for_good && path_found_ && crumb_count_ > 0) {
+      if (!retracing_) retrace_left_ = crumb_count_;
+      retracing_ = true;
+      waypoints_.clear();
+      return;
+    }
     if (blocked_for_good) {
       out.event = LegEvent::no_path;
       std::snprintf(out.message, sizeof out.message,
@@ -431,8 +494,16 @@ void LegFollower::plan(const LegInput& in, LegStep& out) {
     waypoints_.clear();
     return;
   }
+  // Backing out: on until the fulcrum is clear of the expanded obstacles (a path found from
+  // inside them may start from the pocket's side and lead back in).
+  if (retracing_ && path.start_moved) {
+    waypoints_.clear();
+    return;
+  }
   waypoints_.assign(path.waypoints.begin(), path.waypoints.end());
   target_ = 1;
+  path_found_ = true;
+  retracing_ = false;
   nf_other_way_ = false;
   if (has_opponents && grid_ != nullptr) {
     const double nf_mm = planning::nav_value(*grid_, in.pose.position());
@@ -467,6 +538,7 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
     stall_anchor_ = in.pose.position();
     stall_check_s_ = t;
   }
+  if (out.event == LegEvent::driving && retracing_) return retrace(in, out);
   if (out.event != LegEvent::driving || waypoints_.size() < 2) {
     if (out.event == LegEvent::driving && evade(in, out)) return out;
     out.command = brake(in.measured);

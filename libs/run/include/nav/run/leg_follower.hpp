@@ -144,6 +144,15 @@ class LegFollower {
   /// the NF there swung the robot between the two ways until the time limit (found by the soak).
   bool nf_other_way_ = false;
   bool first_path_recorded_ = false;
+  /// The way the robot came this leg, to back out along (see plan() and retrace()).
+  std::array<geometry::Pose, 64> crumbs_{};
+  std::size_t crumb_count_ = 0, crumb_next_ = 0, retrace_left_ = 0;
+  bool path_found_ = false;  ///< this leg, the planner has found a path
+  bool retracing_ = false;
+  void drop_crumb(const geometry::Pose& pose);
+  LegStep retrace(const LegInput& in, LegStep out);
+  /// The docking approach's limits (also backing out along the way the robot came).
+  dwa::DockLimits dock_limits() const;
   double last_plan_s_, leg_start_s_ = 0.0;
   // The stall watch: a robot that has not moved 30 mm in 2 s while driving.
   double stall_check_s_ = 0.0, stall_until_s_ = -1.0;
