@@ -115,6 +115,36 @@ bool turn_free_nearby(const collision::CollisionWorld& world, const geometry::Po
   return true;
 }
 
+// Whether the robot can stand at `turned` (its heading `turned_by_rad` off the one it needs) and
+// turn back by -turned_by_rad, the short way, as the controller's turn on the spot does.
+bool turns_back_free(const collision::CollisionWorld& world, const geometry::Pose& turned,
+                     double turned_by_rad) {
+  return !collision::footprint_touches(world, turned) &&
+         turn_free_nearby(world, turned, turned_by_rad < 0.0, std::abs(turned_by_rad));
+}
+
+// Every single-stretch approach searched: forward, then in reverse (when allowed), straight and
+// each arc either way; f(reverse, curvature_per_mm).
+template <class F>
+void for_each_approach(bool allow_reverse, F&& f) {
+  for (const bool reverse : {false, true}) {
+    if (reverse && !allow_reverse) break;
+    for (const double k : kApproachCurvatures_per_mm) {
+      for (const double curvature : {k, -k}) {
+        if (k == 0.0 && curvature < 0.0) continue;  // -0: the same line
+        f(reverse, curvature);
+      }
+    }
+  }
+}
+
+// Between approaches about as long, the pre-dock pose nearer to where the robot comes from: up
+// to this much added (mm) for one 3 m away.
+constexpr double kAsLong_mm = 50.0;
+double far_cost_mm(geometry::Vec2 predock, geometry::Vec2 from) {
+  return kAsLong_mm * std::min(1.0, geometry::distance(predock, from) / 3000.0);
+}
+
 // Two stretches (DockPlan::via): a stretch into the goal at its heading, free for a little,
 // with a junction on it where the robot turns on the spot by part of a turn onto a second
 // stretch that leads out to a pre-dock pose; per direction and curvature of the stretch into the
@@ -125,7 +155,6 @@ bool plan_via(const collision::CollisionWorld& controller_world,
               geometry::Vec2 from, bool allow_reverse, std::span<const map::ObstacleGeometry> names,
               const std::function<bool(geometry::Vec2)>& reachable, DockPlan& plan,
               int& unreachable) {
-  constexpr double kAsLong_mm = 50.0;
   constexpr double kTurnCost_mm_per_rad = 100.0;  // a turn on the spot costs time, as a detour
   constexpr double kInnerCurvatures_per_mm[] = {0.0, 1.0 / 1000.0, -1.0 / 1000.0, 1.0 / 400.0,
                                                 -1.0 / 400.0};
@@ -147,40 +176,30 @@ bool plan_via(const collision::CollisionWorld& controller_world,
         for (const double turn_deg : kJunctionTurns_deg) {
           for (const double sign : {1.0, -1.0}) {
             const double d_rad = sign * turn_deg * std::numbers::pi / 180.0;
+            // At the junction the robot turns from jh back to j's heading.
             const geometry::Pose jh{j.x_mm, j.y_mm, geometry::wrap_angle(j.theta_rad + d_rad)};
-            if (collision::footprint_touches(dock_world, jh)) continue;
-            // At the junction the robot turns from jh back to j's heading: by -d_rad, the short
-            // way (as the controller's turn on the spot does).
-            if (!turn_free_nearby(dock_world, jh, d_rad < 0.0, std::abs(d_rad))) continue;
-            for (const bool reverse2 : {false, true}) {
-              if (reverse2 && !allow_reverse) break;
-              for (const double k : kApproachCurvatures_per_mm) {
-                for (const double k2 : {k, -k}) {
-                  if (k == 0.0 && k2 < 0.0) continue;
-                  const Approach a = search(dock_world, controller_world, jh, reverse2, k2, names);
-                  if (!a.found) continue;
-                  if (reachable && !reachable(a.predock.position())) {
-                    ++unreachable;
-                    continue;
-                  }
-                  here = true;
-                  const double cost =
-                      s + a.approach_mm + kTurnCost_mm_per_rad * std::abs(d_rad) +
-                      kAsLong_mm *
-                          std::min(1.0, geometry::distance(a.predock.position(), from) / 3000.0);
-                  if (found && cost >= best_cost - 1e-9) continue;
-                  found = true;
-                  best_cost = cost;
-                  plan.kind = reverse1 ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
-                  plan.entry = goal;
-                  plan.curvature_per_mm = k1;
-                  plan.approach_mm = s;
-                  plan.via = true;
-                  plan.outer = {jh, reverse2, k2, a.approach_mm};
-                  plan.predock = a.predock;
-                }
+            if (!turns_back_free(dock_world, jh, d_rad)) continue;
+            for_each_approach(allow_reverse, [&](bool reverse2, double k2) {
+              const Approach a = search(dock_world, controller_world, jh, reverse2, k2, names);
+              if (!a.found) return;
+              if (reachable && !reachable(a.predock.position())) {
+                ++unreachable;
+                return;
               }
-            }
+              here = true;
+              const double cost = s + a.approach_mm + kTurnCost_mm_per_rad * std::abs(d_rad) +
+                                  far_cost_mm(a.predock.position(), from);
+              if (found && cost >= best_cost - 1e-9) return;
+              found = true;
+              best_cost = cost;
+              plan.kind = reverse1 ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
+              plan.entry = goal;
+              plan.curvature_per_mm = k1;
+              plan.approach_mm = s;
+              plan.via = true;
+              plan.outer = {jh, reverse2, k2, a.approach_mm};
+              plan.predock = a.predock;
+            });
           }
           if (here) break;  // the smallest turn at this junction that leads out
         }
@@ -202,7 +221,6 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    geometry::Vec2 from, bool allow_reverse,
                    std::span<const map::ObstacleGeometry> obstacle_names,
                    const std::function<bool(geometry::Vec2)>& reachable) {
-  constexpr double kAsLong_mm = 50.0;
   DockPlan plan;
   // None needed where it turns freely, also a few mm off the goal (where it stops): a goal with
   // less to spare stopped 0.3 mm beyond and could not turn (the docking soak).
@@ -228,51 +246,38 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
       const double offset_rad = sign * offset_deg * std::numbers::pi / 180.0;
       const geometry::Pose entry{goal.x_mm, goal.y_mm,
                                  geometry::wrap_angle(goal.theta_rad + offset_rad)};
-      if (offset_deg != 0.0) {
-        if (collision::footprint_touches(dock_world, entry)) continue;
-        // From the entry heading back to the goal's: turning by -offset.
-        if (!turn_free_nearby(dock_world, entry, offset_rad < 0.0, std::abs(offset_rad))) {
-          continue;
+      // From the entry heading back to the goal's: turning by -offset.
+      if (offset_deg != 0.0 && !turns_back_free(dock_world, entry, offset_rad)) continue;
+      for_each_approach(allow_reverse, [&](bool reverse, double curvature) {
+        // The straight approach's reason is the telling one (arcs fail the same way).
+        const bool telling = curvature == 0.0 && offset_deg == 0.0;
+        const Approach a =
+            search(dock_world, controller_world, entry, reverse, curvature, obstacle_names);
+        if (!a.found) {
+          if (telling) (reverse ? why_reverse : why_forward) = a.why;
+          return;
         }
-      }
-      for (const bool reverse : {false, true}) {
-        if (reverse && !allow_reverse) break;
-        for (const double k : kApproachCurvatures_per_mm) {
-          for (const double curvature : {k, -k}) {
-            if (k == 0.0 && curvature < 0.0) continue;  // -0: the same line
-            const Approach a =
-                search(dock_world, controller_world, entry, reverse, curvature, obstacle_names);
-            if (!a.found) {
-              // The straight approach's reason is the telling one (arcs fail the same way).
-              if (k == 0.0 && offset_deg == 0.0) (reverse ? why_reverse : why_forward) = a.why;
-              continue;
-            }
-            if (reachable && !reachable(a.predock.position())) {
-              if (k == 0.0 && offset_deg == 0.0) {
-                (reverse ? why_reverse : why_forward) =
-                    std::string(reverse ? "in reverse" : "forward") +
-                    ": no path leads to where it would start";
-              }
-              ++unreachable;
-              continue;
-            }
-            // Shorter first; between about as long, the pre-dock pose nearer to where it comes
-            // from.
-            const double cost =
-                a.approach_mm +
-                kAsLong_mm * std::min(1.0, geometry::distance(a.predock.position(), from) / 3000.0);
-            if (!found || cost < best_cost - 1e-9) {
-              found = true;
-              best_cost = cost;
-              plan.kind = reverse ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
-              plan.entry = entry;
-              plan.predock = a.predock;
-              plan.approach_mm = a.approach_mm;
-              plan.curvature_per_mm = a.curvature_per_mm;
-            }
+        if (reachable && !reachable(a.predock.position())) {
+          if (telling) {
+            (reverse ? why_reverse : why_forward) =
+                std::string(reverse ? "in reverse" : "forward") +
+                ": no path leads to where it would start";
           }
+          ++unreachable;
+          return;
         }
-      }
+        // Shorter first; between about as long, the pre-dock pose nearer to where it comes from.
+        const double cost = a.approach_mm + far_cost_mm(a.predock.position(), from);
+        if (!found || cost < best_cost - 1e-9) {
+          found = true;
+          best_cost = cost;
+          plan.kind = reverse ? DockPlan::Kind::reverse : DockPlan::Kind::forward;
+          plan.entry = entry;
+          plan.predock = a.predock;
+          plan.approach_mm = a.approach_mm;
+          plan.curvature_per_mm = a.curvature_per_mm;
+        }
+      });
     }
     if (found) break;  // the least offset that has an approach
   }

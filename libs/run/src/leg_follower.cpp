@@ -231,8 +231,9 @@ LegStep LegFollower::retrace(const LegInput& in, LegStep out) {
   // The newest crumb not yet reached: backwards along the line through it at its heading (in
   // reverse where the robot came forward), checked against the walls as a docking approach.
   while (retrace_left_ > 0) {
-    const geometry::Pose& c = crumbs_[(crumb_next_ + crumbs_.size() - 1) % crumbs_.size()];
-    if (geometry::distance(in.pose.position(), c.position()) > kCrumbReached_mm) break;
+    if (geometry::distance(in.pose.position(), newest_crumb().position()) > kCrumbReached_mm) {
+      break;
+    }
     crumb_next_ = (crumb_next_ + crumbs_.size() - 1) % crumbs_.size();
     --crumb_count_;
     --retrace_left_;
@@ -245,7 +246,7 @@ LegStep LegFollower::retrace(const LegInput& in, LegStep out) {
     out.status = "waiting-for-path";
     return out;
   }
-  const geometry::Pose& c = crumbs_[(crumb_next_ + crumbs_.size() - 1) % crumbs_.size()];
+  const geometry::Pose& c = newest_crumb();
   const geometry::Vec2 heading{std::cos(c.theta_rad), std::sin(c.theta_rad)};
   const bool came_forward = geometry::dot(in.pose.position() - c.position(), heading) >= 0.0;
   const dwa::DockSegment back{c, came_forward, 0.0,
@@ -258,9 +259,7 @@ LegStep LegFollower::retrace(const LegInput& in, LegStep out) {
 
 void LegFollower::drop_crumb(const geometry::Pose& pose) {
   if (crumb_count_ > 0 &&
-      geometry::distance(pose.position(),
-                         crumbs_[(crumb_next_ + crumbs_.size() - 1) % crumbs_.size()].position()) <
-          kCrumbEvery_mm) {
+      geometry::distance(pose.position(), newest_crumb().position()) < kCrumbEvery_mm) {
     return;
   }
   crumbs_[crumb_next_] = pose;

@@ -150,6 +150,9 @@ class LegFollower {
   bool path_found_ = false;  ///< this leg, the planner has found a path
   bool retracing_ = false;
   void drop_crumb(const geometry::Pose& pose);
+  const geometry::Pose& newest_crumb() const {
+    return crumbs_[(crumb_next_ + crumbs_.size() - 1) % crumbs_.size()];
+  }
   LegStep retrace(const LegInput& in, LegStep out);
   /// The docking approach's limits (also backing out along the way the robot came).
   dwa::DockLimits dock_limits() const;
