@@ -219,7 +219,7 @@ TEST(PoseFilter, ChiSquareGateRejectsOutliers) {
   EXPECT_NEAR(f->gate_3dof(), 11.3449, 1e-4);
 }
 
-// A robot truly 60 mm off the pose it was told (σ 10 mm): every measurement is outside the gate.
+// A robot truly 60 mm off the pose it was told (σ 5 mm): every measurement is outside the gate.
 // After relocalise_after of them in a row that agree with each other the estimate moves to
 // them; outliers in random directions, as many in a row, never do that.
 TEST(PoseFilter, RelocalisesAfterAgreeingRejectionsNotAfterRandomOutliers) {

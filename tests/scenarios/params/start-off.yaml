@@ -1,5 +1,5 @@
 # sensing.yaml's robot placed by hand 60 mm and 3° off the start it is told (the pose filter
-# starts with σ 10 mm, 1°: every measurement is outside the χ² gate at first). The filter must
+# starts with σ 5 mm, 1°: every measurement is outside the χ² gate at first). The filter must
 # relocalise on the measurements that agree with each other (docs/sensing.md, Relocalisation).
 sim:
   latency_s: 0.04

@@ -32,7 +32,11 @@ struct PoseFilterParams {
   double wheel_variance_mm2_per_mm = 0.01;
   /// Extra heading noise per rad turned (rad²/rad): slip while turning that the wheels miss.
   double turn_variance_rad2_per_rad = 1e-4;
-  double initial_sigma_xy_mm = 10.0;       ///< σ of the start pose, each axis
+  /// σ of the start pose, each axis: a robot set down against its start area's borders (a jig),
+  /// as teams do. It was 10 mm: the first fix then moved the estimate by 80 % of its error, and
+  /// a 4σ fix (one run in a thousand) left it 16 mm off (docs/sensing.md). Placed farther off,
+  /// the fixes are rejected at first and the relocalisation (below) takes over.
+  double initial_sigma_xy_mm = 5.0;
   double initial_sigma_theta_rad = 0.017;  ///< σ of the start heading (about 1°)
   /// Measurements older than this (relative to the latest odometry) are rejected as too old.
   double max_delay_s = 0.2;
