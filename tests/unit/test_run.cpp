@@ -600,6 +600,35 @@ TEST(RunMission, NoCycleAllocatesWithAnOpponentReplanningAndDocking) {
   g_counting = false;
 }
 
+// Drives whose latency the controller was not told (controller.latency_s left at 0, the
+// drives 40 ms late): the speeds the drives report trail the setpoints by two cycles. Starting
+// each cycle's window from those readings braked at about half the limit, and the robot hit
+// the obstacles beside both goals; starting from the last setpoints within a cycle's change of
+// the readings it brakes in time (runner.cpp, lag_free).
+TEST(RunMission, DrivesLateByAnUnknownLatencyStillBrakeInTime) {
+  const map::Bundle& b = eurobot();
+  run::RunParams params;
+  params.sim_latency_s = 0.04;
+  params.sim_ticks_per_mm = 20;
+  params.sim_slip_stddev = 0.005;
+  for (const Pose goal :
+       {Pose{2600, 500, std::numbers::pi}, Pose{2500, 1500, std::numbers::pi / 2}}) {
+    SCOPED_TRACE(goal.x_mm);
+    run::RunSetup setup;
+    setup.bundle = &b;
+    run::Leg leg;
+    leg.goal = goal;
+    setup.mission.legs = {leg};
+    setup.start = b.map.find_goal("start")->pose;
+    setup.params = params;
+    std::ofstream log("/dev/null");
+    setup.log = &log;
+    const run::RunReport r = run::run_simulated(setup);
+    EXPECT_EQ(r.outcome, run::RunOutcome::reached) << r.message;
+    EXPECT_GT(r.min_clearance_mm, 0.0) << r.message;
+  }
+}
+
 }  // namespace
 
 // Docking (docs/docking.md) on the Eurobot bundle: goals only the exact outline at their heading
