@@ -413,6 +413,46 @@ TEST(Controller, MovingDiscsRefuseMotionsIntoTheirPredictedWay) {
   }
 }
 
+// A standing robot with a tracked robot coming at it: standing still is not admissible, with
+// every sampler, whether (0, 0) is a lattice point of the window (grid) or only the stop sample;
+// the same disc going away leaves it admissible. (A lattice point at (0, 0) used to skip the
+// disc check: the soak's evading robot stood on it while an opponent drove into it.)
+TEST(Controller, StandingStillIsCheckedAgainstTheMovingDiscs) {
+  const RobotLimits limits = eurobot_limits();
+  const collision::MovingDiscCheck check(empty_table().world);
+  // (The stochastic grid draws no sample at exactly (0, 0).)
+  for (const SamplerKind k :
+       {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_radial}) {
+    SCOPED_TRACE(to_string(k));
+    ControllerParams params;
+    params.sampler.kind = k;
+    Controller c(empty_table().world, limits, params);
+    CycleInput in;
+    in.pose = {800, 1000, 0};
+    in.measured = {0, 0};
+    in.target = {2500, 1000};
+    in.disc_check = &check;
+    const auto standing = [&](Vec2 velocity) {
+      const collision::MovingDisc d{{1400, 1000}, 160, velocity};
+      in.discs = std::span(&d, 1);
+      c.cycle(in);
+      int seen = 0, admissible = 0;
+      for (const Sample& x : c.samples()) {
+        if (x.speeds.left_mm_s != 0 || x.speeds.right_mm_s != 0) continue;
+        ++seen;
+        admissible += x.admissible ? 1 : 0;
+      }
+      return std::pair{seen, admissible};
+    };
+    const auto [coming_seen, coming_admissible] = standing({-300, 0});
+    const auto [going_seen, going_admissible] = standing({300, 0});
+    EXPECT_GT(coming_seen, 0);
+    EXPECT_EQ(coming_admissible, 0);
+    EXPECT_GT(going_admissible, 0);
+    (void)going_seen;
+  }
+}
+
 // The moving discs' circle test, fast (per-sampling constants, what the fulcrum can reach skips
 // discs and instants, squared distances) against the plain reference (SamplerConfig::fast_paths
 // = false: the test as it was written first) on seeded states with 1-4 discs, half of them

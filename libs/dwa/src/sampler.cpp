@@ -353,6 +353,17 @@ void check_discs(const SamplingContext& ctx, const DiscScreen& screen,
   }
 }
 
+// Standing where the robot is for disc_dwell_s: clear of every tracked robot's predicted way?
+// (The walls do not move.)
+bool standing_clear(const SamplingContext& ctx, const DiscScreen& screen) {
+  if (!has_discs(ctx)) return true;
+  collision::MotionTiming standing;
+  standing.horizon_s = ctx.disc_dwell_s;
+  const collision::Motion still =
+      collision::motion_from_wheel_speeds(ctx.pose, 0.0, 0.0, ctx.wheel_base_mm);
+  return standing.horizon_s <= 0.0 || circle_clear(ctx, screen, still, standing, 0.0);
+}
+
 // check_sample with the sampling's disc constants.
 Sample checked_sample(const SamplingContext& ctx, const DiscScreen& screen, WheelSpeeds speeds,
                       const SamplerConfig& config) {
@@ -362,7 +373,11 @@ Sample checked_sample(const SamplingContext& ctx, const DiscScreen& screen, Whee
   const collision::Motion motion = collision::motion_from_wheel_speeds(
       ctx.pose, speeds.left_mm_s, speeds.right_mm_s, ctx.wheel_base_mm);
   if (motion.kind == collision::Motion::Kind::stationary) {
-    s.admissible = true;
+    // Checked against the discs like the stop sample: a lattice point at (0, 0) went through
+    // unchecked, and an evading robot (soak seed 2, run 795) stood on it, the one admissible
+    // sample, while an opponent that never gives way drove into it.
+    s.admissible = standing_clear(ctx, screen);
+    s.disc_blocked = !s.admissible;
     s.free_progress = kInf;
     return s;
   }
@@ -450,15 +465,8 @@ void add_stop_sample(const SamplingContext& ctx, const DiscScreen& screen, const
   if (o.x < 0 || o.x > 1 || o.y < 0 || o.y > 1 || out.full()) return;
   Sample s;
   s.speeds = {0.0, 0.0};
-  s.admissible = true;
-  if (has_discs(ctx)) {
-    collision::MotionTiming standing;
-    standing.horizon_s = ctx.disc_dwell_s;
-    const collision::Motion still =
-        collision::motion_from_wheel_speeds(ctx.pose, 0.0, 0.0, ctx.wheel_base_mm);
-    s.admissible = standing.horizon_s <= 0.0 || circle_clear(ctx, screen, still, standing, 0.0);
-    s.disc_blocked = !s.admissible;
-  }
+  s.admissible = standing_clear(ctx, screen);
+  s.disc_blocked = !s.admissible;
   s.own_check = false;
   s.free_progress = kInf;
   out.push(s);
