@@ -53,6 +53,8 @@ using nav::soak::load_worlds;
 using nav::soak::mix;
 using nav::soak::World;
 constexpr double kPi = std::numbers::pi;
+// Closing on the other robot at most this fast (mm/s): standing, as far as who ran into whom.
+constexpr double kStandingClosing_mm_s = 20.0;
 
 struct Options {
   int runs = 1000;
@@ -283,6 +285,7 @@ int main(int argc, char** argv) {
   int contact_poses = 0, unexplained = 0, opponent_runs = 0, other_misses = 0, blocked = 0;
   int route_cuts = 0, route_cuts_reached = 0;  // opponent runs whose route crosses every way
   int two_opponent_runs = 0, rude_opponents = 0;
+  int run_into = 0;  // contact runs where the opponent ran into a robot backing away or standing
   std::vector<double> final_errors;  // true final position error of the reached runs
   double slowest_ms = 0.0, sim_s = 0.0;
   int slowest_run = -1;
@@ -372,6 +375,11 @@ int main(int argc, char** argv) {
                 out.report.outcome == nav::run::RunOutcome::timed_out;
     other_misses += r.path_exists && !ok && out.report.outcome != nav::run::RunOutcome::timed_out;
     contact_runs += out.contacts.contacts > 0;
+    // Run into: the robot backing away from the opponent or standing (closing at most
+    // kStandingClosing_mm_s) while the opponent came at it.
+    run_into += out.contacts.contacts > 0 &&
+                out.contacts.robot_closing_mm_s <= kStandingClosing_mm_s &&
+                out.contacts.opponent_closing_mm_s > kStandingClosing_mm_s;
     contact_poses += out.contacts.contacts;
     unexplained += !out.explained;
     cycles += out.report.cycles;
@@ -396,6 +404,10 @@ int main(int argc, char** argv) {
         std::printf(" | CONTACT with %s at t %.2f s, pose %s (%d poses)",
                     out.contacts.first_what.c_str(), out.contacts.first_t_s,
                     pose_text(out.contacts.first_pose).c_str(), out.contacts.contacts);
+        if (std::isfinite(out.contacts.robot_closing_mm_s)) {
+          std::printf(" | closing: the robot %.0f mm/s, the opponent %.0f mm/s",
+                      out.contacts.robot_closing_mm_s, out.contacts.opponent_closing_mm_s);
+        }
       }
       std::printf("\n");
     }
@@ -421,6 +433,12 @@ int main(int argc, char** argv) {
       "opponent routes crossing every way from start to goal: %d runs, %d of them reached (the "
       "robot got through while the way was free)\n",
       route_cuts, route_cuts_reached);
+  if (contact_runs > 0) {
+    std::printf(
+        "contacts with an opponent coming at a robot that backed away from it or stood: %d of "
+        "the %d runs with contact\n",
+        run_into, contact_runs);
+  }
   if (!drifts.empty()) {
     std::sort(drifts.begin(), drifts.end());
     std::printf(

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <istream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -85,6 +86,11 @@ struct ContactSummary {
   double first_t_s = NAN;
   std::string first_what;  ///< what it touched first
   geometry::Pose first_pose{NAN, NAN, NAN};
+  /// At the first contact with an opponent: how fast the robot moved towards it and it towards
+  /// the robot (mm/s, along the line between their centres; negative: away). Who drove into
+  /// whom: an opponent that never gives way can run into a robot backing away from it. NaN
+  /// when the first contact was not with an opponent.
+  double robot_closing_mm_s = NAN, opponent_closing_mm_s = NAN;
 };
 
 /// Checks every logged pose of a trajectory log (read with nav::trajectory::parse_csv: the
@@ -94,7 +100,9 @@ inline ContactSummary check_log_contacts(const map::Map& m, std::istream& log,
                                          double opponent_radius_mm = 150.0) {
   ContactSummary s;
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-  for (const trajectory::Row& r : trajectory::parse_csv(text, "trajectory log").rows) {
+  const std::vector<trajectory::Row> rows = trajectory::parse_csv(text, "trajectory log").rows;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const trajectory::Row& r = rows[i];
     if (m.robot.find_shape(r.shape) == nullptr) continue;
     ++s.poses;
     const geometry::Vec2 opponent = r.opponent.value_or(geometry::Vec2{NAN, NAN});
@@ -106,6 +114,28 @@ inline ContactSummary check_log_contacts(const map::Map& m, std::istream& log,
       s.first_t_s = r.t_s;
       s.first_what = what;
       s.first_pose = r.pose;
+      if (what.rfind("opponent", 0) == 0 && i > 0) {
+        // The nearer opponent; its velocity over the last 0.1 s of the log.
+        const bool second =
+            std::isfinite(opponent2.x) &&
+            (!std::isfinite(opponent.x) || geometry::distance(opponent2, r.pose.position()) <
+                                               geometry::distance(opponent, r.pose.position()));
+        std::size_t j = i;
+        while (j > 0 && r.t_s - rows[j].t_s < 0.1) --j;
+        const std::optional<geometry::Vec2>& was = second ? rows[j].opponent2 : rows[j].opponent;
+        const geometry::Vec2 at = second ? opponent2 : opponent;
+        const geometry::Vec2 to = at - r.pose.position();
+        const double d = geometry::norm(to);
+        if (was && d > 0.0 && r.t_s > rows[j].t_s) {
+          const geometry::Vec2 u = to * (1.0 / d);
+          const double v = 0.5 * (r.v_left_mm_s + r.v_right_mm_s);
+          const geometry::Vec2 robot_v{v * std::cos(r.pose.theta_rad),
+                                       v * std::sin(r.pose.theta_rad)};
+          const geometry::Vec2 opp_v = (at - *was) * (1.0 / (r.t_s - rows[j].t_s));
+          s.robot_closing_mm_s = robot_v.x * u.x + robot_v.y * u.y;
+          s.opponent_closing_mm_s = -(opp_v.x * u.x + opp_v.y * u.y);
+        }
+      }
     }
   }
   return s;
