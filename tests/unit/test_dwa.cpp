@@ -376,22 +376,33 @@ TEST(Controller, DwaSteersToAGoalInFreeSpace) {
   }
 }
 
+// The two tests below: a controller with sampler k on the empty floor, and its input at
+// (800, 1000) heading for (2500, 1000) at `measured`, with the moving discs' check.
+namespace {
+Controller disc_controller(SamplerKind k) {
+  ControllerParams params;
+  params.sampler.kind = k;
+  return Controller(empty_table().world, eurobot_limits(), params);
+}
+CycleInput disc_input(WheelSpeeds measured, const collision::MovingDiscCheck& check) {
+  CycleInput in;
+  in.pose = {800, 1000, 0};
+  in.measured = measured;
+  in.target = {2500, 1000};
+  in.disc_check = &check;
+  return in;
+}
+}  // namespace
+
 // Tracked robots as moving discs (docs/sensing.md): on an empty floor, a robot coming head-on
 // makes driving on into its way inadmissible (it would stand still at first), and standing
 // still too when it arrives within the dwell; the same disc moving away leaves both alone.
 TEST(Controller, MovingDiscsRefuseMotionsIntoTheirPredictedWay) {
-  const RobotLimits limits = eurobot_limits();
   const collision::MovingDiscCheck check(empty_table().world);
   for (const SamplerKind k : {SamplerKind::grid, SamplerKind::radial}) {
     SCOPED_TRACE(to_string(k));
-    ControllerParams params;
-    params.sampler.kind = k;
-    Controller c(empty_table().world, limits, params);
-    CycleInput in;
-    in.pose = {800, 1000, 0};
-    in.measured = {400, 400};
-    in.target = {2500, 1000};
-    in.disc_check = &check;
+    Controller c = disc_controller(k);
+    CycleInput in = disc_input({400, 400}, check);
     const auto admissible_ahead = [&](Vec2 disc_at, Vec2 velocity) {
       const collision::MovingDisc d{disc_at, 160, velocity};
       in.discs = std::span(&d, 1);
@@ -418,20 +429,13 @@ TEST(Controller, MovingDiscsRefuseMotionsIntoTheirPredictedWay) {
 // the same disc going away leaves it admissible. (A lattice point at (0, 0) used to skip the
 // disc check: the soak's evading robot stood on it while an opponent drove into it.)
 TEST(Controller, StandingStillIsCheckedAgainstTheMovingDiscs) {
-  const RobotLimits limits = eurobot_limits();
   const collision::MovingDiscCheck check(empty_table().world);
   // (The stochastic grid draws no sample at exactly (0, 0).)
   for (const SamplerKind k :
        {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_radial}) {
     SCOPED_TRACE(to_string(k));
-    ControllerParams params;
-    params.sampler.kind = k;
-    Controller c(empty_table().world, limits, params);
-    CycleInput in;
-    in.pose = {800, 1000, 0};
-    in.measured = {0, 0};
-    in.target = {2500, 1000};
-    in.disc_check = &check;
+    Controller c = disc_controller(k);
+    CycleInput in = disc_input({0, 0}, check);
     const auto standing = [&](Vec2 velocity) {
       const collision::MovingDisc d{{1400, 1000}, 160, velocity};
       in.discs = std::span(&d, 1);
