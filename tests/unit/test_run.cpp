@@ -508,6 +508,35 @@ TEST(LegFollower, LeavesAStandingRobotItsCircumcircleOverlaps) {
   EXPECT_GT(geometry::distance(rig.model.true_pose().position(), rig.start.position()), 50.0);
 }
 
+// A robot whose outline, grown by the safety margin, overlaps the table's edge (7 mm clear of
+// it, the margin 10 mm) and that stalls there plans with half the margin (ShapeRuntime::
+// stalled). When the stall watch's hold ends it keeps that margin until it is clear of the full
+// one: back in the full margin while overlapping it, only motions that do not deepen the
+// overlap were admissible, and one such turn touched in the soak with the heading 1° off.
+TEST(LegFollower, KeepsTheStalledMarginUntilClearOfTheFullOne) {
+  LegRig rig({1200, 147, 0}, {2600, 500, std::numbers::pi});  // to the bundle's target
+  run::ShapeRuntime& shape = rig.geometry.shape("default");
+  ASSERT_TRUE(shape.stalled.has_value());
+  // Along the edge: standing for the first 2 s (the watch finds the stall), then 20 mm/s (the
+  // next watch, 2 s later, finds it moving: the hold ends 3 s after the stall was found).
+  const auto pose_at = [](double t) { return Pose{1200 + 20 * std::max(0.0, t - 2.0), 147, 0}; };
+  bool stalled_seen = false;
+  for (int i = 0; i <= 300; ++i) {  // 6 s
+    const double t = 0.02 * i;
+    const Pose p = pose_at(t);
+    ASSERT_TRUE(collision::footprint_touches(shape.world, p));
+    ASSERT_FALSE(collision::footprint_touches(*shape.stalled, p));
+    const run::LegStep s = rig.follower.step({t, p, {0, 0}});
+    ASSERT_EQ(s.event, run::LegEvent::driving) << s.message;
+    const bool stalled_world = &rig.controller.world() == &*shape.stalled;
+    stalled_seen = stalled_seen || stalled_world;
+    if (t > 5.5) {
+      EXPECT_TRUE(stalled_world) << "t " << t;
+    }
+  }
+  EXPECT_TRUE(stalled_seen);
+}
+
 TEST(Controller, SpeedCapLimitsTheWindowAndABrakingRobotBrakesAtTheLimit) {
   const map::Bundle& b = eurobot();
   const run::RunParams params;

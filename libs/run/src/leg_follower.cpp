@@ -155,6 +155,7 @@ void LegFollower::start(const Leg& leg, ShapeRuntime& shape, const map::NavGrid*
   via_done_ = false;
   settling_turn_ = false;
   dock_blocked_since_s_ = dock_backing_until_s_ = -kInf;
+  in_stalled_world_ = false;
   drive_goal_ = dock_ != nullptr ? dock_->predock : leg.goal;
   phase_ = Phase::drive;
   need_plan_ = true;
@@ -286,9 +287,14 @@ LegStep LegFollower::step(const LegInput& in_all) {
   // Turning at the pre-dock pose, docking and turning at a docked goal: the docking margin (the
   // plan found those turns free with it, not necessarily with the safety margin).
   const bool docking_world = dock_ != nullptr && phase_ != Phase::drive;
-  controller_.set_world(docking_world
-                            ? shape_->dock
-                            : shape_->world_at(in.pose, in.t_s < stall_until_s_, in.margin_mm));
+  // The stalled margin is left only once the outline is clear of the full one: back in the full
+  // margin while overlapping it, only motions that do not deepen the overlap were left, and a
+  // turn that did not deepen it touched with the estimate's heading 1° off (soak seed 3, run
+  // 643: the one contact with an obstacle in 3,000 runs).
+  const collision::CollisionWorld& world =
+      shape_->world_at(in.pose, in.t_s < stall_until_s_ || in_stalled_world_, in.margin_mm);
+  in_stalled_world_ = !docking_world && shape_->stalled && &world == &*shape_->stalled;
+  controller_.set_world(docking_world ? shape_->dock : world);
   leg_params();
   const double to_goal = geometry::distance(in.pose.position(), drive_goal_.position());
   const double leg_tolerance_mm =

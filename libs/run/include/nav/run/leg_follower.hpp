@@ -167,7 +167,8 @@ class LegFollower {
   double last_plan_s_, leg_start_s_ = 0.0;
   // The stall watch: a robot that has not moved 30 mm in 2 s while driving.
   double stall_check_s_ = 0.0, stall_until_s_ = -1.0;
-  double evade_until_s_ = -1.0;  ///< evading (a threat seen) until then
+  bool in_stalled_world_ = false;  ///< the last cycle planned with ShapeRuntime::stalled
+  double evade_until_s_ = -1.0;    ///< evading (a threat seen) until then
   double escape_chosen_s_ = -1.0;
   dwa::WheelSpeeds escape_;  ///< the wheel speeds the robot evades towards
   geometry::Vec2 stall_anchor_;
