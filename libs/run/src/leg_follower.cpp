@@ -228,17 +228,6 @@ LegInput LegFollower::split_discs(const LegInput& in) {
   return out;
 }
 
-std::span<const collision::MovingDisc> LegFollower::checked_discs(const LegInput& in) {
-  if (in.turned.empty()) return in.discs;
-  std::size_t n = 0;
-  for (const std::span<const collision::MovingDisc> part : {in.discs, in.turned}) {
-    for (const collision::MovingDisc& d : part) {
-      if (n < checked_discs_.size()) checked_discs_[n++] = d;
-    }
-  }
-  return {checked_discs_.data(), n};
-}
-
 LegStep LegFollower::retrace(const LegInput& in, LegStep out) {
   // The newest crumb not yet reached: backwards along the line through it at its heading (in
   // reverse where the robot came forward), checked against the walls as a docking approach.
@@ -575,8 +564,8 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   c.pose = in.pose;
   c.measured = in.measured;
   c.moving = in.moving;
-  c.discs = checked_discs(in);
-  c.disc_check = c.discs.empty() ? nullptr : shape_->disc_check.get();
+  c.discs = in.discs;
+  c.disc_check = in.discs.empty() ? nullptr : shape_->disc_check.get();
   c.target = waypoints_[target_];
   c.stop_at_target = target_ + 1 == waypoints_.size();
   c.speed_cap_mm_s = near_speed_cap_mm_s(
