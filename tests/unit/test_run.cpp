@@ -80,6 +80,21 @@ TEST(CommandsInFlight, DrivesTheQueuedCommandsAtTheAccelerationLimit) {
   EXPECT_NEAR(q0.x_mm, 0.5 * 1000 * 0.06 * 0.06, 1e-9);
 }
 
+// Without latency: a cycle starts from the last command where it is within one cycle's change
+// of the reading, else as near it as that allows.
+TEST(CommandsInFlight, WithoutLatencyStartsFromTheLastCommandNearTheReading) {
+  run::CommandsInFlight q(0.0, 0.02);
+  dwa::RobotLimits limits;
+  limits.wheels.max_accel_mm_s2 = 1500;  // 30 mm/s a cycle
+  limits.cycle_s = 0.02;
+  EXPECT_EQ(q.lag_free({100, -50}, limits).left_mm_s, 70);  // nothing sent yet: 0, clamped
+  q.push({380, -40});
+  const dwa::WheelSpeeds s = q.lag_free({400, -50}, limits);
+  EXPECT_EQ(s.left_mm_s, 380);  // braking, the report one cycle stale
+  EXPECT_EQ(s.right_mm_s, -40);
+  EXPECT_EQ(q.lag_free({200, -50}, limits).left_mm_s, 230);  // a wheel that does not follow
+}
+
 TEST(CommandsInFlight, PushKeepsTheNewestCommands) {
   run::CommandsInFlight q(0.04, 0.02);
   ASSERT_EQ(q.count(), 2u);
@@ -633,7 +648,7 @@ TEST(RunMission, NoCycleAllocatesWithAnOpponentReplanningAndDocking) {
 // drives 40 ms late): the speeds the drives report trail the setpoints by two cycles. Starting
 // each cycle's window from those readings braked at about half the limit, and the robot hit
 // the obstacles beside both goals; starting from the last setpoints within a cycle's change of
-// the readings it brakes in time (runner.cpp, lag_free).
+// the readings it brakes in time (CommandsInFlight::lag_free).
 TEST(RunMission, DrivesLateByAnUnknownLatencyStillBrakeInTime) {
   const map::Bundle& b = eurobot();
   run::RunParams params;

@@ -27,7 +27,15 @@ void CommandsInFlight::predict(geometry::Pose& pose, dwa::WheelSpeeds& speeds,
   }
 }
 
+dwa::WheelSpeeds CommandsInFlight::lag_free(dwa::WheelSpeeds measured,
+                                            const dwa::RobotLimits& limits) const {
+  const double dv = limits.wheels.max_accel_mm_s2 * limits.cycle_s;
+  return {std::clamp(last_.left_mm_s, measured.left_mm_s - dv, measured.left_mm_s + dv),
+          std::clamp(last_.right_mm_s, measured.right_mm_s - dv, measured.right_mm_s + dv)};
+}
+
 void CommandsInFlight::push(dwa::WheelSpeeds sent) {
+  last_ = sent;
   if (count_ == 0) return;
   for (std::size_t i = 0; i + 1 < count_; ++i) queue_[i] = queue_[i + 1];
   queue_[count_ - 1] = sent;

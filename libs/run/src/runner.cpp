@@ -198,8 +198,6 @@ class MissionLoop {
   void sense(double t_s, double mono_s, const Pose& believed);
   /// The other robots as the controller and the planner see them this cycle.
   void place_opponents(double t_s, double robot_speed_mm_s);
-  /// The wheel speeds a cycle starts from without latency compensation (below).
-  dwa::WheelSpeeds lag_free(dwa::WheelSpeeds measured) const;
   /// The leg follower's cycle and what its event means for the mission.
   dwa::WheelSpeeds follow(double t_s, const Pose& est, dwa::WheelSpeeds measured,
                           const char*& status);
@@ -274,7 +272,6 @@ class MissionLoop {
   WheelTravel travel_;
   LegFollower follower_;
   CommandsInFlight in_flight_;
-  dwa::WheelSpeeds last_sent_{0.0, 0.0};  ///< the setpoints sent last cycle
   std::vector<ScriptedOpponent> scripted_;
   bool tracking_ = false;
   std::array<sensing::SimRobot, OpponentDiscs::kCapacity> true_robots_{};
@@ -406,7 +403,8 @@ bool MissionLoop::cycle(drive::MonoTime now, double t) {
   }
   const bool may_move = !estop_ && match_ != MatchState::over && !finished_;
   if (decision.mode == drive::SupervisorMode::running && may_move && current_ != nullptr) {
-    command = follow(t, est, in_flight_.count() > 0 ? measured : lag_free(measured), status);
+    command = follow(
+        t, est, in_flight_.count() > 0 ? measured : in_flight_.lag_free(measured, limits_), status);
   } else if (service_ != nullptr && decision.mode == drive::SupervisorMode::running) {
     status = estop_ ? "estop" : match_ == MatchState::over ? "match-over" : "idle";
   }
@@ -414,7 +412,6 @@ bool MissionLoop::cycle(drive::MonoTime now, double t) {
   const drive::CycleReport sent = session_.apply(command.left_mm_s, command.right_mm_s);
   const dwa::WheelSpeeds out{sent.sent_left_mm_s, sent.sent_right_mm_s};
   in_flight_.push(out);
-  last_sent_ = out;
   const double compute_ms = thread_cpu_ms() - compute_start_ms;
   report_.worst_cycle_ms = std::max(report_.worst_cycle_ms, compute_ms);
   ++report_.cycles;
@@ -429,20 +426,6 @@ bool MissionLoop::cycle(drive::MonoTime now, double t) {
   }
   report_.time_s = t;
   return true;
-}
-
-dwa::WheelSpeeds MissionLoop::lag_free(dwa::WheelSpeeds measured) const {
-  // Without latency compensation the speeds the controller starts from are the drives' latest
-  // reports, and over a real link those trail the setpoints by a cycle or two (the encoder
-  // estimate is sent periodically, a lost frame repeats the one before). Starting each cycle's
-  // window from such a stale reading halves the braking: the e2e runs over a lossy link braked
-  // at 65 % of the limit and overshot a goal by 76 mm, then touched the table edge braking
-  // "with nothing admissible". The wheel follows its setpoint at up to the acceleration limit,
-  // so where the last setpoint is within one cycle's change of the reading the window starts
-  // from it (never farther: a wheel that does not follow keeps the reading's say).
-  const double dv = limits_.wheels.max_accel_mm_s2 * limits_.cycle_s;
-  return {std::clamp(last_sent_.left_mm_s, measured.left_mm_s - dv, measured.left_mm_s + dv),
-          std::clamp(last_sent_.right_mm_s, measured.right_mm_s - dv, measured.right_mm_s + dv)};
 }
 
 dwa::WheelSpeeds MissionLoop::follow(double t, const Pose& est, dwa::WheelSpeeds measured,

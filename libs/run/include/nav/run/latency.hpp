@@ -25,12 +25,22 @@ class CommandsInFlight {
   void predict(geometry::Pose& pose, dwa::WheelSpeeds& speeds,
                const dwa::RobotLimits& limits) const;
 
+  /// Without compensation (count() == 0), the wheel speeds a cycle starts from: the last
+  /// command sent, where it is within one cycle's change (acceleration × period) of `measured`,
+  /// else the nearest speed that is. Over a real link the drives' reports trail the setpoints
+  /// by a cycle or two (the encoder estimate is sent periodically, a lost frame repeats the one
+  /// before); a window started from such a stale reading braked at about 65 % of the limit in
+  /// the e2e runs over a lossy link, overshot a goal by 76 mm and then touched the table edge.
+  /// A wheel that does not follow its setpoint keeps the reading's say.
+  dwa::WheelSpeeds lag_free(dwa::WheelSpeeds measured, const dwa::RobotLimits& limits) const;
+
   /// The command sent this cycle joins the queue; the oldest leaves (it acts now).
   void push(dwa::WheelSpeeds sent);
 
  private:
   std::array<dwa::WheelSpeeds, kCapacity> queue_{};  ///< oldest first
   std::size_t count_ = 0;
+  dwa::WheelSpeeds last_{0.0, 0.0};  ///< the command pushed last
 };
 
 }  // namespace nav::run
