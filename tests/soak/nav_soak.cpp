@@ -288,7 +288,7 @@ int main(int argc, char** argv) {
   int run_into = 0;  // contact runs where the opponent ran into a robot backing away or standing
   std::vector<double> final_errors;  // true final position error of the reached runs
   double slowest_ms = 0.0, sim_s = 0.0;
-  int slowest_run = -1;
+  int slowest_run = -1, worst_final_run = -1;
   long long cycles = 0;
   std::vector<double> drifts;
   constexpr nav::dwa::SamplerKind kSamplers[] = {
@@ -384,7 +384,13 @@ int main(int argc, char** argv) {
     unexplained += !out.explained;
     cycles += out.report.cycles;
     drifts.push_back(out.drift_mm);
-    if (ok) final_errors.push_back(out.final_error_mm);
+    if (ok) {
+      if (final_errors.empty() ||
+          out.final_error_mm > *std::max_element(final_errors.begin(), final_errors.end())) {
+        worst_final_run = i;
+      }
+      final_errors.push_back(out.final_error_mm);
+    }
     sim_s += out.report.time_s;
     if (out.report.worst_cycle_ms > slowest_ms) {
       slowest_ms = out.report.worst_cycle_ms;
@@ -449,8 +455,9 @@ int main(int argc, char** argv) {
   }
   if (!final_errors.empty()) {
     std::sort(final_errors.begin(), final_errors.end());
-    std::printf("true final position error of the reached goals: median %.1f mm, max %.1f mm\n",
-                final_errors[final_errors.size() / 2], final_errors.back());
+    std::printf(
+        "true final position error of the reached goals: median %.1f mm, max %.1f mm (run %d)\n",
+        final_errors[final_errors.size() / 2], final_errors.back(), worst_final_run);
   }
   const bool pass = contact_runs == 0 && unexplained == 0 && pct >= o.min_reached_pct;
   std::printf("%s\n", pass ? "PASS" : "FAIL");

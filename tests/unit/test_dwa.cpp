@@ -487,6 +487,8 @@ TEST(Samplers, MovingDiscCircleTestFastMatchesTheReference) {
       const double v = unit(rng) < 0.1 ? 0.0 : 800 * unit(rng);
       discs[static_cast<std::size_t>(j)] = {at, 150 + 50 * unit(rng),
                                             Vec2{std::cos(h), std::sin(h)} * v};
+      // A quarter only for a while (nav-run's turned-round discs: 0.5 s).
+      if (j % 4 == 1) discs[static_cast<std::size_t>(j)].moving_for_s = unit(rng);
     }
     c.disc_check = empty ? &empty_check : &eurobot_check;
     c.discs = std::span<const collision::MovingDisc>(discs.data(), static_cast<std::size_t>(n));

@@ -60,7 +60,8 @@ double reference_contact_s(const Motion& m, double max_progress, const MotionTim
     const double t = horizon * i / samples;
     const Pose p = pose_after(m, timing.progress_at(t, max_progress));
     for (const MovingDisc& d : discs) {
-      if (touches(p, d.center_mm + d.velocity_mm_s * t, d.radius_mm)) return t;
+      const Vec2 c = d.center_mm + d.velocity_mm_s * std::min(t, d.moving_for_s);
+      if (touches(p, c, d.radius_mm)) return t;
     }
   }
   return -1.0;
@@ -95,6 +96,7 @@ TEST(MovingDiscs, ConservativeAgainstDenseSampling) {
       const Vec2 aim{uniform(rng, -400, 400), uniform(rng, -400, 400)};
       const Vec2 dir = aim - d.center_mm;
       d.velocity_mm_s = dir * (uniform(rng, 0, 1500) / norm(dir));
+      if (c % 5 == 3) d.moving_for_s = uniform(rng, 0.0, 1.0);  // stands after that
     }
     MovingDiscOptions opt;
     opt.time_slices = 4 + c % 13;
@@ -222,6 +224,35 @@ TEST(MovingDiscs, StoppedRobotInTheWay) {
   const CollisionResult b = check.free_distance(ahead, 600.0, braking, {&coming, 1});
   EXPECT_EQ(b.status, CollisionStatus::contact);
   EXPECT_NEAR(b.progress, 75.0, 1e-9);
+}
+
+// A disc that moves only for a while (MovingDisc::moving_for_s) stands where it got to: coming
+// at a standing robot it stops short when its time runs out first, and reaches the robot when
+// not. Stopping at once (0 s) is a standing disc.
+TEST(MovingDiscs, DiscThatMovesOnlyForAWhileStandsAfter) {
+  const CollisionWorld world = robot_world();
+  const MovingDiscCheck check(world);
+  const Motion still = motion_from_wheel_speeds({0, 0, 0}, 0, 0, kWheelBase);
+  const MotionTiming timing{0.0, 0.0, 2.0};
+  MovingDisc coming{{1500.0, 0.0}, 150.0, {-800.0, 0.0}};
+  coming.moving_for_s = 0.5;  // stands at 1100
+  EXPECT_EQ(check.free_distance(still, 0.0, timing, {&coming, 1}).status,
+            CollisionStatus::stationary);
+  EXPECT_EQ(coming.at(2.0), (Vec2{1100.0, 0.0}));
+  coming.moving_for_s = 1.5;  // at 300: on the robot
+  EXPECT_EQ(check.free_distance(still, 0.0, timing, {&coming, 1}).status, CollisionStatus::contact);
+  // A robot driving at it meets it where it stands (the front at 1100 - 150 from the start).
+  const Motion ahead = motion_from_wheel_speeds({0, 0, 0}, 500, 500, kWheelBase);
+  coming.moving_for_s = 0.0;
+  const MovingDisc standing{{1500.0, 0.0}, 150.0, {0.0, 0.0}};
+  const MotionTiming driving{500.0, 0.0, 3.0};
+  const CollisionResult a = check.free_distance(ahead, 1500.0, driving, {&coming, 1});
+  const CollisionResult b = check.free_distance(ahead, 1500.0, driving, {&standing, 1});
+  EXPECT_EQ(a.status, CollisionStatus::contact);
+  EXPECT_NEAR(a.progress, b.progress, 1e-9);
+  coming.moving_for_s = -1.0;
+  EXPECT_EQ(check.free_distance(still, 0.0, timing, {&coming, 1}).status,
+            CollisionStatus::invalid_motion);
 }
 
 TEST(MovingDiscs, CapsulePolygonContainsTheCapsule) {

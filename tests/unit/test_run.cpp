@@ -375,10 +375,12 @@ struct LegRig {
   }
   double robot_radius_mm() { return geometry.shape("default").exact.robot_radius_mm; }
   /// One cycle with these tracked robots; returns the follower's step.
-  run::LegStep step(std::span<const collision::MovingDisc> discs) {
+  run::LegStep step(std::span<const collision::MovingDisc> discs,
+                    std::span<const collision::MovingDisc> turned = {}) {
     run::LegInput in{
         model.time_s(), model.true_pose(), {model.wheel_speed_mm_s(0), model.wheel_speed_mm_s(1)}};
     in.discs = discs;
+    in.turned = turned;
     const run::LegStep s = follower.step(in);
     model.command(s.command.left_mm_s, s.command.right_mm_s);
     model.advance(limits.cycle_s);
@@ -394,6 +396,24 @@ struct LegRig {
   run::LegFollower follower;
   sim::RobotModel model;
 };
+
+// A goal counts as reached where the robot will stop, braking along the arc it is on: 5 mm
+// short at 111 mm/s straight it stops 4 mm on and starts its final turn; at the same speed on
+// a sharp arc (wheels -556 and 778 mm/s, both braking together) it goes 29 mm on, so it is
+// not there yet and drives on (soak seed 3, run 687: 21 mm off with a 20 mm tolerance before).
+TEST(LegFollower, ArrivesOnlyWhereItStopsBrakingAlongItsArc) {
+  for (const bool arc : {false, true}) {
+    SCOPED_TRACE(arc ? "on a sharp arc" : "straight");
+    const Pose goal{2500, 450, std::numbers::pi / 2};
+    const Pose at{2495, 450, 0};
+    LegRig rig(at, goal);
+    const dwa::WheelSpeeds measured =
+        arc ? dwa::WheelSpeeds{-556, 778} : dwa::WheelSpeeds{111, 111};
+    const run::LegStep s = rig.follower.step({0.0, at, measured});
+    EXPECT_EQ(s.event, run::LegEvent::driving);
+    EXPECT_EQ(std::string(s.status == nullptr ? "" : s.status) == "final-turn", !arc) << s.status;
+  }
+}
 
 // A robot standing in the way of a tracked robot that never gives way, coming head-on at
 // 350 mm/s along the line the robot stands on (its goal lies beyond it): the leg follower
@@ -420,6 +440,46 @@ TEST(LegFollower, StandingRobotGetsOutOfTheWayOfAnOpponentThatNeverGivesWay) {
   }
   EXPECT_TRUE(evaded);
   EXPECT_GT(least_gap_mm, 0.0);
+}
+
+// A robot behind a tracked robot that drives away along the robot's way, then turns round at
+// the end of its way and comes back, never giving way; the velocity the follower is given
+// lags the true one by 0.4 s (the tracker's lag on a turn round). Given each moving robot
+// also turned round (LegInput::turned), as nav-run hands them on, the robot keeps out of the
+// way back as well and the two never touch; with the predicted way alone it followed close
+// behind and was caught.
+TEST(LegFollower, KeepsOutOfTheWayBackOfARobotThatTurnsRound) {
+  double least_gap_mm[2] = {1e9, 1e9};  // predicted way only, with the way back
+  for (const bool with_turned : {false, true}) {
+    SCOPED_TRACE(with_turned ? "with the way back" : "predicted way only");
+    LegRig rig({700, 500, 0}, {2500, 450, 0});
+    const double robot_r = rig.robot_radius_mm();
+    constexpr double kOpponentR_mm = 150.0, kTurnAt_s = 1.2, kLag_s = 0.4, kSpeed_mm_s = 300.0;
+    const auto opponent_at = [&](double t) {
+      const double x =
+          t < kTurnAt_s ? 1250 + kSpeed_mm_s * t : 1250 + kSpeed_mm_s * (2 * kTurnAt_s - t);
+      return Vec2{x, 500};
+    };
+    const auto velocity_at = [&](double t) {
+      return Vec2{t < kTurnAt_s ? kSpeed_mm_s : -kSpeed_mm_s, 0};
+    };
+    for (int i = 0; i < 250; ++i) {  // 5 s
+      const double t = rig.model.time_s();
+      const Vec2 v = velocity_at(t - kLag_s);
+      const double r = kOpponentR_mm + rig.params.safety_margin_mm;
+      const std::array<collision::MovingDisc, 1> discs{collision::MovingDisc{opponent_at(t), r, v}};
+      const std::array<collision::MovingDisc, 1> turned{
+          collision::MovingDisc{opponent_at(t), r, Vec2{-v.x, -v.y}, 0.5}};
+      rig.step(discs, with_turned ? std::span<const collision::MovingDisc>(turned)
+                                  : std::span<const collision::MovingDisc>());
+      const double gap_mm =
+          geometry::distance(rig.model.true_pose().position(), opponent_at(rig.model.time_s())) -
+          kOpponentR_mm - robot_r;
+      least_gap_mm[with_turned] = std::min(least_gap_mm[with_turned], gap_mm);
+    }
+  }
+  EXPECT_GT(least_gap_mm[1], 0.0);
+  EXPECT_LT(least_gap_mm[0], least_gap_mm[1]);  // (-30 mm: the circumcircles overlapped)
 }
 
 // tests/scenarios/maps/pocket.yaml: two obstacles beside the table's left edge closer together

@@ -189,23 +189,29 @@ void cycle(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
   auto inputs = bench::random_cycle_inputs(bundle, o.shape, 512, o.seed);
   const dwa::RobotLimits limits = bench::robot_limits(bundle.map.robot);
   // --robots N: tracked robots as nav-run hands them on (moving discs), seeded around each
-  // state: 400-900 mm away, 150 mm plus 20-40 mm of uncertainty, at 200-600 mm/s.
+  // state: 400-900 mm away, 150 mm plus 20-40 mm of uncertainty, at 200-600 mm/s; each also
+  // turned round (nav::run::LegInput::turned), so the check follows 2 N discs.
   if (o.robots < 0 || o.robots > 4) throw Error("--robots: expected 0 to 4");
   const collision::MovingDiscCheck disc_check(collision::make_collision_world(bundle, o.shape));
-  std::vector<std::array<collision::MovingDisc, 4>> discs(inputs.size());
+  std::vector<std::array<collision::MovingDisc, 8>> discs(inputs.size());
   std::mt19937_64 rng(o.seed ^ 0x0DD15C5ULL);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (std::size_t i = 0; i < inputs.size() && o.robots > 0; ++i) {
     for (int j = 0; j < o.robots; ++j) {
       const double a = 2.0 * std::numbers::pi * unit(rng), d = 400.0 + 500.0 * unit(rng);
       const double h = 2.0 * std::numbers::pi * unit(rng), v = 200.0 + 400.0 * unit(rng);
-      discs[i][static_cast<std::size_t>(j)] = collision::MovingDisc{
+      collision::MovingDisc& disc = discs[i][static_cast<std::size_t>(j)];
+      disc = collision::MovingDisc{
           inputs[i].pose.position() + geometry::Vec2{std::cos(a), std::sin(a)} * d,
           150.0 + 20.0 + 20.0 * unit(rng), geometry::Vec2{std::cos(h), std::sin(h)} * v};
+      collision::MovingDisc& turned = discs[i][static_cast<std::size_t>(o.robots + j)];
+      turned = disc;
+      turned.velocity_mm_s = geometry::Vec2{-disc.velocity_mm_s.x, -disc.velocity_mm_s.y};
+      turned.moving_for_s = 0.5;  // as nav-run: back until the tracker would tell
     }
     inputs[i].disc_check = &disc_check;
-    inputs[i].discs =
-        std::span<const collision::MovingDisc>(discs[i].data(), static_cast<std::size_t>(o.robots));
+    inputs[i].discs = std::span<const collision::MovingDisc>(
+        discs[i].data(), 2 * static_cast<std::size_t>(o.robots));
   }
   // gdwa-rhc descends the goal's NF: the bundle's, or one computed here at 10 mm.
   const geometry::Vec2 goal = goal_of(o, bundle);

@@ -121,7 +121,8 @@ int nav_bench_main(int argc, const char* const* argv, std::ostream& out, std::os
           ->capture_default_str();
       cmd->add_option("--robots", o.robots,
                       "tracked robots (0-4) moving round each state, checked as moving discs "
-                      "as nav-run does with --sensors")
+                      "as nav-run does with --sensors (each also turned round for 0.5 s: 2 N "
+                      "discs)")
           ->capture_default_str();
     }
     if (std::string(s.name) == "nf") {

@@ -101,7 +101,7 @@ CollisionResult MovingDiscCheck::free_distance(const Motion& motion, double max_
     const MovingDisc& d = discs[j];
     if (!std::isfinite(d.center_mm.x) || !std::isfinite(d.center_mm.y) ||
         !std::isfinite(d.radius_mm) || !std::isfinite(d.velocity_mm_s.x) ||
-        !std::isfinite(d.velocity_mm_s.y)) {
+        !std::isfinite(d.velocity_mm_s.y) || !(d.moving_for_s >= 0.0)) {
       return invalid();
     }
   }
@@ -144,7 +144,7 @@ CollisionResult MovingDiscCheck::free_distance(const Motion& motion, double max_
       const MovingDisc& d = discs[j];
       if (!(d.radius_mm > 0.0)) continue;
       if (fulcrum_reach >= 0.0) {
-        const Vec2 a = d.center_mm + d.velocity_mm_s * t0, ab = d.velocity_mm_s * (t1 - t0);
+        const Vec2 a = d.at(t0), ab = d.at(t1) - a;
         const double l2 = norm2(ab);
         const double t = l2 > 0.0 ? std::clamp(dot(fulcrum - a, ab) / l2, 0.0, 1.0) : 0.0;
         const double gap = norm(a + ab * t - fulcrum);
@@ -153,11 +153,9 @@ CollisionResult MovingDiscCheck::free_distance(const Motion& motion, double max_
         }
       }
       const std::span<Vec2> out(storage.data() + count * 2 * kMaxSides, 2 * kMaxSides);
-      const bool still = d.velocity_mm_s.x == 0.0 && d.velocity_mm_s.y == 0.0;
-      const int k =
-          still ? disc_polygon(d.center_mm, d.radius_mm, sides, out)
-                : capsule_polygon(d.center_mm + d.velocity_mm_s * t0,
-                                  d.center_mm + d.velocity_mm_s * t1, d.radius_mm, sides, out);
+      const Vec2 a = d.at(t0), b = d.at(t1);
+      const int k = a == b ? disc_polygon(a, d.radius_mm, sides, out)
+                           : capsule_polygon(a, b, d.radius_mm, sides, out);
       obstacles[count] = MovingObstacle{out.first(static_cast<std::size_t>(k))};
       index[count] = static_cast<int>(j);
       ++count;

@@ -105,8 +105,8 @@ std::span<const collision::MovingDisc> Controller::relevant_discs(const CycleInp
   std::size_t n = 0;
   for (const collision::MovingDisc& d : input.discs) {
     if (n == relevant_.size()) break;
-    const double gap = geometry::distance_to_segment(input.pose.position(), d.center_mm,
-                                                     d.center_mm + d.velocity_mm_s * horizon_s);
+    const double gap =
+        geometry::distance_to_segment(input.pose.position(), d.center_mm, d.at(horizon_s));
     if (gap < robot_r + d.radius_mm + reach_mm) relevant_[n++] = d;
   }
   return {relevant_.data(), n};

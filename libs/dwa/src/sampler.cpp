@@ -103,6 +103,7 @@ struct DiscScreen {
   static constexpr int kCapacity = collision::MovingDiscCheck::kMaxDiscs;
   struct Disc {
     geometry::Vec2 center_mm, velocity_mm_s;
+    double moving_for_s = 0.0;  ///< MovingDisc::moving_for_s: it stands after that
     double speed_mm_s = 0.0;
     double contact_mm = 0.0;       ///< robot radius + disc radius: closer touches
     geometry::Vec2 from_start_mm;  ///< the robot's start minus the disc's centre at time 0
@@ -110,8 +111,12 @@ struct DiscScreen {
     /// The start's squared distance to the disc's centre between t0_s and t1_s (either order;
     /// within rounding: a bound, not one of the reference's comparisons).
     double min_distance2(double t0_s, double t1_s) const {
-      const double t = std::clamp(nearest_s, std::min(t0_s, t1_s), std::max(t0_s, t1_s));
+      const double a = std::min(t0_s, moving_for_s), b = std::min(t1_s, moving_for_s);
+      const double t = std::clamp(nearest_s, std::min(a, b), std::max(a, b));
       return geometry::norm2(from_start_mm - velocity_mm_s * t);
+    }
+    geometry::Vec2 at(double t_s) const {
+      return center_mm + velocity_mm_s * std::min(t_s, moving_for_s);
     }
   };
   std::array<Disc, kCapacity> discs{};
@@ -131,6 +136,7 @@ DiscScreen make_disc_screen(const SamplingContext& ctx, const SamplerConfig& con
     DiscScreen::Disc& x = screen.discs[static_cast<std::size_t>(screen.count++)];
     x.center_mm = d.center_mm;
     x.velocity_mm_s = d.velocity_mm_s;
+    x.moving_for_s = d.moving_for_s;
     x.speed_mm_s = geometry::norm(d.velocity_mm_s);
     x.contact_mm = robot_r + d.radius_mm;
     x.from_start_mm = ctx.pose.position() - d.center_mm;
@@ -167,8 +173,7 @@ bool circle_clear_reference(const SamplingContext& ctx, const collision::Motion&
           collision::pose_after(motion, timing.progress_at(t, max_progress), heading).position();
       for (const collision::MovingDisc& d : ctx.discs) {
         const double slack = 0.5 * dt * (timing.speed + geometry::norm(d.velocity_mm_s));
-        if (geometry::norm(p - (d.center_mm + d.velocity_mm_s * t)) <
-            robot_r + d.radius_mm + slack) {
+        if (geometry::norm(p - d.at(t)) < robot_r + d.radius_mm + slack) {
           return false;
         }
       }
@@ -179,8 +184,8 @@ bool circle_clear_reference(const SamplingContext& ctx, const collision::Motion&
                   .position()
             : motion.start.position();
   for (const collision::MovingDisc& d : ctx.discs) {
-    const geometry::Vec2 from = d.center_mm + d.velocity_mm_s * t_stop;
-    const geometry::Vec2 to = d.center_mm + d.velocity_mm_s * timing.horizon_s;
+    const geometry::Vec2 from = d.at(t_stop);
+    const geometry::Vec2 to = d.at(timing.horizon_s);
     if (geometry::distance_to_segment(rest, from, to) < robot_r + d.radius_mm) return false;
   }
   return true;
@@ -232,8 +237,8 @@ bool circle_clear_fast(const DiscScreen& screen, const collision::Motion& motion
     const DiscScreen::Disc& d = screen.discs[static_cast<std::size_t>(i)];
     const double clear_mm = d.contact_mm + reach_mm;
     if (d.min_distance2(t_stop, timing.horizon_s) >= clear_mm * clear_mm) continue;
-    const geometry::Vec2 from = d.center_mm + d.velocity_mm_s * t_stop;
-    const geometry::Vec2 to = d.center_mm + d.velocity_mm_s * timing.horizon_s;
+    const geometry::Vec2 from = d.at(t_stop);
+    const geometry::Vec2 to = d.at(timing.horizon_s);
     if (!rest_known) {
       rest = collision::pose_after(motion, timing.progress_at(t_stop, max_progress), screen.heading)
                  .position();
@@ -283,7 +288,7 @@ bool circle_clear_fast(const DiscScreen& screen, const collision::Motion& motion
     for (int j = 0; j < n_near; ++j) {
       const DiscScreen::Disc& d = screen.discs[static_cast<std::size_t>(near[j])];
       const double r = limit[static_cast<std::size_t>(j)];
-      const geometry::Vec2 c = d.center_mm + d.velocity_mm_s * t;
+      const geometry::Vec2 c = d.at(t);
       const auto farther = [&](geometry::Vec2 a, double gap_mm) {
         const double m = r + gap_mm + kRoundingMm;
         return geometry::norm2(c - a) >= m * m;

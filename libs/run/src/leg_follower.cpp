@@ -228,6 +228,17 @@ LegInput LegFollower::split_discs(const LegInput& in) {
   return out;
 }
 
+std::span<const collision::MovingDisc> LegFollower::checked_discs(const LegInput& in) {
+  if (in.turned.empty()) return in.discs;
+  std::size_t n = 0;
+  for (const std::span<const collision::MovingDisc> part : {in.discs, in.turned}) {
+    for (const collision::MovingDisc& d : part) {
+      if (n < checked_discs_.size()) checked_discs_[n++] = d;
+    }
+  }
+  return {checked_discs_.data(), n};
+}
+
 LegStep LegFollower::retrace(const LegInput& in, LegStep out) {
   // The newest crumb not yet reached: backwards along the line through it at its heading (in
   // reverse where the robot came forward), checked against the walls as a docking approach.
@@ -297,9 +308,15 @@ LegStep LegFollower::step(const LegInput& in_all) {
 
   // At the goal only when also slow enough to stop within the tolerance (latency or a fast
   // approach would carry the robot past it); a turn that drifted off goes back to driving.
+  // The braking distance is along the arc the robot is on: both wheels brake together, so it
+  // stops when its fastest wheel does, after speed · fastest / (2 a) (speed² / (2 a) straight).
+  // Arriving on a sharp arc at 111 mm/s with a wheel at 778 mm/s went 29 mm, not 4: a true
+  // final error of 21 mm in the soak (seed 3, run 687) before this took the arc into account.
   const double speed_mm_s = std::abs(dwa::linear_speed_mm_s(in.measured));
-  const bool can_stop_here =
-      speed_mm_s * speed_mm_s <= limits.wheels.max_accel_mm_s2 * tolerance_mm;
+  const double fastest_wheel_mm_s =
+      std::max(std::abs(in.measured.left_mm_s), std::abs(in.measured.right_mm_s));
+  const double brake_product = speed_mm_s * std::max(speed_mm_s, fastest_wheel_mm_s);
+  const bool can_stop_here = brake_product <= limits.wheels.max_accel_mm_s2 * tolerance_mm;
   // Where it will stop (a robot still moving brakes a little farther) inside half the
   // tolerance, or inside it and (nearly) standing: stopping as soon as the tolerance was entered
   // left true positions up to 31 mm off in the soak. The estimate's own error counts too: 3 σ
@@ -308,8 +325,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
   const double sigma_mm = std::isfinite(in.sigma_mm) ? in.sigma_mm : 0.0;
   const double settled_within_mm =
       std::max(0.5 * tolerance_mm, tolerance_mm - kArriveSigmas * sigma_mm);
-  const double stops_at_mm =
-      to_goal + speed_mm_s * speed_mm_s / (2.0 * limits.wheels.max_accel_mm_s2);
+  const double stops_at_mm = to_goal + brake_product / (2.0 * limits.wheels.max_accel_mm_s2);
   const bool arrived = stops_at_mm <= 0.5 * tolerance_mm ||
                        (stops_at_mm <= settled_within_mm && speed_mm_s <= kSettledSpeed_mm_s);
   if (phase_ == Phase::drive && arrived && can_stop_here) {
@@ -327,15 +343,13 @@ LegStep LegFollower::step(const LegInput& in_all) {
   // Once the turn would stop inside the tolerance it brakes to a stand (latched: with latency
   // the stop lands a little off, and re-deciding each cycle swung the robot round and round in
   // the real-time runs); standing, the heading decides: done, or turn again.
-  const double fastest_mm_s =
-      std::max(std::abs(in.measured.left_mm_s), std::abs(in.measured.right_mm_s));
   if (phase_ == Phase::final_turn && !settling_turn_ &&
       std::abs(geometry::wrap_angle(drive_goal_.theta_rad - stops_at_rad)) <=
           heading_tolerance_rad) {
     settling_turn_ = true;
   }
   if (phase_ == Phase::final_turn && settling_turn_) {
-    if (fastest_mm_s > kSettledSpeed_mm_s) {
+    if (fastest_wheel_mm_s > kSettledSpeed_mm_s) {
       out.command = brake(in.measured);
       out.status = "final-turn";
       return out;
@@ -564,8 +578,8 @@ LegStep LegFollower::drive(const LegInput& in, double to_goal_mm, LegStep out) {
   c.pose = in.pose;
   c.measured = in.measured;
   c.moving = in.moving;
-  c.discs = in.discs;
-  c.disc_check = in.discs.empty() ? nullptr : shape_->disc_check.get();
+  c.discs = checked_discs(in);
+  c.disc_check = c.discs.empty() ? nullptr : shape_->disc_check.get();
   c.target = waypoints_[target_];
   c.stop_at_target = target_ + 1 == waypoints_.size();
   c.speed_cap_mm_s = near_speed_cap_mm_s(

@@ -29,6 +29,13 @@ namespace nav::run {
 // few reports later (soak, seeds 1-3: 19 runs with contact without it, 11 at 0.2 s, 13 at
 // 0.3 s, which also timed out more; docs/sensing.md).
 constexpr double kTurnReserve_s = 0.2;
+// A tracked robot at least this fast also goes to the drive's check turned round
+// (LegInput::turned); slower, it is as good as standing. The turned disc moves back only for
+// as long as the tracker takes to see a turn (0.3-0.5 s in the soak), then stands: beyond that
+// the tracked velocity says where it goes, and a disc followed back over the whole dwell would
+// close for good a passage a robot patrols (docs/sensing.md).
+constexpr double kTurnedSpeed_mm_s = 100.0;
+constexpr double kTurnedFor_s = 0.5;
 
 const char* to_string(RunOutcome outcome) {
   switch (outcome) {
@@ -277,8 +284,8 @@ class MissionLoop {
   std::array<sensing::SimRobot, OpponentDiscs::kCapacity> true_robots_{};
   OpponentDiscs truth_;  ///< the scripted opponents' true outlines (clearance, log)
   OpponentDiscs seen_;   ///< the other robots as the controller and the planner see them
-  std::array<collision::MovingDisc, OpponentDiscs::kCapacity> discs_{};
-  std::size_t disc_count_ = 0;
+  std::array<collision::MovingDisc, OpponentDiscs::kCapacity> discs_{}, turned_{};
+  std::size_t disc_count_ = 0, turned_count_ = 0;
   std::array<sensing::Message, 16> inbox_{};
   std::array<estimate::Detection, sensing::kMaxRobots> detections_{};
   double margin_mm_ = 0.0;
@@ -316,7 +323,7 @@ void MissionLoop::sense(double t, double mono_s, const Pose& believed) {
 
 void MissionLoop::place_opponents(double t, double robot_speed_mm_s) {
   seen_.clear();
-  disc_count_ = 0;
+  disc_count_ = turned_count_ = 0;
   if (!tracking_) {
     // Scripted opponents seen as they are, standing still during the check, grown by how far
     // they come while the robot stops.
@@ -344,6 +351,12 @@ void MissionLoop::place_opponents(double t, double robot_speed_mm_s) {
     const double reserve_mm = kTurnReserve_s * std::hypot(k.vx_mm_s, k.vy_mm_s);
     discs_[disc_count_++] = collision::MovingDisc{
         {k.x_mm, k.y_mm}, k.grown_radius_mm + margin_mm_ + reserve_mm, {k.vx_mm_s, k.vy_mm_s}};
+    // And turned round now (LegInput::turned), when it moves.
+    if (std::hypot(k.vx_mm_s, k.vy_mm_s) >= kTurnedSpeed_mm_s) {
+      turned_[turned_count_] = discs_[disc_count_ - 1];
+      turned_[turned_count_].velocity_mm_s = {-k.vx_mm_s, -k.vy_mm_s};
+      turned_[turned_count_++].moving_for_s = kTurnedFor_s;
+    }
   }
 }
 
@@ -433,6 +446,7 @@ dwa::WheelSpeeds MissionLoop::follow(double t, const Pose& est, dwa::WheelSpeeds
   LegInput in{t, est, measured, {}, seen_.for_planner()};
   if (tracking_) {
     in.discs = std::span<const collision::MovingDisc>(discs_.data(), disc_count_);
+    in.turned = std::span<const collision::MovingDisc>(turned_.data(), turned_count_);
   } else {
     in.moving = seen_.for_controller();
   }

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "nav/collision/free_distance.hpp"
@@ -27,7 +28,14 @@ namespace nav::collision {
 struct MovingDisc {
   geometry::Vec2 center_mm;      ///< at time 0 (the motion's start)
   double radius_mm = 0.0;        ///< grown by the track's uncertainty as the caller wishes
-  geometry::Vec2 velocity_mm_s;  ///< constant over the horizon
+  geometry::Vec2 velocity_mm_s;  ///< constant over the horizon, or until moving_for_s
+  /// How long the disc moves (s); it stands where it got to after that. Infinite: the whole
+  /// horizon. A hypothesis held only until the tracker would tell (a robot turning round).
+  double moving_for_s = std::numeric_limits<double>::infinity();
+  /// Where the disc is at time t (s).
+  geometry::Vec2 at(double t_s) const {
+    return center_mm + velocity_mm_s * std::min(t_s, moving_for_s);
+  }
 };
 
 /// How the robot moves along the motion in time: progress(t) = speed·t − deceleration·t²/2

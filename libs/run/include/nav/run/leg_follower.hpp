@@ -42,6 +42,12 @@ struct LegInput {
   /// Tracked robots moving at their estimated velocity (already grown by the margin): the
   /// collision check follows them over each motion (ShapeRuntime::disc_check).
   std::span<const collision::MovingDisc> discs{};
+  /// The same tracked robots (those moving) turned round now: each disc at its velocity
+  /// reversed for as long as the tracker takes to tell (MovingDisc::moving_for_s), standing
+  /// after. Only the drive's collision check sees them: a robot at the end of its way turns
+  /// back before the tracker can tell (0.3-0.5 s), and the robot must not be in that way
+  /// either. The threat test, the escape manoeuvre and the speed cap keep to the predicted ways.
+  std::span<const collision::MovingDisc> turned{};
   /// The safety margin the uncertainty asks for (mm; NaN or less than the base: the base).
   double margin_mm = 0.0;
   /// 1-σ radius of the pose estimate's position (mm; 0: not known). The goal counts as reached
@@ -111,6 +117,9 @@ class LegFollower {
   std::array<geometry::Vec2, kMaxDiscPolygons * kDiscPolygonSides> disc_vertices_{};
   std::array<collision::MovingObstacle, kMaxDiscPolygons> disc_obstacles_{};
   std::array<collision::MovingDisc, 8> kept_discs_{};
+  /// The drive's collision check: in.discs, then in.turned (as many as fit).
+  std::span<const collision::MovingDisc> checked_discs(const LegInput& in);
+  std::array<collision::MovingDisc, collision::MovingDiscCheck::kMaxDiscs> checked_discs_{};
 
   dwa::Controller& controller_;
   const RunParams& params_;
