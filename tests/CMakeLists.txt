@@ -70,7 +70,8 @@ nav_test(test_scenarios SOURCES scenarios/scenario_test.cpp
   DEPS nav::cli nav::cli_run nav::trajectory nav::map_offline nav::geometry_exact yaml-cpp)
 # nav-run against nav-sim as processes (UDP on 127.0.0.1, SLCAN over a pty): real time, so run
 # alone (RUN_SERIAL) to keep a busy machine from starving the two processes.
-nav_test(test_can_e2e SOURCES unit/test_can_e2e.cpp DEPS nav::can nav::trajectory nav::map_offline CGAL::CGAL)
+nav_test(test_can_e2e SOURCES unit/test_can_e2e.cpp DEPS nav::can nav::trajectory nav::map_offline
+         nav::geometry_exact)
 target_compile_definitions(test_can_e2e PRIVATE NAV_RUN_BIN="$<TARGET_FILE:nav-run>"
   NAV_SIM_BIN="$<TARGET_FILE:nav-sim>" NAV_MAP_BIN="$<TARGET_FILE:nav-map>")
 add_dependencies(test_can_e2e nav-run nav-sim nav-map)

@@ -15,8 +15,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_2_algorithms.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,6 +36,7 @@
 #include "nav/map/load.hpp"
 #include "nav/trajectory/log.hpp"
 #include "process.hpp"
+#include "true_contact.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -103,46 +102,12 @@ struct Guard {  // never leave a process behind
   }
 };
 
-// ---- the table, and the exact contact check
+// ---- the exact contact check (tests/support/true_contact.hpp, shared with the scenario suite)
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using P2 = K::Point_2;
-
-struct Table {
-  double width = 0, height = 0;
-  std::vector<std::vector<P2>> obstacles;  // the map's polygons (circles: circumscribed)
-  std::vector<nav::geometry::Vec2> robot;  // default shape, robot frame
-};
-
-const Table& table() {
-  static const Table t = [] {
-    const nav::map::Map m =
-        nav::map::load_map_file(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
-    Table r;
-    r.width = m.table.width_mm;
-    r.height = m.table.height_mm;
-    for (const auto& o : m.obstacles) {
-      std::vector<P2> poly;
-      for (const auto& v : o.polygon) poly.emplace_back(v.x, v.y);
-      r.obstacles.push_back(poly);
-    }
-    r.robot = m.robot.find_shape("default")->polygon;
-    return r;
-  }();
-  return t;
-}
-
-// True when the closed polygons a and b share a point (touching counts): some pair of edges
-// intersects, or one polygon lies inside the other. All predicates exact (CGAL Epick).
-bool polygons_touch(const std::vector<P2>& a, const std::vector<P2>& b) {
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const K::Segment_2 ea(a[i], a[(i + 1) % a.size()]);
-    for (std::size_t j = 0; j < b.size(); ++j) {
-      if (CGAL::do_intersect(ea, K::Segment_2(b[j], b[(j + 1) % b.size()]))) return true;
-    }
-  }
-  return CGAL::bounded_side_2(b.begin(), b.end(), a[0], K()) != CGAL::ON_UNBOUNDED_SIDE ||
-         CGAL::bounded_side_2(a.begin(), a.end(), b[0], K()) != CGAL::ON_UNBOUNDED_SIDE;
+const nav::map::Map& eurobot_map() {
+  static const nav::map::Map m =
+      nav::map::load_map_file(std::string(NAV_SOURCE_DIR) + "/maps/eurobot.yaml");
+  return m;
 }
 
 struct Row {
@@ -165,31 +130,15 @@ std::vector<Row> read_log(const std::string& path) {
   return rows;
 }
 
-// Logged poses at which the true robot polygon touches an obstacle or leaves the open table.
+// Logged poses at which the true robot outline (default shape) touches an obstacle, leaves the
+// open table or touches nav-sim's scripted opponent (its true disc of 150 mm).
 int contacts(const std::vector<Row>& rows) {
-  const Table& tb = table();
   int n = 0;
   for (const Row& r : rows) {
-    std::vector<P2> robot;
-    bool inside = true;
-    const double c = std::cos(r.theta), s = std::sin(r.theta);
-    for (const auto& v : tb.robot) {
-      const double x = r.x + c * v.x - s * v.y, y = r.y + s * v.x + c * v.y;
-      robot.emplace_back(x, y);
-      inside = inside && x > 0 && x < tb.width && y > 0 && y < tb.height;
-    }
-    bool touch = !inside;
-    for (const auto& o : tb.obstacles) touch = touch || polygons_touch(robot, o);
-    if (std::isfinite(r.opp_x)) {  // the opponent's disc of 150 mm, as a circumscribed 32-gon
-      std::vector<P2> disc;
-      const double big = 150.0 / std::cos(M_PI / 32);
-      for (int k = 0; k < 32; ++k) {
-        disc.emplace_back(r.opp_x + big * std::cos(2 * M_PI * k / 32),
-                          r.opp_y + big * std::sin(2 * M_PI * k / 32));
-      }
-      touch = touch || polygons_touch(robot, disc);
-    }
-    n += touch ? 1 : 0;
+    n += nav::test::touched_at(eurobot_map(), "default", {r.x, r.y, r.theta}, {r.opp_x, r.opp_y})
+                 .empty()
+             ? 0
+             : 1;
   }
   return n;
 }
