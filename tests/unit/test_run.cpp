@@ -482,6 +482,39 @@ TEST(LegFollower, KeepsOutOfTheWayBackOfARobotThatTurnsRound) {
   EXPECT_LT(least_gap_mm[0], least_gap_mm[1]);  // (-30 mm: the circumcircles overlapped)
 }
 
+// tests/scenarios/maps/edge-approach.yaml: a goal 8 mm from the table's right edge. Its docking
+// approach is planned with the outline grown by 8, then 4 mm before the docking margin (2 mm),
+// so it keeps what room the goal leaves: every pose along it stays clear with 4 mm. Planned
+// with the docking margin alone, the arc into it ran along the edge closer than that, and the
+// noisy robot, its estimate 3 mm off, touched the edge there (the docking soak, seed 1 run 133).
+TEST(MissionGeometry, DockingApproachKeepsTheRoomTheGoalLeaves) {
+  static const map::Bundle b =
+      test::build_planned_bundle("tests/scenarios/maps/edge-approach.yaml");
+  const run::RunParams params;
+  run::Mission m;
+  m.legs.resize(1);
+  m.legs[0].goal = {2841, 1032, -97 * std::numbers::pi / 180};
+  const Pose start{1596, 1248, 38 * std::numbers::pi / 180};
+  const run::MissionGeometry geometry(b, m, start, params);
+  const dwa::DockPlan& plan = geometry.leg_dock(0);
+  ASSERT_TRUE(plan.needed());
+  const collision::CollisionWorld roomy = collision::make_collision_world(b, "default", 4.0);
+  const auto least_free_steps = [&](const dwa::DockPlan& p) {
+    int touching = 0;
+    for (double s_mm = 0; s_mm <= p.approach_mm; s_mm += 1.0) {
+      touching += collision::footprint_touches(roomy, dwa::approach_pose(p, s_mm)) ? 1 : 0;
+    }
+    return touching;
+  };
+  EXPECT_EQ(least_free_steps(plan), 0);
+  // The docking margin alone: an approach that comes closer.
+  const run::ShapeRuntime& shape = geometry.shape("default");
+  const dwa::DockPlan tight =
+      dwa::plan_dock(shape.world, shape.dock, m.legs[0].goal, start.position(), true);
+  ASSERT_TRUE(tight.needed());
+  EXPECT_GT(least_free_steps(tight), 0);
+}
+
 // tests/scenarios/maps/pocket.yaml: two obstacles beside the table's left edge closer together
 // than the circumcircle, which the rectangular robot can still drive between. A robot that got
 // into the pocket (an evasion carried it there in the docking soak) used to end its leg no-path
