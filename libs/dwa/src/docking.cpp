@@ -216,6 +216,33 @@ bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at) {
   return r.status == collision::CollisionStatus::free && !r.start_overlap;
 }
 
+std::vector<collision::CollisionWorld> roomier_dock_worlds(const map::Bundle& bundle,
+                                                           const std::string& shape,
+                                                           double dock_margin_mm) {
+  std::vector<collision::CollisionWorld> worlds;
+  for (const double m : kRoomierDockMargins_mm) {
+    if (m > dock_margin_mm) worlds.push_back(collision::make_collision_world(bundle, shape, m));
+  }
+  return worlds;
+}
+
+DockPlan plan_dock_with_room(const collision::CollisionWorld& controller_world,
+                             std::span<const collision::CollisionWorld> roomier,
+                             const collision::CollisionWorld& dock_world,
+                             const geometry::Pose& goal, geometry::Vec2 from, bool allow_reverse,
+                             std::span<const map::ObstacleGeometry> obstacle_names,
+                             const std::function<bool(geometry::Vec2)>& reachable) {
+  // An approach planned with the docking margin alone ran along a table edge 3 mm off it where
+  // a wider one kept 8 mm (the noisy robot's estimate is a few mm off on the way in).
+  for (const collision::CollisionWorld& w : roomier) {
+    DockPlan plan =
+        plan_dock(controller_world, w, goal, from, allow_reverse, obstacle_names, reachable);
+    if (plan.kind != DockPlan::Kind::impossible) return plan;
+  }
+  return plan_dock(controller_world, dock_world, goal, from, allow_reverse, obstacle_names,
+                   reachable);
+}
+
 DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    const collision::CollisionWorld& dock_world, const geometry::Pose& goal,
                    geometry::Vec2 from, bool allow_reverse,

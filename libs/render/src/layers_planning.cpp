@@ -214,8 +214,10 @@ int draw_docking(Canvas& canvas, const Scene& scene, const Style& style, const g
       scene.bundle, scene.options.shape, collision::kDefaultSafetyMargin_mm);
   const collision::CollisionWorld dock = collision::make_collision_world(
       scene.bundle, scene.options.shape, dwa::kDefaultDockMargin_mm);
-  const dwa::DockPlan plan =
-      dwa::plan_dock(controller, dock, goal, *scene.options.from, true, scene.bundle.obstacles);
+  const std::vector<collision::CollisionWorld> roomier =
+      dwa::roomier_dock_worlds(scene.bundle, scene.options.shape, dwa::kDefaultDockMargin_mm);
+  const dwa::DockPlan plan = dwa::plan_dock_with_room(
+      controller, roomier, dock, goal, *scene.options.from, true, scene.bundle.obstacles);
   const auto outline = [&](const geometry::Pose& at, const Style& st) {
     geometry::Polygon world;
     for (Vec2 v : scene.robot_shape.polygon) world.push_back(geometry::to_world(at, v));

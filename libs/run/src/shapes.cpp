@@ -16,9 +16,6 @@ namespace {
 // The NF of a goal given by coordinates: computed at start-up, so only within a corridor round
 // the tangent-graph path to it from where the leg starts (fast enough for start-up on the robot).
 constexpr double kCoordinateGoalResolution_mm = 10.0;
-// Docking approaches are searched with the outline grown by these first (ShapeRuntime::
-// roomier_dock), then by the docking margin.
-constexpr double kRoomierDockMargins_mm[] = {8.0, 4.0};
 constexpr double kCoordinateGoalCorridor_mm = 1200.0;
 }  // namespace
 
@@ -72,11 +69,7 @@ ShapeSet::ShapeSet(const map::Bundle& bundle, const std::vector<std::string>& na
     }
     s.exact = collision::make_collision_world(bundle, name);
     s.dock = collision::make_collision_world(bundle, name, params.dock_margin_mm);
-    for (const double m : kRoomierDockMargins_mm) {
-      if (m > params.dock_margin_mm) {
-        s.roomier_dock.push_back(collision::make_collision_world(bundle, name, m));
-      }
-    }
+    s.roomier_dock = dwa::roomier_dock_worlds(bundle, name, params.dock_margin_mm);
     s.disc_check = std::make_unique<collision::MovingDiscCheck>(s.exact);
     s.graph = planning::load_tangent_graph(bundle, name);
     s.radius_mm = geometry->radius_mm;
@@ -110,18 +103,8 @@ PreparedLeg prepare_leg(const map::Bundle& bundle, ShapeSet& shapes, const Leg& 
     const auto reachable = [&planner, from](geometry::Vec2 q) {
       return static_cast<bool>(planner.plan(from, q));
     };
-    // With the most room the goal leaves: an approach planned with the docking margin alone
-    // ran along a table edge 3 mm off it where a wider one kept 8 (the noisy robot's estimate
-    // is a few mm off on the way in: docs/docking.md).
-    for (const collision::CollisionWorld& roomier : p.shape->roomier_dock) {
-      p.dock = dwa::plan_dock(p.shape->world, roomier, leg.goal, from, allow_reverse,
-                              bundle.obstacles, reachable);
-      if (p.dock.kind != dwa::DockPlan::Kind::impossible) break;
-    }
-    if (p.shape->roomier_dock.empty() || p.dock.kind == dwa::DockPlan::Kind::impossible) {
-      p.dock = dwa::plan_dock(p.shape->world, p.shape->dock, leg.goal, from, allow_reverse,
-                              bundle.obstacles, reachable);
-    }
+    p.dock = dwa::plan_dock_with_room(p.shape->world, p.shape->roomier_dock, p.shape->dock,
+                                      leg.goal, from, allow_reverse, bundle.obstacles, reachable);
     if (p.dock.kind == dwa::DockPlan::Kind::impossible) {
       throw Error(what + " cannot be docked for shape '" + leg.shape + "': " + p.dock.reason);
     }

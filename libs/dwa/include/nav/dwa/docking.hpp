@@ -19,6 +19,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "nav/collision/free_distance.hpp"
 #include "nav/collision/world.hpp"
@@ -105,6 +106,26 @@ DockPlan plan_dock(const collision::CollisionWorld& controller_world,
                    geometry::Vec2 from, bool allow_reverse,
                    std::span<const map::ObstacleGeometry> obstacle_names = {},
                    const std::function<bool(geometry::Vec2)>& reachable = {});
+
+/// Margins (mm, widest first) an approach is searched with before the docking margin, those
+/// wider than it: the plan keeps the room the goal leaves (docs/docking.md).
+inline constexpr double kRoomierDockMargins_mm[] = {8.0, 4.0};
+
+/// The outlines of `shape` grown by each of kRoomierDockMargins_mm wider than dock_margin_mm,
+/// widest first (set-up: allocates).
+std::vector<collision::CollisionWorld> roomier_dock_worlds(const map::Bundle& bundle,
+                                                           const std::string& shape,
+                                                           double dock_margin_mm);
+
+/// plan_dock with each of `roomier` (roomier_dock_worlds) in turn, then with dock_world: the
+/// first that finds an approach gives the plan (the run checks it with dock_world). What nav-run
+/// plans, and nav-render draws.
+DockPlan plan_dock_with_room(const collision::CollisionWorld& controller_world,
+                             std::span<const collision::CollisionWorld> roomier,
+                             const collision::CollisionWorld& dock_world,
+                             const geometry::Pose& goal, geometry::Vec2 from, bool allow_reverse,
+                             std::span<const map::ObstacleGeometry> obstacle_names = {},
+                             const std::function<bool(geometry::Vec2)>& reachable = {});
 
 /// Whether the robot can turn a whole revolution on the spot at `at` without touching.
 bool turns_freely(const collision::CollisionWorld& world, geometry::Vec2 at);

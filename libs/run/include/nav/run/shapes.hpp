@@ -44,9 +44,9 @@ struct ShapeRuntime {
   std::optional<collision::CollisionWorld> stalled;
   collision::CollisionWorld exact;  ///< the real outline (true-pose clearance in simulation)
   collision::CollisionWorld dock;   ///< outline grown by RunParams::dock_margin_mm (docking)
-  /// Outlines grown by kRoomierDockMargins_mm (those wider than the docking margin), widest
-  /// first: a docking approach is searched with these before `dock`, so that the plan keeps
-  /// what room there is (the run still checks it with `dock`).
+  /// Outlines grown by dwa::kRoomierDockMargins_mm (those wider than the docking margin),
+  /// widest first: a docking approach is searched with these before `dock`, so that the plan
+  /// keeps what room there is (dwa::plan_dock_with_room; the run still checks it with `dock`).
   std::vector<collision::CollisionWorld> roomier_dock;
   planning::TangentGraph graph;
   std::unique_ptr<planning::PathPlanner> planner;
