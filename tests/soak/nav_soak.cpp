@@ -287,7 +287,7 @@ int main(int argc, char** argv) {
   int two_opponent_runs = 0, rude_opponents = 0;
   int run_into = 0;  // contact runs where the opponent ran into a robot backing away or standing
   std::vector<double> final_errors;  // true final position error of the reached runs
-  double slowest_ms = 0.0, sim_s = 0.0;
+  double slowest_ms = 0.0, sim_s = 0.0, worst_final_mm = -1.0;
   int slowest_run = -1, worst_final_run = -1;
   long long cycles = 0;
   std::vector<double> drifts;
@@ -385,11 +385,11 @@ int main(int argc, char** argv) {
     cycles += out.report.cycles;
     drifts.push_back(out.drift_mm);
     if (ok) {
-      if (final_errors.empty() ||
-          out.final_error_mm > *std::max_element(final_errors.begin(), final_errors.end())) {
+      final_errors.push_back(out.final_error_mm);
+      if (out.final_error_mm > worst_final_mm) {
+        worst_final_mm = out.final_error_mm;
         worst_final_run = i;
       }
-      final_errors.push_back(out.final_error_mm);
     }
     sim_s += out.report.time_s;
     if (out.report.worst_cycle_ms > slowest_ms) {

@@ -499,20 +499,20 @@ TEST(MissionGeometry, DockingApproachKeepsTheRoomTheGoalLeaves) {
   const dwa::DockPlan& plan = geometry.leg_dock(0);
   ASSERT_TRUE(plan.needed());
   const collision::CollisionWorld roomy = collision::make_collision_world(b, "default", 4.0);
-  const auto least_free_steps = [&](const dwa::DockPlan& p) {
+  const auto touching_steps = [&](const dwa::DockPlan& p) {
     int touching = 0;
     for (double s_mm = 0; s_mm <= p.approach_mm; s_mm += 1.0) {
       touching += collision::footprint_touches(roomy, dwa::approach_pose(p, s_mm)) ? 1 : 0;
     }
     return touching;
   };
-  EXPECT_EQ(least_free_steps(plan), 0);
+  EXPECT_EQ(touching_steps(plan), 0);
   // The docking margin alone: an approach that comes closer.
   const run::ShapeRuntime& shape = geometry.shape("default");
   const dwa::DockPlan tight =
       dwa::plan_dock(shape.world, shape.dock, m.legs[0].goal, start.position(), true);
   ASSERT_TRUE(tight.needed());
-  EXPECT_GT(least_free_steps(tight), 0);
+  EXPECT_GT(touching_steps(tight), 0);
 }
 
 // tests/scenarios/maps/pocket.yaml: two obstacles beside the table's left edge closer together
