@@ -103,6 +103,8 @@ struct Outcome {
   bool explained = true;
   /// Share of the cycles the robot waited because the planner found no path past the opponent.
   double waiting_share = 0.0;
+  /// Share of the cycles it fled a tracked robot (the escape manoeuvre, `evading`).
+  double evading_share = 0.0;
   bool blocked_by_opponent = false;
   double drift_mm = 0.0;  ///< largest distance between the estimated and the true position
 };
@@ -155,9 +157,10 @@ Outcome execute(const Run& r, const Options& o) {
   out.contacts = nav::test::check_log_contacts(r.world->bundle.map, log);
   // Where the robot truly ended: the last logged pose; how long it waited for a path.
   const nav::trajectory::Trajectory rows = nav::trajectory::parse_csv(log.str(), "run.csv");
-  int waiting = 0;
+  int waiting = 0, evading = 0;
   for (const nav::trajectory::Row& row : rows.rows) {
     waiting += row.status == "waiting-for-path";
+    evading += row.status == "evading";
     // Dead-reckoning error while the pose integrates: estimate against the truth (after a stop
     // the estimate freezes while the robot brakes).
     if (row.est && row.status != "stopped" && row.status != "shutting_down" &&
@@ -167,6 +170,7 @@ Outcome execute(const Run& r, const Options& o) {
     }
   }
   out.waiting_share = double(waiting) / static_cast<double>(rows.rows.size());
+  out.evading_share = double(evading) / static_cast<double>(rows.rows.size());
   out.final_error_mm = nav::geometry::distance(rows.rows.back().pose.position(), r.goal.position());
 
   using nav::run::RunOutcome;
@@ -187,9 +191,11 @@ Outcome execute(const Run& r, const Options& o) {
       std::snprintf(b, sizeof b, "time limit: the opponents blocked every path %.0f %% of the time",
                     100.0 * out.waiting_share);
     } else {
-      std::snprintf(b, sizeof b, "time limit%s (waited for a path %.0f %% of the time)",
+      std::snprintf(b, sizeof b,
+                    "time limit%s (waited for a path %.0f %% of the time, fled a tracked robot "
+                    "%.0f %%)",
                     r.opponents.empty() ? "" : ", opponents on the table",
-                    100.0 * out.waiting_share);
+                    100.0 * out.waiting_share, 100.0 * out.evading_share);
     }
     out.explanation = b;
   } else if (got == RunOutcome::no_path && !r.opponents.empty()) {
@@ -286,6 +292,7 @@ int main(int argc, char** argv) {
   int route_cuts = 0, route_cuts_reached = 0;  // opponent runs whose route crosses every way
   int two_opponent_runs = 0, rude_opponents = 0;
   int run_into = 0;  // contact runs where the opponent ran into a robot backing away or standing
+  double timeout_waiting = 0.0, timeout_evading = 0.0;  // summed shares over the timed-out runs
   std::vector<double> final_errors;  // true final position error of the reached runs
   double slowest_ms = 0.0, sim_s = 0.0, worst_final_mm = -1.0;
   int slowest_run = -1, worst_final_run = -1;
@@ -371,8 +378,13 @@ int main(int argc, char** argv) {
     with_path += r.path_exists && !out.blocked_by_opponent;
     reached += r.path_exists && ok;
     no_path += !r.path_exists;
-    timeouts += r.path_exists && !out.blocked_by_opponent &&
-                out.report.outcome == nav::run::RunOutcome::timed_out;
+    const bool timed_out = r.path_exists && !out.blocked_by_opponent &&
+                           out.report.outcome == nav::run::RunOutcome::timed_out;
+    timeouts += timed_out;
+    if (timed_out) {
+      timeout_waiting += out.waiting_share;
+      timeout_evading += out.evading_share;
+    }
     other_misses += r.path_exists && !ok && out.report.outcome != nav::run::RunOutcome::timed_out;
     contact_runs += out.contacts.contacts > 0;
     // Run into: the robot backing away from the opponent or standing (closing at most
@@ -439,6 +451,12 @@ int main(int argc, char** argv) {
       "opponent routes crossing every way from start to goal: %d runs, %d of them reached (the "
       "robot got through while the way was free)\n",
       route_cuts, route_cuts_reached);
+  if (timeouts > 0) {
+    std::printf(
+        "the timed-out runs spent %.0f %% of their cycles waiting for a path and %.0f %% fleeing "
+        "a tracked robot\n",
+        100.0 * timeout_waiting / timeouts, 100.0 * timeout_evading / timeouts);
+  }
   if (contact_runs > 0) {
     std::printf(
         "contacts with an opponent coming at a robot that backed away from it or stood: %d of "
