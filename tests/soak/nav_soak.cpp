@@ -155,7 +155,7 @@ Outcome execute(const Run& r, const Options& o) {
   }
   log.seekg(0);
   out.contacts = nav::test::check_log_contacts(r.world->bundle.map, log);
-  // Where the robot truly ended: the last logged pose; how long it waited for a path.
+  // Where the robot truly ended: the last logged pose; how long it waited for a path, and fled.
   const nav::trajectory::Trajectory rows = nav::trajectory::parse_csv(log.str(), "run.csv");
   int waiting = 0, evading = 0;
   for (const nav::trajectory::Row& row : rows.rows) {
