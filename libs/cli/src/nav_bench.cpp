@@ -204,10 +204,8 @@ void cycle(const BenchOptions& o, const map::Bundle& bundle, Report& r, std::ost
       disc = collision::MovingDisc{
           inputs[i].pose.position() + geometry::Vec2{std::cos(a), std::sin(a)} * d,
           150.0 + 20.0 + 20.0 * unit(rng), geometry::Vec2{std::cos(h), std::sin(h)} * v};
-      collision::MovingDisc& turned = discs[i][static_cast<std::size_t>(o.robots + j)];
-      turned = disc;
-      turned.velocity_mm_s = geometry::Vec2{-disc.velocity_mm_s.x, -disc.velocity_mm_s.y};
-      turned.moving_for_s = 0.5;  // as nav-run: back until the tracker would tell
+      discs[i][static_cast<std::size_t>(o.robots + j)] =
+          disc.turned_round(collision::kTurnedRoundFor_s);  // as nav-run
     }
     inputs[i].disc_check = &disc_check;
     inputs[i].discs = std::span<const collision::MovingDisc>(

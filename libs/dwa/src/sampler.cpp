@@ -102,8 +102,7 @@ constexpr int kCircleSteps = 8;
 struct DiscScreen {
   static constexpr int kCapacity = collision::MovingDiscCheck::kMaxDiscs;
   struct Disc {
-    geometry::Vec2 center_mm, velocity_mm_s;
-    double moving_for_s = 0.0;  ///< MovingDisc::moving_for_s: it stands after that
+    collision::MovingDisc moving;  ///< the disc as given (its radius unused: contact_mm)
     double speed_mm_s = 0.0;
     double contact_mm = 0.0;       ///< robot radius + disc radius: closer touches
     geometry::Vec2 from_start_mm;  ///< the robot's start minus the disc's centre at time 0
@@ -111,13 +110,11 @@ struct DiscScreen {
     /// The start's squared distance to the disc's centre between t0_s and t1_s (either order;
     /// within rounding: a bound, not one of the reference's comparisons).
     double min_distance2(double t0_s, double t1_s) const {
-      const double a = std::min(t0_s, moving_for_s), b = std::min(t1_s, moving_for_s);
+      const double a = std::min(t0_s, moving.moving_for_s), b = std::min(t1_s, moving.moving_for_s);
       const double t = std::clamp(nearest_s, std::min(a, b), std::max(a, b));
-      return geometry::norm2(from_start_mm - velocity_mm_s * t);
+      return geometry::norm2(from_start_mm - moving.velocity_mm_s * t);
     }
-    geometry::Vec2 at(double t_s) const {
-      return center_mm + velocity_mm_s * std::min(t_s, moving_for_s);
-    }
+    geometry::Vec2 at(double t_s) const { return moving.at(t_s); }
   };
   std::array<Disc, kCapacity> discs{};
   int count = 0;
@@ -134,9 +131,7 @@ DiscScreen make_disc_screen(const SamplingContext& ctx, const SamplerConfig& con
   const double robot_r = ctx.disc_check->robot_world().robot_radius_mm;
   for (const collision::MovingDisc& d : ctx.discs) {
     DiscScreen::Disc& x = screen.discs[static_cast<std::size_t>(screen.count++)];
-    x.center_mm = d.center_mm;
-    x.velocity_mm_s = d.velocity_mm_s;
-    x.moving_for_s = d.moving_for_s;
+    x.moving = d;
     x.speed_mm_s = geometry::norm(d.velocity_mm_s);
     x.contact_mm = robot_r + d.radius_mm;
     x.from_start_mm = ctx.pose.position() - d.center_mm;

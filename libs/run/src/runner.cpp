@@ -30,12 +30,8 @@ namespace nav::run {
 // 0.3 s, which also timed out more; docs/sensing.md).
 constexpr double kTurnReserve_s = 0.2;
 // A tracked robot at least this fast also goes to the drive's check turned round
-// (LegInput::turned); slower, it is as good as standing. The turned disc moves back only for
-// as long as the tracker takes to see a turn (0.3-0.5 s in the soak), then stands: beyond that
-// the tracked velocity says where it goes, and a disc followed back over the whole dwell would
-// close for good a passage a robot patrols (docs/sensing.md).
+// (LegInput::turned) for collision::kTurnedRoundFor_s; slower, it is as good as standing.
 constexpr double kTurnedSpeed_mm_s = 100.0;
-constexpr double kTurnedFor_s = 0.5;
 
 const char* to_string(RunOutcome outcome) {
   switch (outcome) {
@@ -353,9 +349,7 @@ void MissionLoop::place_opponents(double t, double robot_speed_mm_s) {
         {k.x_mm, k.y_mm}, k.grown_radius_mm + margin_mm_ + reserve_mm, {k.vx_mm_s, k.vy_mm_s}};
     // And turned round now (LegInput::turned), when it moves.
     if (std::hypot(k.vx_mm_s, k.vy_mm_s) >= kTurnedSpeed_mm_s) {
-      turned_[turned_count_] = discs_[disc_count_ - 1];
-      turned_[turned_count_].velocity_mm_s = {-k.vx_mm_s, -k.vy_mm_s};
-      turned_[turned_count_++].moving_for_s = kTurnedFor_s;
+      turned_[turned_count_++] = discs_[disc_count_ - 1].turned_round(collision::kTurnedRoundFor_s);
     }
   }
 }

@@ -36,7 +36,20 @@ struct MovingDisc {
   geometry::Vec2 at(double t_s) const {
     return center_mm + velocity_mm_s * std::min(t_s, moving_for_s);
   }
+  /// The same disc turned round now: its velocity reversed, moving for for_s, standing after.
+  MovingDisc turned_round(double for_s) const {
+    MovingDisc d = *this;
+    d.velocity_mm_s = velocity_mm_s * -1.0;
+    d.moving_for_s = for_s;
+    return d;
+  }
 };
+
+/// How long nav-run checks a moving tracked robot turned round (MovingDisc::turned_round):
+/// as long as the tracker takes to see a turn (0.3-0.5 s in the soak); beyond that the tracked
+/// velocity says where it goes, and a disc followed back over the whole dwell would close for
+/// good a passage a robot patrols (docs/sensing.md). nav-bench's --robots checks the same.
+inline constexpr double kTurnedRoundFor_s = 0.5;
 
 /// How the robot moves along the motion in time: progress(t) = speed·t − deceleration·t²/2
 /// until it stops (deceleration 0: constant speed), capped at the query's max_progress.
