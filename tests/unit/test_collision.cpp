@@ -436,6 +436,18 @@ void check_case(const Scene& sc, const Motion& m, double max_progress, Stats& st
       }
     } else if (r.progress >= probe && deepest_gain(probe) > 1e-6) {
       fail("allowed, yet a vertex inside gets deeper by " + std::to_string(deepest_gain(probe)));
+    } else {
+      // Nor later along the allowed progress: an arc can turn a vertex that first moves out
+      // back in (first_deeper_angle).
+      const double upto = std::min(r.progress, max_progress);
+      for (int k = 1; k <= 64; ++k) {
+        const double s = upto * k / 64.0;
+        if (deepest_gain(s) > 1e-6) {
+          fail("allowed, yet a vertex inside is deeper by " + std::to_string(deepest_gain(s)) +
+               " at progress " + std::to_string(s));
+          break;
+        }
+      }
     }
     return;
   }
@@ -1016,4 +1028,44 @@ TEST(DwaCommands, AreAdmissibleByTheDenseReference) {
       "or stood still)\n",
       checked, cycles);
   EXPECT_GT(moving, cycles / 4);  // random states brake often: too fast for where they are
+}
+
+// footprint_clearance_mm against the exact reference: 0 exactly when the polygons meet (CGAL's
+// predicate), else the least boundary distance, capped at its up_to (random robots, random
+// convex fields, poses near and inside the pieces).
+TEST(CollisionRandom, FootprintClearanceAgreesWithTheReference) {
+  Rng rng(4242);
+  int meets = 0, near = 0, capped = 0;
+  for (int scene = 0; scene < 60; ++scene) {
+    const Polygon robot = random_robot(rng);
+    std::vector<Polygon> pieces;
+    const int n = uniform_int(rng, 1, 12);
+    for (int i = 0; i < n; ++i) {
+      pieces.push_back(
+          random_convex(rng, {uniform(rng, 0, 1000), uniform(rng, 0, 1000)}, uniform(rng, 5, 200)));
+    }
+    const CollisionWorld w = nav::collision::make_collision_world(
+        robot, expand_all(pieces, nav::geometry::expansion_radius(robot)));
+    const std::vector<Polygon> ref = world_polygons(w);
+    for (int c = 0; c < 100; ++c) {
+      const Pose pose{uniform(rng, -100, 1100), uniform(rng, -100, 1100), uniform(rng, -kPi, kPi)};
+      const double up_to = uniform(rng, 1, 300);
+      const Polygon at = robot_at(w, pose);
+      double expected = up_to;
+      bool meet = false;
+      for (const Polygon& o : ref) {
+        meet = meet || exact_meet(at, o);
+        expected = std::min(expected, boundary_distance(at, o));
+      }
+      if (meet) expected = 0.0;
+      meets += meet;
+      capped += !meet && expected == up_to;
+      near += !meet && expected < up_to;
+      const double got = nav::collision::footprint_clearance_mm(w, pose, up_to);
+      ASSERT_NEAR(got, expected, 1e-6) << "scene " << scene << " case " << c;
+    }
+  }
+  std::printf("%d meeting, %d nearer than the cap, %d capped\n", meets, near, capped);
+  EXPECT_GT(meets, 100);
+  EXPECT_GT(near, 100);
 }

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "nav/collision/free_distance.hpp"
 #include "nav/collision/motion.hpp"
 #include "nav/dwa/controller.hpp"
 #include "nav/dwa/sampler.hpp"
@@ -743,4 +744,55 @@ TEST(Controller, InvalidInputBrakes) {
   const CycleResult r = d.cycle(in);
   EXPECT_EQ(r.status, CycleStatus::invalid_input);
   EXPECT_TRUE(std::isfinite(r.command.left_mm_s));
+}
+
+// Inside its margin (the grown outline overlaps the obstacle) the robot may slide along or back
+// away, never close in: soak seed 8, run 69 (concave-fig1, with localisation) pivoted on one
+// wheel beside the crown's corner, its grown corner turning out while its real corner closed
+// in, from 14 mm to contact a cycle at a time. Here the same pose and goal, the robot driven
+// ideally: with the real outline given to the controller it never comes nearer the crown than
+// it started; without, it closes in (the behaviour the guard ended).
+TEST(Controller, InsideTheMarginTheRealOutlineNeverClosesIn) {
+  const std::string path = test::source_path("maps/concave-fig1.yaml");
+  const map::Bundle b = map::build_bundle(map::load_map_file(path), path, "");
+  const collision::CollisionWorld grown = collision::make_collision_world(b, "default", 10.0);
+  const collision::CollisionWorld exact = collision::make_collision_world(b, "default");
+  const map::Robot& r = b.map.robot;
+  const RobotLimits limits{
+      r.wheel_base_mm, {r.max_wheel_speed_mm_s, r.max_wheel_accel_mm_s2}, r.cycle_s};
+  const Pose start{874.21, 702.02, -0.793};
+  const double c0 = collision::footprint_clearance_mm(exact, start, 50.0);
+  ASSERT_GT(c0, 10.0);  // outside the real margin's reach along the sides...
+  ASSERT_TRUE(collision::footprint_touches(grown, start));  // ...inside it at the corner
+  double least_guarded = 1e9, least_unguarded = 1e9;
+  for (const bool guarded : {true, false}) {
+    for (SamplerKind k : {SamplerKind::grid, SamplerKind::radial, SamplerKind::stochastic_grid,
+                          SamplerKind::stochastic_radial}) {
+      ControllerParams params;
+      params.sampler.kind = k;
+      Controller c(grown, limits, params);
+      if (guarded) c.set_exact_world(&exact);
+      Pose pose = start;
+      WheelSpeeds v{6.0, 5.8};
+      for (int i = 0; i < 60; ++i) {
+        CycleInput in;
+        in.pose = pose;
+        in.measured = v;
+        in.target = {2509, 1237};
+        in.stop_at_target = true;
+        v = c.cycle(in).command;
+        pose = advance(pose, v, limits);
+        const double clearance = collision::footprint_clearance_mm(exact, pose, 50.0);
+        (guarded ? least_guarded : least_unguarded) =
+            std::min(guarded ? least_guarded : least_unguarded, clearance);
+        // Never nearer than the margin along a side (10 mm), however it came in.
+        if (guarded) {
+          EXPECT_GE(clearance, 10.0 - 1e-6) << to_string(k) << " cycle " << i;
+        }
+      }
+    }
+  }
+  std::printf("real clearance: start %.2f mm, least %.2f mm with the guard, %.2f mm without\n", c0,
+              least_guarded, least_unguarded);
+  EXPECT_LT(least_unguarded, c0 - 1.0);
 }

@@ -38,6 +38,13 @@ constexpr double kFilterMarginMm = 1e-6;
 /// Step 3's radius bands (fast rotations) are widened by this plus 1e-12 of the radius: a pair
 /// they drop misses by far more than the rounding of the exact test (and than kTouchMm).
 constexpr double kBandMarginMm = 1e-6;
+/// A vertex inside counts as deeper along a rotation once this much deeper than at the start
+/// (rounding of the roots' angles).
+constexpr double kDeeperMm = 1e-9;
+/// first_deeper_progress handles polygons of up to this many vertices (the robot's are at most
+/// max_robot_vertices); a larger piece counts as deepened at once (never seen: pieces of the
+/// bundled maps have at most a few dozen).
+constexpr int kMaxOverlapVertices = 256;
 
 /// A convex counter-clockwise polygon as the query sees it: a piece of the world or a moving
 /// obstacle (normals computed when needed).
@@ -316,6 +323,113 @@ void obstacle_vertex_vs_robot(Query& q, const PieceView& pc, int i) {
   }
 }
 
+/// A start overlap: the first progress in [0, q.limit] (rad turning about C, mm translating)
+/// from which a point inside a polygon (world vertices v, either orientation) at distance depth0
+/// from its boundary lies deeper, the point at p = x - C moving with `sense` (+1: a robot vertex
+/// in an obstacle piece, -1: an obstacle vertex in the robot, which moves the other way relative
+/// to it). kInf when it never does. The first-order test at the start (overlap_analysis) passes a
+/// vertex whose depth falls or holds at first and grows later: along an arc, or past a reflex
+/// corner of a concave robot. The depth is continuous and equals depth0 only where the distance
+/// to one of the polygon's edge lines or vertices does (sinusoids of the angle, polynomials of
+/// the translation): between two consecutive such roots it stays on one side of depth0, which
+/// the midpoint tells.
+double first_deeper_progress(const Query& q, Vec2 p, double sense, const Vec2* v, int count,
+                             double depth0) {
+  constexpr int kMaxRoots = 4 * kMaxOverlapVertices;
+  if (count > kMaxOverlapVertices) return 0.0;  // conservative: as if it deepened now
+  const double s = q.spin * sense;
+  const Vec2 pp = perp(p), dir = q.u * sense;
+  std::array<double, kMaxRoots> roots;
+  int nroots = 0;
+  const auto keep = [&](double at) {
+    if (at > 0.0 && at < q.limit) roots[nroots++] = at;
+  };
+  // Rotation: a cos + b sin = k. Translation: the point is p + dir t; a line's distance is
+  // linear in t (c1 t = k), a vertex's squared distance quadratic (t^2 + 2 b t = k).
+  const auto sinusoid_roots = [&](double a, double b, double k) {
+    const double r = std::hypot(a, b);
+    if (!(r > 0.0) || std::abs(k) > r) return;
+    const double base = std::atan2(b, a), d = std::acos(std::clamp(k / r, -1.0, 1.0));
+    for (double phi : {base - d, base + d}) {
+      phi = std::fmod(phi, kTwoPi);
+      keep(phi < 0.0 ? phi + kTwoPi : phi);
+    }
+  };
+  for (int i = 0; i < count; ++i) {
+    const Vec2 a = q.rel(v[i]), b = q.rel(v[i + 1 == count ? 0 : i + 1]);
+    const Vec2 d = b - a;
+    const double len = norm(d);
+    if (len > 0.0) {
+      const Vec2 n{d.y / len, -d.x / len};  // either side: the root set is the same for +-n
+      for (const double off : {-depth0, depth0}) {
+        if (q.rotation) {
+          sinusoid_roots(dot(n, p), s * dot(n, pp), dot(n, a) + off);
+        } else if (dot(n, dir) != 0.0) {
+          keep((dot(n, a) + off - dot(n, p)) / dot(n, dir));
+        }
+      }
+    }
+    if (q.rotation) {
+      sinusoid_roots(-2.0 * dot(a, p), -2.0 * s * dot(a, pp),
+                     depth0 * depth0 - norm2(p) - norm2(a));
+    } else {
+      const Vec2 e = p - a;
+      const double bb = dot(e, dir), disc = bb * bb - (norm2(e) - depth0 * depth0);
+      if (disc >= 0.0) {
+        keep(-bb - std::sqrt(disc));
+        keep(-bb + std::sqrt(disc));
+      }
+    }
+  }
+  std::sort(roots.begin(), roots.begin() + nroots);
+  const auto deeper_at = [&](double at) {
+    const Vec2 x = q.rotation ? p * std::cos(at) + pp * (s * std::sin(at)) : p + dir * at;
+    bool in = false;
+    double least2 = kInf;
+    for (int i = 0, k = count - 1; i < count; k = i++) {
+      const Vec2 a = q.rel(v[k]), b = q.rel(v[i]);
+      if ((a.y > x.y) != (b.y > x.y) && x.x < a.x + (x.y - a.y) / (b.y - a.y) * (b.x - a.x)) {
+        in = !in;
+      }
+      least2 = std::min(least2, distance2_to_segment(x, a, b));
+    }
+    return in && std::sqrt(least2) > depth0 + kDeeperMm;
+  };
+  // The roots only bracket: near a far-away centre (arcs of kilometres) acos loses the angle's
+  // low digits, so the change of side is found again by bisection on the depth itself, from the
+  // last midpoint that was not deeper.
+  double from = 0.0, shallow = 0.0;
+  for (int k = 0; k <= nroots; ++k) {
+    const double to = k < nroots ? roots[k] : q.limit;
+    if (to > from) {
+      const double mid = 0.5 * (from + to);
+      if (deeper_at(mid)) {
+        double lo = shallow, hi = mid;
+        for (int i = 0; i < 80 && hi - lo > 0.0; ++i) {
+          const double m = 0.5 * (lo + hi);
+          if (m <= lo || m >= hi) break;
+          (deeper_at(m) ? hi : lo) = m;
+        }
+        return lo;
+      }
+      shallow = mid;
+    }
+    from = std::max(from, to);
+  }
+  return kInf;
+}
+
+/// Records a deepening found at `at` (first_deeper_progress), when earlier than the answer so
+/// far.
+void record_deeper(Query& q, double at, ContactKind kind, const PieceView& pc, int edge, int vertex,
+                   int robot_vertex, int robot_edge, Vec2 point) {
+  if (!std::isfinite(at)) return;
+  const double key = !q.rotation ? at : at >= kTwoPi ? 4.0 : angle_key(std::sin(at), std::cos(at));
+  if (!(key < q.best) || key > q.limit_key) return;
+  record(q, key, kind, pc, edge, vertex, robot_vertex, robot_edge, point);
+  if (q.rotation) q.best_cs = {std::cos(at), std::sin(at)};
+}
+
 bool inside_robot(const Query& q, Vec2 p) {
   bool in = false;
   for (int j = 0, k = q.nr - 1; j < q.nr; k = j++) {
@@ -356,6 +470,11 @@ void overlap_analysis(Query& q, const PieceView& pc) {
       record(q, 0.0, ContactKind::robot_vertex_inside, pc, nearest, -1, j, -1, x);
       return;
     }
+    // Straight, a vertex in a convex piece never gets deeper once it does not at the start.
+    if (q.rotation) {
+      record_deeper(q, first_deeper_progress(q, q.rrel[j], 1.0, pc.v, c, -max_sd),
+                    ContactKind::robot_vertex_inside, pc, nearest, -1, j, -1, x);
+    }
   }
   for (int i = 0; i < c; ++i) {
     const Vec2 x = pc.vertex(i);
@@ -386,6 +505,8 @@ void overlap_analysis(Query& q, const PieceView& pc) {
       record(q, 0.0, ContactKind::obstacle_vertex_inside, pc, -1, i, -1, nearest, x);
       return;
     }
+    record_deeper(q, first_deeper_progress(q, q.rel(x), -1.0, q.rv.v, q.nr, min_d),
+                  ContactKind::obstacle_vertex_inside, pc, -1, i, -1, nearest, x);
   }
   if (inside_vertex) {
     q.overlap = true;
@@ -687,6 +808,47 @@ bool footprint_touches(const CollisionWorld& world, const geometry::Pose& pose,
     if (touches(m.polygon.data(), static_cast<int>(m.polygon.size()))) return true;
   }
   return false;
+}
+
+double footprint_clearance_mm(const CollisionWorld& world, const geometry::Pose& pose,
+                              double up_to_mm) {
+  const int nr = static_cast<int>(world.robot.size());
+  if (nr < 3 || nr > max_robot_vertices) return 0.0;
+  std::array<Vec2, max_robot_vertices> rv;
+  Box robot_box;
+  for (int j = 0; j < nr; ++j) {
+    rv[j] = geometry::to_world(pose, world.robot[j]);
+    robot_box.add(rv[j]);
+  }
+  const Box reach = robot_box.inflated(up_to_mm);
+  double least2 = up_to_mm * up_to_mm;
+  for (const WorldPiece& wp : world.pieces) {
+    if (!wp.piece_box.intersects(reach)) continue;
+    const Vec2* v = world.vertices.data() + wp.first;
+    const int count = static_cast<int>(wp.count);
+    for (int j = 0; j < nr; ++j) {
+      const Vec2 a = rv[j], b = rv[j + 1 == nr ? 0 : j + 1];
+      for (int i = 0; i < count; ++i) {
+        least2 = std::min(least2, segment_distance2(a, b, v[i], v[i + 1 == count ? 0 : i + 1]));
+      }
+    }
+    if (least2 == 0.0) return 0.0;
+    // Apart boundaries: one inside the other, or apart (as footprint_touches).
+    bool in = true;
+    for (int i = 0; i < count && in; ++i)
+      in = cross(v[i + 1 == count ? 0 : i + 1] - v[i], rv[0] - v[i]) >= 0;
+    if (in) return 0.0;
+    bool robot_holds = false;
+    for (int j = 0, k = nr - 1; j < nr; k = j++) {
+      const Vec2 a = rv[k], b = rv[j];
+      if ((a.y > v[0].y) != (b.y > v[0].y) &&
+          v[0].x < a.x + (v[0].y - a.y) / (b.y - a.y) * (b.x - a.x)) {
+        robot_holds = !robot_holds;
+      }
+    }
+    if (robot_holds) return 0.0;
+  }
+  return std::sqrt(least2);
 }
 
 const char* to_string(CollisionStatus status) {

@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "nav/collision/free_distance.hpp"
 #include "nav/collision/motion.hpp"
 #include "nav/geometry/kinematics.hpp"
 #include "nav/geometry/polygon.hpp"
@@ -130,6 +131,11 @@ CycleResult Controller::cycle(const CycleInput& input) {
 
   SamplingContext context;
   context.world = world_;
+  context.exact_world = exact_world_;
+  if (exact_world_ != nullptr) {
+    context.exact_clearance_mm =
+        collision::footprint_clearance_mm(*exact_world_, input.pose, kClosingInUpTo_mm);
+  }
   context.pose = input.pose;
   WheelLimits wheels = limits_.wheels;
   if (input.speed_cap_mm_s < wheels.max_speed_mm_s) {

@@ -364,6 +364,27 @@ bool standing_clear(const SamplingContext& ctx, const DiscScreen& screen) {
   return standing.horizon_s <= 0.0 || circle_clear(ctx, screen, still, standing, 0.0);
 }
 
+// Inside the margin (the margin outline overlaps at the start): the progress along `motion`
+// up to which the real outline comes no nearer an obstacle than it is now, looked at
+// kClosingInChecks times up to the sample's required progress. Only what the robot needs this
+// cycle is looked at: slower samples of the same ray need less of the same arc.
+constexpr int kClosingInChecks = 4;
+constexpr double kClosingInSlack_mm = 1e-6;  // rounding, and sliding along an edge
+double closing_in_progress(const SamplingContext& ctx, const collision::Motion& motion,
+                           const Sample& s) {
+  const double c0 = ctx.exact_clearance_mm;
+  if (c0 <= 0.0) return kInf;  // the real outline overlaps: the overlap test decides alone
+  double ok = 0.0;
+  for (int k = 1; k <= kClosingInChecks; ++k) {
+    const double at = s.required_progress * k / kClosingInChecks;
+    const double c = collision::footprint_clearance_mm(
+        *ctx.exact_world, collision::pose_after(motion, at), kClosingInUpTo_mm);
+    if (c < c0 - kClosingInSlack_mm) return ok;
+    ok = at;
+  }
+  return kInf;
+}
+
 // check_sample with the sampling's disc constants.
 Sample checked_sample(const SamplingContext& ctx, const DiscScreen& screen, WheelSpeeds speeds,
                       const SamplerConfig& config) {
@@ -396,7 +417,10 @@ Sample checked_sample(const SamplingContext& ctx, const DiscScreen& screen, Whee
     case collision::CollisionStatus::free:
     case collision::CollisionStatus::contact:
       s.free_progress = r.progress;
-      s.admissible = r.progress >= s.required_progress;
+      if (r.start_overlap && ctx.exact_world != nullptr) {
+        s.free_progress = std::min(s.free_progress, closing_in_progress(ctx, motion, s));
+      }
+      s.admissible = s.free_progress >= s.required_progress;
       break;
     default:  // overlap deepened, invalid: never admissible
       s.free_progress = 0.0;

@@ -295,6 +295,7 @@ LegStep LegFollower::step(const LegInput& in_all) {
       shape_->world_at(in.pose, in.t_s < stall_until_s_ || in_stalled_world_, in.margin_mm);
   in_stalled_world_ = !docking_world && shape_->stalled && &world == &*shape_->stalled;
   controller_.set_world(docking_world ? shape_->dock : world);
+  controller_.set_exact_world(&shape_->exact);
   leg_params();
   const double to_goal = geometry::distance(in.pose.position(), drive_goal_.position());
   const double leg_tolerance_mm =

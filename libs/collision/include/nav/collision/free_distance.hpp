@@ -87,4 +87,10 @@ CollisionResult free_distance_along(const CollisionWorld& world, const Motion& m
 bool footprint_touches(const CollisionWorld& world, const geometry::Pose& pose,
                        std::span<const MovingObstacle> moving = {});
 
+/// The distance (mm) from the robot polygon at `pose` to the nearest piece of the world, at most
+/// up_to_mm (farther pieces are not looked at; up_to_mm when none is nearer); 0 when touching or
+/// overlapping. Double arithmetic, no allocation.
+double footprint_clearance_mm(const CollisionWorld& world, const geometry::Pose& pose,
+                              double up_to_mm);
+
 }  // namespace nav::collision

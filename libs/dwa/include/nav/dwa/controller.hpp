@@ -140,6 +140,9 @@ class Controller {
   /// Switches the robot shape (e.g. arm_open): the world must outlive the controller.
   void set_world(const collision::CollisionWorld& world) { world_ = &world; }
   const collision::CollisionWorld& world() const { return *world_; }
+  /// The robot's real outline (SamplingContext::exact_world; null: none). Must outlive the
+  /// controller.
+  void set_exact_world(const collision::CollisionWorld* exact) { exact_world_ = exact; }
   const RobotLimits& limits() const { return limits_; }
 
  private:
@@ -149,6 +152,7 @@ class Controller {
                          double heading_error_rad, CycleResult result);
 
   const collision::CollisionWorld* world_;
+  const collision::CollisionWorld* exact_world_ = nullptr;
   RobotLimits limits_;
   ControllerParams params_;
   SampleSet samples_;

@@ -122,7 +122,19 @@ struct SamplingContext {
   /// clear); counted down, null: none (such samples are not admissible).
   int* disc_exact_budget = nullptr;
   std::uint64_t cycle_index = 0;  ///< varies the stochastic sequences from cycle to cycle
+  /// The real outline (no margin). When `world`'s outline overlaps an obstacle at the start (the
+  /// robot is inside its margin), a motion's free progress also ends where the real outline
+  /// would first come nearer an obstacle than it is now (sampled along the motion; null: no
+  /// such limit). The overlap test alone lets through motions whose margin outline keeps its
+  /// depth while the real outline closes in (docs/collision.md, "Overlap and recovery").
+  const collision::CollisionWorld* exact_world = nullptr;
+  /// The real outline's clearance at `pose`, up to kClosingInUpTo_mm (the
+  /// controller computes it once per cycle when exact_world is set).
+  double exact_clearance_mm = 0.0;
 };
+
+/// Clearances beyond this count as this for SamplingContext::exact_world.
+inline constexpr double kClosingInUpTo_mm = 50.0;
 
 /// Samples needed at most by a configuration (size SampleSet with it once, at set-up).
 std::size_t sample_capacity(const SamplerConfig& config);
