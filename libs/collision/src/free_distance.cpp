@@ -38,8 +38,8 @@ constexpr double kFilterMarginMm = 1e-6;
 /// Step 3's radius bands (fast rotations) are widened by this plus 1e-12 of the radius: a pair
 /// they drop misses by far more than the rounding of the exact test (and than kTouchMm).
 constexpr double kBandMarginMm = 1e-6;
-/// A vertex inside counts as deeper along a rotation once this much deeper than at the start
-/// (rounding of the roots' angles).
+/// A vertex inside counts as deeper along a motion once this much deeper than at the start
+/// (rounding).
 constexpr double kDeeperMm = 1e-9;
 /// first_deeper_progress handles polygons of up to this many vertices (the robot's are at most
 /// max_robot_vertices); a larger piece counts as deepened at once (never seen: pieces of the
@@ -424,16 +424,18 @@ double first_deeper_progress(const Query& q, Vec2 p, double sense, const Vec2* v
 void record_deeper(Query& q, double at, ContactKind kind, const PieceView& pc, int edge, int vertex,
                    int robot_vertex, int robot_edge, Vec2 point) {
   if (!std::isfinite(at)) return;
-  const double key = !q.rotation ? at : at >= kTwoPi ? 4.0 : angle_key(std::sin(at), std::cos(at));
+  // (at < q.limit <= 2 pi)
+  const double key = q.rotation ? angle_key(std::sin(at), std::cos(at)) : at;
   if (!(key < q.best) || key > q.limit_key) return;
   record(q, key, kind, pc, edge, vertex, robot_vertex, robot_edge, point);
   if (q.rotation) q.best_cs = {std::cos(at), std::sin(at)};
 }
 
-bool inside_robot(const Query& q, Vec2 p) {
+/// Point in polygon (crossing number; either orientation, concave allowed).
+bool inside_polygon(const Vec2* v, int count, Vec2 p) {
   bool in = false;
-  for (int j = 0, k = q.nr - 1; j < q.nr; k = j++) {
-    const Vec2 a = q.rv[k], b = q.rv[j];
+  for (int j = 0, k = count - 1; j < count; k = j++) {
+    const Vec2 a = v[k], b = v[j];
     if ((a.y > p.y) != (b.y > p.y)) {
       const double x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
       if (p.x < x) in = !in;
@@ -441,6 +443,18 @@ bool inside_robot(const Query& q, Vec2 p) {
   }
   return in;
 }
+
+/// Robot polygon rv and convex counter-clockwise piece v whose boundaries do not meet: is one
+/// inside the other?
+bool one_inside_other(const Vec2* rv, int nr, const Vec2* v, int count) {
+  bool in = true;
+  for (int i = 0; i < count && in; ++i) {
+    in = cross(v[i + 1 == count ? 0 : i + 1] - v[i], rv[0] - v[i]) >= 0;
+  }
+  return in || inside_polygon(rv, nr, v[0]);
+}
+
+bool inside_robot(const Query& q, Vec2 p) { return inside_polygon(q.rv.v, q.nr, p); }
 
 /// The start pose against one piece: overlapping (interiors meet by more than kTouchMm) or not,
 /// and if so, whether the motion deepens the overlap (a vertex inside moves deeper at the start).
@@ -772,17 +786,6 @@ bool footprint_touches(const CollisionWorld& world, const geometry::Pose& pose,
   std::array<Vec2, max_robot_vertices> rv;
   for (int j = 0; j < nr; ++j) rv[j] = geometry::to_world(pose, world.robot[j]);
   const Vec2 f = pose.position();
-  const auto inside_robot_at = [&](Vec2 p) {
-    bool in = false;
-    for (int j = 0, k = nr - 1; j < nr; k = j++) {
-      const Vec2 a = rv[k], b = rv[j];
-      if ((a.y > p.y) != (b.y > p.y)) {
-        const double x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-        if (p.x < x) in = !in;
-      }
-    }
-    return in;
-  };
   const auto touches = [&](const Vec2* v, int count) {
     for (int j = 0; j < nr; ++j) {
       const Vec2 a = rv[j], b = rv[j + 1 == nr ? 0 : j + 1];
@@ -791,12 +794,7 @@ bool footprint_touches(const CollisionWorld& world, const geometry::Pose& pose,
       }
     }
     // No boundary contact: one inside the other, or apart.
-    bool in = true;
-    for (int i = 0; i < count && in; ++i) {
-      const Vec2 d = v[i + 1 == count ? 0 : i + 1] - v[i];
-      in = cross(d, rv[0] - v[i]) >= 0;
-    }
-    return in || inside_robot_at(v[0]);
+    return one_inside_other(rv.data(), nr, v, count);
   };
   for (const WorldPiece& wp : world.pieces) {
     if (!wp.box.contains(f)) continue;
@@ -832,21 +830,8 @@ double footprint_clearance_mm(const CollisionWorld& world, const geometry::Pose&
         least2 = std::min(least2, segment_distance2(a, b, v[i], v[i + 1 == count ? 0 : i + 1]));
       }
     }
-    if (least2 == 0.0) return 0.0;
     // Apart boundaries: one inside the other, or apart (as footprint_touches).
-    bool in = true;
-    for (int i = 0; i < count && in; ++i)
-      in = cross(v[i + 1 == count ? 0 : i + 1] - v[i], rv[0] - v[i]) >= 0;
-    if (in) return 0.0;
-    bool robot_holds = false;
-    for (int j = 0, k = nr - 1; j < nr; k = j++) {
-      const Vec2 a = rv[k], b = rv[j];
-      if ((a.y > v[0].y) != (b.y > v[0].y) &&
-          v[0].x < a.x + (v[0].y - a.y) / (b.y - a.y) * (b.x - a.x)) {
-        robot_holds = !robot_holds;
-      }
-    }
-    if (robot_holds) return 0.0;
+    if (least2 == 0.0 || one_inside_other(rv.data(), nr, v, count)) return 0.0;
   }
   return std::sqrt(least2);
 }
