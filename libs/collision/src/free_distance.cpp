@@ -323,6 +323,19 @@ void obstacle_vertex_vs_robot(Query& q, const PieceView& pc, int i) {
   }
 }
 
+/// Point in polygon (crossing number; either orientation, concave allowed).
+bool inside_polygon(const Vec2* v, int count, Vec2 p) {
+  bool in = false;
+  for (int j = 0, k = count - 1; j < count; k = j++) {
+    const Vec2 a = v[k], b = v[j];
+    if ((a.y > p.y) != (b.y > p.y)) {
+      const double x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
+      if (p.x < x) in = !in;
+    }
+  }
+  return in;
+}
+
 /// A start overlap: the first progress in [0, q.limit] (rad turning about C, mm translating)
 /// from which a point inside a polygon (world vertices v, either orientation) at distance depth0
 /// from its boundary lies deeper, the point at p = x - C moving with `sense` (+1: a robot vertex
@@ -339,6 +352,9 @@ double first_deeper_progress(const Query& q, Vec2 p, double sense, const Vec2* v
   if (count > kMaxOverlapVertices) return 0.0;  // conservative: as if it deepened now
   const double s = q.spin * sense;
   const Vec2 pp = perp(p), dir = q.u * sense;
+  // The polygon relative to C, once: the roots and every depth evaluation below use it.
+  std::array<Vec2, kMaxOverlapVertices> rel;
+  for (int i = 0; i < count; ++i) rel[i] = q.rel(v[i]);
   std::array<double, kMaxRoots> roots;
   int nroots = 0;
   const auto keep = [&](double at) {
@@ -356,7 +372,7 @@ double first_deeper_progress(const Query& q, Vec2 p, double sense, const Vec2* v
     }
   };
   for (int i = 0; i < count; ++i) {
-    const Vec2 a = q.rel(v[i]), b = q.rel(v[i + 1 == count ? 0 : i + 1]);
+    const Vec2 a = rel[i], b = rel[i + 1 == count ? 0 : i + 1];
     const Vec2 d = b - a;
     const double len = norm(d);
     if (len > 0.0) {
@@ -384,16 +400,12 @@ double first_deeper_progress(const Query& q, Vec2 p, double sense, const Vec2* v
   std::sort(roots.begin(), roots.begin() + nroots);
   const auto deeper_at = [&](double at) {
     const Vec2 x = q.rotation ? p * std::cos(at) + pp * (s * std::sin(at)) : p + dir * at;
-    bool in = false;
+    if (!inside_polygon(rel.data(), count, x)) return false;
     double least2 = kInf;
     for (int i = 0, k = count - 1; i < count; k = i++) {
-      const Vec2 a = q.rel(v[k]), b = q.rel(v[i]);
-      if ((a.y > x.y) != (b.y > x.y) && x.x < a.x + (x.y - a.y) / (b.y - a.y) * (b.x - a.x)) {
-        in = !in;
-      }
-      least2 = std::min(least2, distance2_to_segment(x, a, b));
+      least2 = std::min(least2, distance2_to_segment(x, rel[k], rel[i]));
     }
-    return in && std::sqrt(least2) > depth0 + kDeeperMm;
+    return std::sqrt(least2) > depth0 + kDeeperMm;
   };
   // The roots only bracket: near a far-away centre (arcs of kilometres) acos loses the angle's
   // low digits, so the change of side is found again by bisection on the depth itself, from the
@@ -429,19 +441,6 @@ void record_deeper(Query& q, double at, ContactKind kind, const PieceView& pc, i
   if (!(key < q.best) || key > q.limit_key) return;
   record(q, key, kind, pc, edge, vertex, robot_vertex, robot_edge, point);
   if (q.rotation) q.best_cs = {std::cos(at), std::sin(at)};
-}
-
-/// Point in polygon (crossing number; either orientation, concave allowed).
-bool inside_polygon(const Vec2* v, int count, Vec2 p) {
-  bool in = false;
-  for (int j = 0, k = count - 1; j < count; k = j++) {
-    const Vec2 a = v[k], b = v[j];
-    if ((a.y > p.y) != (b.y > p.y)) {
-      const double x = a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x);
-      if (p.x < x) in = !in;
-    }
-  }
-  return in;
 }
 
 /// Robot polygon rv and convex counter-clockwise piece v whose boundaries do not meet: is one
